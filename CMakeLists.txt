@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(hion VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Hamiltonian-informed optimal neural controllers for microcontrollers")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Parts that need more than a C++17 compiler and Eigen can be switched off, e.g. for a
+# cross build of firmware that only uses the header-only runtime.
+option(HION_BUILD_TESTS "Build the GoogleTest suite (needs GoogleTest and Ceres headers)" ${PROJECT_IS_TOP_LEVEL})
+option(HION_BUILD_EXAMPLES "Build the host examples" ${PROJECT_IS_TOP_LEVEL})
+option(HION_WITH_CERES "Build the parts that need Ceres Solver (trainer, Jet-based tests)" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+if(HION_WITH_CERES)
+  find_package(Ceres REQUIRED)
+endif()
+
+add_subdirectory(runtime)
+if(HION_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(HION_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Package: find_package(hion) gives hion::runtime.
+include(CMakePackageConfigHelpers)
+install(EXPORT hionTargets NAMESPACE hion:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hion)
+configure_package_config_file(cmake/hionConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/hionConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hion)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hionConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hionConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/hionConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hion)

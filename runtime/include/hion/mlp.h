@@ -1,0 +1,158 @@
+// Hion — the multi-layer perceptron of T-mano's state and co-state generators.
+//
+// Topology (the reference implementation's, DESIGN.md §2):
+//
+//   h = SiLU(W_in x + b_in)                                        entry, in -> w
+//   repeat `blocks` times:  h = h + F(h),                          residual block
+//       F = depth x (Linear(w, w) -> SiLU)
+//   h = SiLU(h)
+//   h = SiLU(W_e1 h + b_e1)                                        exit, w -> w/2
+//   y = W_e2 h + b_e2                                              w/2 -> out
+//
+// Sizes are in the type (In, Out, Width); depth and blocks are loop counts and stay runtime
+// values (they change no type, only the parameter count). Width may be Eigen::Dynamic for host
+// code that picks the architecture at run time; fixed widths never touch the heap.
+//
+// The network is evaluated on a Taylor-coefficient matrix X (rows: inputs, columns: the K+1
+// normalised coefficients in the elapsed time). A linear layer acts on every coefficient column
+// (the bias on column 0 only); the activation acts on every row as a Taylor series. K = 0 is the
+// plain forward pass.
+//
+// Parameters live outside the network in one flat array (so the trainer can hand Ceres one
+// block): for each layer in the order above, the weight matrix row-major (out x in, PyTorch's
+// nn.Linear layout) followed by the bias.
+//
+// Header-only, no heap (for fixed Width), no exceptions, no RTTI.
+#ifndef HION_MLP_H_
+#define HION_MLP_H_
+
+#include <Eigen/Core>
+
+#include "hion/scalar.h"
+#include "hion/taylor.h"
+
+namespace hion {
+
+/// Coefficient matrix of a vector of Taylor series: Rows quantities, K+1 coefficients each.
+template <class T, int Rows, int K>
+using SeriesMatrix = Eigen::Matrix<T, Rows, K + 1>;
+
+/// A SeriesMatrix with `rows` rows: sized at run time only when the type is dynamic (Eigen reads
+/// two integers given to a fixed 2-vector as its coefficients, not as its size).
+template <class M>
+M MakeSeriesMatrix(Eigen::Index rows) {
+  if constexpr (M::RowsAtCompileTime == Eigen::Dynamic) {
+    return M(rows, M::ColsAtCompileTime);
+  } else {
+    return M();
+  }
+}
+
+/// Applies SiLU to every row of X as a degree-K Taylor series.
+template <class Derived>
+void SiluRows(Eigen::MatrixBase<Derived>& x) {
+  using T = typename Derived::Scalar;
+  constexpr int kCols = Derived::ColsAtCompileTime;
+  static_assert(kCols != Eigen::Dynamic, "the Taylor degree must be fixed");
+  constexpr int K = kCols - 1;
+  for (Eigen::Index r = 0; r < x.rows(); ++r) {
+    if constexpr (K == 0) {
+      x(r, 0) = silu(x(r, 0));
+    } else {
+      Taylor<T, K> a;
+      for (int m = 0; m <= K; ++m) a.c[m] = x(r, m);
+      const Taylor<T, K> y = silu(a);
+      for (int m = 0; m <= K; ++m) x(r, m) = y.c[m];
+    }
+  }
+}
+
+/// The state/co-state generator network: sizes In -> Width -> ... -> Width/2 -> Out.
+template <int In, int Out, int Width = 20>
+class Mlp {
+ public:
+  static constexpr int kIn = In;
+  static constexpr int kOut = Out;
+  static constexpr int kWidth = Width;
+  static constexpr int kExitWidth = Width == Eigen::Dynamic ? Eigen::Dynamic : Width / 2;
+  static_assert(In > 0 && Out > 0, "network sizes must be positive");
+  static_assert(Width == Eigen::Dynamic || Width >= 2, "width must be at least 2");
+
+  /// A fixed-width network with `depth` layers in each of `blocks` residual blocks.
+  explicit Mlp(int depth = 2, int blocks = 1) : width_(Width), depth_(depth), blocks_(blocks) {
+    static_assert(Width != Eigen::Dynamic, "a dynamic-width network needs its width");
+  }
+  /// A network whose width is chosen at run time (Width == Eigen::Dynamic, host only).
+  Mlp(int width, int depth, int blocks) : width_(width), depth_(depth), blocks_(blocks) {}
+
+  int width() const { return width_; }
+  int exit_width() const { return width_ / 2; }
+  int depth() const { return depth_; }
+  int blocks() const { return blocks_; }
+
+  /// Number of parameters in the flat layout described in the file comment.
+  int num_params() const {
+    const int w = width_, e = exit_width();
+    return (In * w + w) + blocks_ * depth_ * (w * w + w) + (w * e + e) + (e * Out + Out);
+  }
+
+  /// Calls visit(out, in) for each linear layer in parameter order (weights out x in, then bias).
+  template <class Visitor>
+  void ForEachLayer(Visitor&& visit) const {
+    visit(width_, In);
+    for (int i = 0; i < blocks_ * depth_; ++i) visit(width_, width_);
+    visit(exit_width(), width_);
+    visit(Out, exit_width());
+  }
+
+  /// Evaluates the network on a matrix of Taylor coefficients (K = 0: plain values).
+  template <int K, class T>
+  SeriesMatrix<T, Out, K> Forward(const T* params, const SeriesMatrix<T, In, K>& x) const {
+    const T* p = params;
+    using Hidden = SeriesMatrix<T, Width, K>;
+    Hidden h = MakeSeriesMatrix<Hidden>(width_);
+    Linear(&p, x, &h);
+    SiluRows(h);
+    Hidden f = MakeSeriesMatrix<Hidden>(width_), g = MakeSeriesMatrix<Hidden>(width_);
+    for (int b = 0; b < blocks_; ++b) {
+      f = h;
+      for (int d = 0; d < depth_; ++d) {
+        Linear(&p, f, &g);
+        SiluRows(g);
+        f.swap(g);
+      }
+      h += f;
+    }
+    SiluRows(h);
+    using Exit = SeriesMatrix<T, kExitWidth, K>;
+    Exit e = MakeSeriesMatrix<Exit>(exit_width());
+    Linear(&p, h, &e);
+    SiluRows(e);
+    SeriesMatrix<T, Out, K> y;
+    Linear(&p, e, &y);
+    return y;
+  }
+
+ private:
+  /// y = W x + b (b on the value column), reading W and b from *p and advancing *p past them.
+  template <class T, int R, int C, int Cols>
+  static void Linear(const T** p, const Eigen::Matrix<T, C, Cols>& x,
+                     Eigen::Matrix<T, R, Cols>* y) {
+    // Row-major storage; a single column is the same in both orders (and Eigen rejects a
+    // row-major column vector type).
+    constexpr int kOrder = (C == 1 && R != 1) ? Eigen::ColMajor : Eigen::RowMajor;
+    const Eigen::Index rows = y->rows(), cols = x.rows();
+    Eigen::Map<const Eigen::Matrix<T, R, C, kOrder>> w(*p, rows, cols);
+    *p += rows * cols;
+    Eigen::Map<const Eigen::Matrix<T, R, 1>> b(*p, rows);
+    *p += rows;
+    y->noalias() = w * x;
+    y->col(0) += b;
+  }
+
+  int width_, depth_, blocks_;
+};
+
+}  // namespace hion
+
+#endif  // HION_MLP_H_

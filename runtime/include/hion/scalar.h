@@ -1,0 +1,41 @@
+// Hion — scalar activation functions shared by every scalar type (float, double, ceres::Jet).
+//
+// Header-only, no heap, no exceptions, no RTTI.
+#ifndef HION_SCALAR_H_
+#define HION_SCALAR_H_
+
+#include <cmath>
+#include <type_traits>
+
+namespace hion {
+
+/// The constant x as a T. Works for arithmetic types and, recursively, for any scalar type that
+/// names its underlying scalar as T::Scalar and is explicitly constructible from it (ceres::Jet,
+/// hion::Taylor) — including nested Jets, where T(x) from a double does not compile.
+template <class T>
+T Constant(double x) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return static_cast<T>(x);
+  } else {
+    return T(Constant<typename T::Scalar>(x));
+  }
+}
+
+/// Logistic sigmoid 1/(1+e^-x), evaluated on the side where the exponential cannot overflow,
+/// so that both tails keep full relative precision (sigmoid(-50) ~ 2e-22, not 0).
+template <class T>
+T sigmoid(const T& x) {
+  using std::exp;
+  const T one = Constant<T>(1);
+  if (x >= Constant<T>(0)) return one / (one + exp(-x));
+  const T e = exp(x);
+  return e / (one + e);
+}
+
+/// SiLU (swish) x * sigmoid(x), the activation of the paper's networks.
+template <class T>
+T silu(const T& x) { return x * sigmoid(x); }
+
+}  // namespace hion
+
+#endif  // HION_SCALAR_H_

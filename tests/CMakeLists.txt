@@ -1,0 +1,53 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per area; every test is registered with CTest.
+function(hion_add_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE hion::runtime GTest::gtest_main ${ARGN})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/taylor_test.cpp)
+  hion_add_test(taylor_test Ceres::ceres)
+endif()
+hion_add_test(tmano_test Ceres::ceres)
+hion_add_test(mlp_test Ceres::ceres)
+hion_add_test(hamiltonian_test Ceres::ceres)
+hion_add_test(no_heap_test Ceres::ceres)
+target_link_options(no_heap_test PRIVATE
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+
+# The runtime headers compile as firmware compiles them: no exceptions, no RTTI, warnings are
+# errors. Part of the build, so a violation fails it.
+set(HION_STRICT_FLAGS -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror)
+add_library(runtime_headers_strict OBJECT runtime_headers_strict.cpp)
+target_link_libraries(runtime_headers_strict PRIVATE hion::runtime)
+target_compile_options(runtime_headers_strict PRIVATE ${HION_STRICT_FLAGS})
+if(HION_WITH_CERES)
+  target_compile_definitions(runtime_headers_strict PRIVATE HION_STRICT_WITH_CERES)
+  target_include_directories(runtime_headers_strict SYSTEM PRIVATE
+    $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
+endif()
+
+# The same translation unit through clang++, when installed (Debian's clang package).
+find_program(HION_CLANGXX NAMES clang++ clang++-14)
+if(HION_CLANGXX)
+  get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  set(_clang_args -std=c++17 -fsyntax-only ${HION_STRICT_FLAGS}
+      -I${PROJECT_SOURCE_DIR}/runtime/include -isystem ${_eigen_inc})
+  if(HION_WITH_CERES)
+    get_target_property(_ceres_inc Ceres::ceres INTERFACE_INCLUDE_DIRECTORIES)
+    foreach(dir IN LISTS _ceres_inc)
+      if(NOT dir STREQUAL "/usr/include")  # a system dir as -isystem breaks #include_next
+        list(APPEND _clang_args -isystem ${dir})
+      endif()
+    endforeach()
+    list(APPEND _clang_args -DHION_STRICT_WITH_CERES)
+  endif()
+  add_test(NAME runtime_headers_strict_clang
+           COMMAND ${HION_CLANGXX} ${_clang_args} ${CMAKE_CURRENT_SOURCE_DIR}/runtime_headers_strict.cpp)
+else()
+  message(STATUS "clang++ not found: runtime_headers_strict_clang is not registered")
+endif()

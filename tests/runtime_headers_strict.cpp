@@ -1,0 +1,45 @@
+// Compiled with -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror (see CMakeLists.txt):
+// every runtime header, with its templates instantiated for float and double, as firmware would.
+#include "hion/cost.h"
+#include "hion/initialization.h"
+#include "hion/mlp.h"
+#include "hion/scalar.h"
+#include "hion/system.h"
+#include "hion/systems/damped_pendulum.h"
+#include "hion/systems/double_integrator.h"
+#include "hion/systems/van_der_pol.h"
+#include "hion/taylor.h"
+#include "hion/tmano.h"
+#ifdef HION_STRICT_WITH_CERES
+#include "hion/hamiltonian.h"
+#endif
+
+namespace {
+
+template <class System, class T>
+T Exercise(const T* params) {
+  using Model = hion::TMano<System>;
+  const Model model(System{}, {0}, typename Model::StateGenerator(),
+                    typename Model::CostateGenerator());
+  const auto p = model.template Evaluate<3>(params, T(1), {T(1), T(0)}, {T(0)});
+  T sum = p.Control()[0] + p.Costate()[0] + p.State()[1];
+  const hion::Taylor<T, 4> t = hion::Taylor<T, 4>::Variable(T(0.5));
+  sum += (tanh(t) + exp(t) / (t + T(2)) + log(t) + sin(t) * cos(t) + pow(t, 3))[4];
+#ifdef HION_STRICT_WITH_CERES
+  const auto g = hion::HamiltonianGradients(System{}, hion::TrackingAndSpeedCost(), T(0),
+                                            {T(1), T(0)}, {T(0)}, {T(1)}, {T(1), T(1)});
+  sum += g.du[0];
+#endif
+  return sum;
+}
+
+}  // namespace
+
+float ExerciseFloat(const float* params) {
+  return Exercise<hion::VanDerPol>(params) + Exercise<hion::DoubleIntegrator>(params) +
+         Exercise<hion::DampedPendulum>(params);
+}
+double ExerciseDouble(const double* params) {
+  return Exercise<hion::VanDerPol>(params) + Exercise<hion::DoubleIntegrator>(params) +
+         Exercise<hion::DampedPendulum>(params);
+}
