@@ -26,6 +26,8 @@
 #ifndef HION_MLP_H_
 #define HION_MLP_H_
 
+#include <cstddef>
+
 #include <Eigen/Core>
 
 #include "hion/scalar.h"
@@ -108,30 +110,62 @@ class Mlp {
   /// Evaluates the network on a matrix of Taylor coefficients (K = 0: plain values).
   template <int K, class T>
   SeriesMatrix<T, Out, K> Forward(const T* params, const SeriesMatrix<T, In, K>& x) const {
+    NoTape tape;
+    return Forward<K>(params, x, tape);
+  }
+
+  /// Forward() that reports each step to `tape`, for the trainer's reverse pass:
+  ///   tape.Linear(param_offset, input)   before y = W input + b
+  ///   tape.Silu(pre_activation)          before the activation is applied in place
+  ///   tape.Branch() / tape.Join()        around each residual block (h += block(h))
+  /// The topology lives here only; the reverse pass replays what the tape recorded.
+  template <int K, class T, class Tape>
+  SeriesMatrix<T, Out, K> Forward(const T* params, const SeriesMatrix<T, In, K>& x,
+                                  Tape& tape) const {
     const T* p = params;
     using Hidden = SeriesMatrix<T, Width, K>;
     Hidden h = MakeSeriesMatrix<Hidden>(width_);
+    tape.Linear(p - params, x);
     Linear(&p, x, &h);
+    tape.Silu(h);
     SiluRows(h);
     Hidden f = MakeSeriesMatrix<Hidden>(width_), g = MakeSeriesMatrix<Hidden>(width_);
     for (int b = 0; b < blocks_; ++b) {
+      tape.Branch();
       f = h;
       for (int d = 0; d < depth_; ++d) {
+        tape.Linear(p - params, f);
         Linear(&p, f, &g);
+        tape.Silu(g);
         SiluRows(g);
         f.swap(g);
       }
       h += f;
+      tape.Join();
     }
+    tape.Silu(h);
     SiluRows(h);
     using Exit = SeriesMatrix<T, kExitWidth, K>;
     Exit e = MakeSeriesMatrix<Exit>(exit_width());
+    tape.Linear(p - params, h);
     Linear(&p, h, &e);
+    tape.Silu(e);
     SiluRows(e);
     SeriesMatrix<T, Out, K> y;
+    tape.Linear(p - params, e);
     Linear(&p, e, &y);
     return y;
   }
+
+  /// The tape of a plain evaluation: records nothing, compiles to nothing.
+  struct NoTape {
+    template <class M>
+    void Linear(std::ptrdiff_t, const M&) {}
+    template <class M>
+    void Silu(const M&) {}
+    void Branch() {}
+    void Join() {}
+  };
 
  private:
   /// y = W x + b (b on the value column), reading W and b from *p and advancing *p past them.

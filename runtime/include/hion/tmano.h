@@ -142,6 +142,14 @@ class TMano {
   /// Offset of the co-state generator's parameters in the flat array.
   int costate_offset() const { return state_generator_.num_params(); }
 
+  /// The inputs in the frame of the invariant mask (stage 0).
+  template <class T>
+  struct MaskedInputs {
+    std::array<T, kPrimitives> shift;           ///< subtracted from invariant primitives
+    StateVector<T, kStates> observed;           ///< x̄_o
+    ReferenceVector<T, R> reference;            ///< x̄_r
+  };
+
   /// Evaluates the model at elapsed time t_hat from observation x_o towards reference x_r.
   ///
   /// K >= k is the degree of the state series; WithCostate = false skips stage 4 (a controller
@@ -152,66 +160,103 @@ class TMano {
                                 const ReferenceVector<T, R>& x_r) const {
     static_assert(K >= kOrder, "the control needs the state series to degree k");
     constexpr int KU = K - kOrder;
-    constexpr int P = kPrimitives, N = kStates, M = kControls;
+    const MaskedInputs<T> masked = Mask(x_o, x_r);
+    const SeriesMatrix<T, kPrimitives, K> generated =
+        state_generator_.template Forward<K>(params, StateGeneratorInput<K>(t_hat, masked));
     PredictionType<T, K> out;
-
-    // Stage 0: invariant mask. x_o[i] - x_o[i] is exactly 0, so the restore below is exact too.
-    std::array<T, P> shift;
-    for (int i = 0; i < P; ++i) shift[i] = invariant_[i] ? x_o[i] : Constant<T>(0);
-    StateVector<T, N> xo = x_o;
-    for (int i = 0; i < P; ++i) xo[i] -= shift[i];
-    ReferenceVector<T, R> xr = x_r;
-    for (int j = 0; j < R; ++j)
-      if (referenced_[j] < P) xr[j] -= shift[referenced_[j]];
-
-    // Stage 1: state generator on the series (t̂ + e, x̄_o, x̄_r).
-    SeriesMatrix<T, StateGenerator::kIn, K> in = SeriesMatrix<T, StateGenerator::kIn, K>::Zero();
-    in(0, 0) = t_hat;
-    in(0, 1) = Constant<T>(1);
-    for (int i = 0; i < N; ++i) in(1 + i, 0) = xo[i];
-    for (int j = 0; j < R; ++j) in(1 + N + j, 0) = xr[j];
-    const SeriesMatrix<T, P, K> generated = state_generator_.template Forward<K>(params, in);
-
-    // Stage 2: Taylor operator per primitive, in the masked frame.
-    std::array<Taylor<T, K>, P> q_masked;
-    for (int i = 0; i < P; ++i) {
-      std::array<T, kOrder> observed;
-      for (int d = 0; d < kOrder; ++d) observed[d] = xo[d * P + i];
-      Taylor<T, K> higher;
-      for (int m = 0; m <= K; ++m) higher.c[m] = generated(i, m);
-      q_masked[i] = TaylorOperator<kOrder>(t_hat, observed, higher);
-      out.primitive[i] = q_masked[i] + shift[i];
-    }
-
-    // Stage 3: control definition on x̄_h = [q, q', ..., q^(k)] as degree K - k series.
-    DerivativeVector<Taylor<T, KU>, P, kOrder> xbar;
-    for (int d = 0; d <= kOrder; ++d)
-      for (int i = 0; i < P; ++i) xbar[d * P + i] = DerivativeSeries<KU>(out.primitive[i], d);
-    out.control = system_.Control(Taylor<T, KU>::Variable(t_hat), xbar);
-
-    // Stage 4: co-state generator on [t̂, x̄_o, x̄_r, x̄_h, x_h^(k), u_h], masked frame.
+    std::array<Taylor<T, K>, kPrimitives> q_masked;
+    PredictStateAndControl(t_hat, masked, generated, &out, &q_masked);
     if constexpr (WithCostate) {
-      constexpr int kIn = CostateGenerator::kIn;
-      SeriesMatrix<T, kIn, KU> cin = SeriesMatrix<T, kIn, KU>::Zero();
-      cin(0, 0) = t_hat;
-      if constexpr (KU >= 1) cin(0, 1) = Constant<T>(1);
-      for (int i = 0; i < N; ++i) cin(1 + i, 0) = xo[i];
-      for (int j = 0; j < R; ++j) cin(1 + N + j, 0) = xr[j];
-      int row = 1 + N + R;
-      for (int d = 0; d <= kOrder; ++d) {
-        for (int i = 0; i < P; ++i, ++row) {
-          const Taylor<T, KU> s = DerivativeSeries<KU>(q_masked[i], d);
-          for (int m = 0; m <= KU; ++m) cin(row, m) = s.c[m];
-        }
-      }
-      for (int c = 0; c < M; ++c, ++row)
-        for (int m = 0; m <= KU; ++m) cin(row, m) = out.control[c].c[m];
-      const SeriesMatrix<T, N, KU> lambda =
-          costate_generator_.template Forward<KU>(params + costate_offset(), cin);
-      for (int i = 0; i < N; ++i)
-        for (int m = 0; m <= KU; ++m) out.costate[i].c[m] = lambda(i, m);
+      const SeriesMatrix<T, kStates, KU> lambda = costate_generator_.template Forward<KU>(
+          params + costate_offset(), CostateGeneratorInput(t_hat, masked, q_masked, out.control));
+      SetCostate(lambda, &out);
     }
     return out;
+  }
+
+  // The stages of Evaluate(), public so that the trainer's reverse pass can run the networks
+  // itself and differentiate only what lies between them.
+
+  /// Stage 0: invariant mask. x_o[i] - x_o[i] is exactly 0, so the restore is exact too.
+  template <class T>
+  MaskedInputs<T> Mask(const StateVector<T, kStates>& x_o,
+                       const ReferenceVector<T, R>& x_r) const {
+    MaskedInputs<T> m;
+    for (int i = 0; i < kPrimitives; ++i)
+      m.shift[i] = invariant_[i] ? x_o[i] : Constant<T>(0);
+    m.observed = x_o;
+    for (int i = 0; i < kPrimitives; ++i) m.observed[i] -= m.shift[i];
+    m.reference = x_r;
+    for (int j = 0; j < R; ++j)
+      if (referenced_[j] < kPrimitives) m.reference[j] -= m.shift[referenced_[j]];
+    return m;
+  }
+
+  /// Stage 1 input: the series (t̂ + e, x̄_o, x̄_r).
+  template <int K, class T>
+  SeriesMatrix<T, StateGenerator::kIn, K> StateGeneratorInput(
+      const T& t_hat, const MaskedInputs<T>& masked) const {
+    SeriesMatrix<T, StateGenerator::kIn, K> in = SeriesMatrix<T, StateGenerator::kIn, K>::Zero();
+    in(0, 0) = t_hat;
+    if constexpr (K >= 1) in(0, 1) = Constant<T>(1);
+    for (int i = 0; i < kStates; ++i) in(1 + i, 0) = masked.observed[i];
+    for (int j = 0; j < R; ++j) in(1 + kStates + j, 0) = masked.reference[j];
+    return in;
+  }
+
+  /// Stages 2 and 3: the Taylor operator on the generated series (masked frame, then shifted
+  /// back) and the control definition u = F_u(q, q', ..., q^(k)) as degree K - k series.
+  template <int K, class T>
+  void PredictStateAndControl(const T& t_hat, const MaskedInputs<T>& masked,
+                              const SeriesMatrix<T, kPrimitives, K>& generated,
+                              PredictionType<T, K>* out,
+                              std::array<Taylor<T, K>, kPrimitives>* q_masked) const {
+    constexpr int KU = K - kOrder;
+    for (int i = 0; i < kPrimitives; ++i) {
+      std::array<T, kOrder> observed;
+      for (int d = 0; d < kOrder; ++d) observed[d] = masked.observed[d * kPrimitives + i];
+      Taylor<T, K> higher;
+      for (int m = 0; m <= K; ++m) higher.c[m] = generated(i, m);
+      (*q_masked)[i] = TaylorOperator<kOrder>(t_hat, observed, higher);
+      out->primitive[i] = (*q_masked)[i] + masked.shift[i];
+    }
+    DerivativeVector<Taylor<T, KU>, kPrimitives, kOrder> xbar;
+    for (int d = 0; d <= kOrder; ++d)
+      for (int i = 0; i < kPrimitives; ++i)
+        xbar[d * kPrimitives + i] = DerivativeSeries<KU>(out->primitive[i], d);
+    out->control = system_.Control(Taylor<T, KU>::Variable(t_hat), xbar);
+  }
+
+  /// Stage 4 input: [t̂, x̄_o, x̄_r, x̄_h, x_h^(k), u_h] in the masked frame, degree K - k.
+  template <int K, int KU, class T>
+  SeriesMatrix<T, CostateGenerator::kIn, KU> CostateGeneratorInput(
+      const T& t_hat, const MaskedInputs<T>& masked,
+      const std::array<Taylor<T, K>, kPrimitives>& q_masked,
+      const std::array<Taylor<T, KU>, kControls>& control) const {
+    constexpr int kIn = CostateGenerator::kIn;
+    SeriesMatrix<T, kIn, KU> in = SeriesMatrix<T, kIn, KU>::Zero();
+    in(0, 0) = t_hat;
+    if constexpr (KU >= 1) in(0, 1) = Constant<T>(1);
+    for (int i = 0; i < kStates; ++i) in(1 + i, 0) = masked.observed[i];
+    for (int j = 0; j < R; ++j) in(1 + kStates + j, 0) = masked.reference[j];
+    int row = 1 + kStates + R;
+    for (int d = 0; d <= kOrder; ++d) {
+      for (int i = 0; i < kPrimitives; ++i, ++row) {
+        const Taylor<T, KU> s = DerivativeSeries<KU>(q_masked[i], d);
+        for (int m = 0; m <= KU; ++m) in(row, m) = s.c[m];
+      }
+    }
+    for (int c = 0; c < kControls; ++c, ++row)
+      for (int m = 0; m <= KU; ++m) in(row, m) = control[c].c[m];
+    return in;
+  }
+
+  /// Stores the co-state generator's output series in the prediction.
+  template <int K, class T>
+  static void SetCostate(const SeriesMatrix<T, kStates, K - kOrder>& lambda,
+                         PredictionType<T, K>* out) {
+    for (int i = 0; i < kStates; ++i)
+      for (int m = 0; m <= K - kOrder; ++m) out->costate[i].c[m] = lambda(i, m);
   }
 
  private:

@@ -1,0 +1,99 @@
+// Hion trainer — the Pontryagin (PMP) residuals of one collocation point (paper §3.3, Eq. 22).
+//
+// With T-mano the initial condition holds by construction (Taylor operator) and the ODE of every
+// system with one control per equation holds by construction (control definition), so the
+// residuals that remain are, per collocation point (t̂, x_o, x_r):
+//
+//   costate            lambda_h'(t̂) + dH/dx(t̂, x_h, u_h, lambda_h)       n values
+//   stationarity       dH/du(t̂, x_h, u_h, lambda_h)                      m values
+//   terminal_state     x_h[referenced[j]](t_f) - x_r[j]                   R values
+//   terminal_costate   lambda_h[i](t_f) for the states i not referenced    n - R values
+//
+// Each group is scaled by sqrt(weight / (size * points)), so that Ceres' cost 1/2 sum r^2 is
+// one half of the paper's loss: the weighted sum over groups of the mean over points of
+// |group|^2 / size.
+//
+// One template serves both Jacobian paths: the Jet oracle instantiates it with
+// T = ceres::Jet over all weights, the fast path with T = ceres::Jet over the networks' output
+// coefficients.
+#ifndef HION_TRAIN_PMP_RESIDUALS_H_
+#define HION_TRAIN_PMP_RESIDUALS_H_
+
+#include <array>
+#include <cmath>
+
+#include "hion/hamiltonian.h"
+#include "hion/tmano.h"
+#include "hion/train/spec.h"
+
+namespace hion::train {
+
+/// Sizes of the residual groups of a model.
+template <class Model>
+struct PmpLayout {
+  static constexpr int kStates = Model::kStates;
+  static constexpr int kControls = Model::kControls;
+  static constexpr int kReferenced = Model::kReferenced;
+  static constexpr int kCostate = kStates;
+  static constexpr int kStationarity = kControls;
+  static constexpr int kTerminalState = kReferenced;
+  static constexpr int kTerminalCostate = kStates - kReferenced;
+  static constexpr int kResiduals = kCostate + kStationarity + kTerminalState + kTerminalCostate;
+  /// Degree of the state series at t̂ (the co-state equation needs lambda', hence u', q^(k+1))
+  /// and at t_f (u_h(t_f) needs q^(k)).
+  static constexpr int kTransientDegree = Model::kOrder + 1;
+  static constexpr int kTerminalDegree = Model::kOrder;
+};
+
+/// The multipliers sqrt(weight / (size * points)) of each group.
+struct PmpScales {
+  double costate = 0.0;
+  double stationarity = 0.0;
+  double terminal_state = 0.0;
+  double terminal_costate = 0.0;
+
+  template <class Model>
+  static PmpScales For(const ResidualWeights& w, int points) {
+    using L = PmpLayout<Model>;
+    auto scale = [points](double weight, int size) {
+      return size > 0 ? std::sqrt(weight / (static_cast<double>(size) * points)) : 0.0;
+    };
+    return {scale(w.costate, L::kCostate), scale(w.stationarity, L::kStationarity),
+            scale(w.terminal_state, L::kTerminalState),
+            scale(w.terminal_costate, L::kTerminalCostate)};
+  }
+};
+
+/// Writes the PmpLayout<Model>::kResiduals scaled residuals of one point, from the model's
+/// predictions at t̂ (degree k + 1, with co-state) and at t_f (degree k, with co-state).
+template <class Model, class Cost, class T, int KT, int KF>
+void PmpResiduals(const Model& model, const Cost& cost, const PmpScales& scales, const T& t_hat,
+                  const typename Model::template PredictionType<T, KT>& at_t,
+                  const typename Model::template PredictionType<T, KF>& at_final,
+                  const ReferenceVector<T, Model::kReferenced>& x_r, T* residuals) {
+  using L = PmpLayout<Model>;
+  static_assert(KT >= Model::kOrder + 1, "the co-state equation needs u', so q to degree k+1");
+  const auto x = at_t.State();
+  const auto u = at_t.Control();
+  const auto lambda = at_t.Costate();
+  const auto dh = HamiltonianGradients(model.system(), cost, t_hat, x, x_r, u, lambda);
+  T* r = residuals;
+  for (int i = 0; i < L::kCostate; ++i)
+    *r++ = Constant<T>(scales.costate) * (at_t.costate[i].c[1] + dh.dx[i]);
+  for (int c = 0; c < L::kStationarity; ++c) *r++ = Constant<T>(scales.stationarity) * dh.du[c];
+
+  const auto x_final = at_final.State();
+  const auto lambda_final = at_final.Costate();
+  std::array<bool, Model::kStates> referenced{};
+  for (int j = 0; j < Model::kReferenced; ++j) {
+    const int state = model.referenced()[j];
+    referenced[state] = true;
+    *r++ = Constant<T>(scales.terminal_state) * (x_final[state] - x_r[j]);
+  }
+  for (int i = 0; i < Model::kStates; ++i)
+    if (!referenced[i]) *r++ = Constant<T>(scales.terminal_costate) * lambda_final[i];
+}
+
+}  // namespace hion::train
+
+#endif  // HION_TRAIN_PMP_RESIDUALS_H_

@@ -1,0 +1,118 @@
+// Hion trainer — the plain data of a training config and of a weights file.
+//
+// These structs are what the JSON files (docs/formats.md) hold, after validation; json_io.h
+// reads and writes them. Nothing here depends on the system's type: the trainer dispatches on
+// ProblemSpec::system at run time.
+#ifndef HION_TRAIN_SPEC_H_
+#define HION_TRAIN_SPEC_H_
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace hion::train {
+
+/// Version of both file formats written by this build; readers accept exactly this version.
+inline constexpr int kFormatVersion = 1;
+
+/// A scalar distribution: uniform on [a, b), or normal with mean a and standard deviation b.
+struct Distribution {
+  enum class Kind { kUniform, kNormal };
+  Kind kind = Kind::kUniform;
+  double a = 0.0;
+  double b = 1.0;
+};
+
+/// Where training draws (x_o, x_r) from (paper §3.1): x_o[i] ~ observed[i];
+/// x_r[j] = x_o[referenced[j]] + reference_noise[j].
+struct SamplingSpec {
+  std::vector<Distribution> observed;
+  std::vector<Distribution> reference_noise;
+};
+
+/// The quadratic Lagrangian (runtime/include/hion/cost.h, QuadraticCost).
+struct CostSpec {
+  std::vector<int> referenced;         ///< state index targeted by each x_r entry
+  std::vector<double> state_weight;    ///< per state
+  std::vector<double> error_weight;    ///< per reference
+  std::vector<double> control_weight;  ///< per control
+};
+
+/// The optimal-control problem a model solves: system, cost, horizon, mask, input distribution.
+struct ProblemSpec {
+  std::string system;                       ///< System::kName
+  std::map<std::string, double> constants;  ///< System::VisitConstants names -> values
+  CostSpec cost;
+  double horizon = 1.0;                     ///< t_f
+  std::vector<bool> invariant;              ///< invariant mask, per primitive
+  SamplingSpec sampling;
+};
+
+/// Architecture of one generator network (runtime/include/hion/mlp.h).
+struct NetworkSpec {
+  int width = 20;
+  int depth = 2;
+  int blocks = 1;
+};
+
+/// Weight of each PMP residual group in the loss (paper Eq. 22; DESIGN.md §3).
+struct ResidualWeights {
+  double terminal_state = 1.0;     ///< x_h^r(t_f) - x_r
+  double costate = 1.0;            ///< lambda_h' + dH/dx
+  double terminal_costate = 1.0;   ///< lambda_h^{not r}(t_f)
+  double stationarity = 1.0;       ///< dH/du
+};
+
+/// One stage of the optimisation schedule: `rounds` Ceres solves of `iterations` each, with
+/// fresh collocation points drawn before every round.
+struct StageSpec {
+  enum class Solver { kLbfgs, kLevenbergMarquardt };
+  Solver solver = Solver::kLevenbergMarquardt;
+  int rounds = 1;
+  int iterations = 50;
+  int points = 1000;
+};
+
+/// A training run (`hion-train CONFIG.json`).
+struct TrainingConfig {
+  ProblemSpec problem;
+  NetworkSpec state_network;
+  NetworkSpec costate_network;
+  ResidualWeights weights;
+  std::vector<StageSpec> schedule;
+  std::uint64_t seed = 1;
+  int threads = 2;
+  double checkpoint_seconds = 60.0;  ///< at most this long between checkpoints
+};
+
+/// RMS of each residual group on the last collocation set.
+struct ResidualReport {
+  double terminal_state = 0.0;
+  double costate = 0.0;
+  double terminal_costate = 0.0;
+  double stationarity = 0.0;
+};
+
+/// Where a weights file came from.
+struct Provenance {
+  TrainingConfig config;      ///< the config of the run that wrote the file
+  std::string parent;         ///< weights the run started from (--init), or empty
+  int iterations = 0;         ///< Ceres iterations over all stages
+  double seconds = 0.0;       ///< wall time of the run
+  ResidualReport residuals;
+};
+
+/// A trained T-mano model (`weights/*.json`).
+struct WeightsFile {
+  ProblemSpec problem;
+  NetworkSpec state_network;
+  NetworkSpec costate_network;
+  std::vector<double> state_params;    ///< flat layout of runtime/include/hion/mlp.h
+  std::vector<double> costate_params;
+  Provenance provenance;
+};
+
+}  // namespace hion::train
+
+#endif  // HION_TRAIN_SPEC_H_
