@@ -200,15 +200,14 @@ Taylor<T, K> log(const Taylor<T, K>& a) {
 
 /// Logistic sigmoid s = 1/(1+e^-a): s' = w a' with w = s(1-s).
 ///
-/// w_0 = s(a_0) s(-a_0) and 1 - 2 s_0 = s(-a_0) - s(a_0) are formed from the two tails
-/// separately, so the derivatives stay accurate to full relative precision at |a_0| >> 1, where
-/// s - s^2 would cancel to zero.
+/// w_0 = s(a_0) s(-a_0) is formed from the two tails separately, so the derivatives stay
+/// accurate to full relative precision at |a_0| >> 1, where s_0 - s_0^2 cancels to zero.
 template <class T, int K>
 Taylor<T, K> sigmoid(const Taylor<T, K>& a) {
   Taylor<T, K> s, w;
   const T s0 = sigmoid(a.c[0]);
   const T q0 = sigmoid(-a.c[0]);  // 1 - s0 without cancellation
-  const T one_minus_2s0 = q0 - s0;
+  const T one_minus_2s0 = q0 - s0;  // as accurate as 1 - 2 s0; reuses q0
   s.c[0] = s0;
   internal::SolveLinearOde(a, &s, &w, [&](int m) {
     if (m == 0) {
@@ -280,7 +279,7 @@ Taylor<T, K> cos(const Taylor<T, K>& a) {
   return c;
 }
 
-/// Integer power a^n (n >= 0) by repeated squaring.
+/// Integer power a^n (n >= 0; n < 0 gives the constant 1) by repeated squaring.
 template <class T, int K>
 Taylor<T, K> pow(Taylor<T, K> a, int n) {
   Taylor<T, K> r(Constant<T>(1));
@@ -292,7 +291,7 @@ Taylor<T, K> pow(Taylor<T, K> a, int n) {
   return r;
 }
 
-/// The series of (t + e)^n about t: c_m = C(n, m) t^(n-m) for m <= n, zero above.
+/// The series of (t + e)^n about t (n >= 0): c_m = C(n, m) t^(n-m) for m <= n, zero above.
 /// Cheaper and exact in structure compared with pow(Taylor::Variable(t), n).
 template <class T, int K>
 Taylor<T, K> TimePower(const T& t, int n) {

@@ -1,0 +1,75 @@
+// Hion trainer — fitting T-mano weights so that the PMP conditions hold (paper Algorithm 1).
+//
+// A schedule of Ceres solves (TrainingConfig::schedule): each stage runs `rounds` solves of
+// `iterations` iterations, L-BFGS (line search) or Levenberg–Marquardt with a dense normal
+// Cholesky solver, on fresh collocation points drawn before every round. Tolerances are zero
+// (no early stop); LM's trust-region radius is carried from one round to the next, since Ceres
+// resets it at every Solve().
+//
+// Determinism: every round's points come from a seed derived from (config seed, stage, round);
+// the residuals are split into exactly two residual blocks (see pmp_cost.h), so the cost Ceres
+// sums is the same bit for bit on one or two threads; checkpoints are taken between rounds and
+// hold all the state a round starts from, so a resumed run continues exactly as an uninterrupted
+// one.
+#ifndef HION_TRAIN_TRAINER_H_
+#define HION_TRAIN_TRAINER_H_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hion/train/spec.h"
+
+namespace hion::train {
+
+/// Everything a round of training starts from.
+struct TrainingState {
+  std::vector<double> params;        ///< both generators, state generator first
+  int stage = 0;                     ///< next stage to run
+  int round = 0;                     ///< next round within it
+  double trust_region_radius = 1e4;  ///< LM radius carried across rounds
+  int iterations = 0;                ///< Ceres iterations so far
+  double seconds = 0.0;              ///< wall time so far (reported, never written to weights)
+};
+
+/// What the trainer reports while it runs.
+struct TrainingProgress {
+  int stage = 0, stages = 0, round = 0, rounds = 0, iteration = 0;
+  double cost = 0.0;             ///< Ceres cost: half the paper's weighted loss
+  ResidualReport groups;         ///< RMS per residual group (unscaled), when computed
+  bool has_groups = false;
+  double elapsed = 0.0;          ///< seconds
+  double eta = 0.0;              ///< seconds, from the iterations still scheduled
+};
+
+/// Callbacks of a training run; all optional.
+struct TrainingObserver {
+  std::function<void(const TrainingProgress&)> on_progress;
+  /// Called between rounds, at most every checkpoint_seconds, and after the last round.
+  std::function<void(const TrainingState&)> on_checkpoint;
+  double progress_seconds = 2.0;  ///< at most this often, on_progress gets residual groups
+};
+
+/// Number of parameters of the state and co-state generators a config describes.
+bool CountParams(const ProblemSpec& problem, const NetworkSpec& state_network,
+                 const NetworkSpec& costate_network, int* state_params, int* costate_params,
+                 std::string* error);
+
+/// Fresh initial weights for a config (deterministic in config.seed).
+bool InitialParams(const TrainingConfig& config, std::vector<double>* params, std::string* error);
+
+/// Runs the schedule from `state` (fresh: InitialParams, or weights to fine-tune, stage 0) and
+/// fills `out`. Fails with a message, leaving `out` untouched, on divergence (non-finite cost
+/// or weights) or a Ceres failure.
+bool Train(const TrainingConfig& config, TrainingState state, const std::string& parent,
+           const TrainingObserver& observer, WeightsFile* out, std::string* error);
+
+/// RMS of each residual group of `weights` on `points` fresh collocation points drawn with
+/// `seed` (the held-out check).
+bool EvaluateResiduals(const WeightsFile& weights, const ResidualWeights& residual_weights,
+                       int points, std::uint64_t seed, ResidualReport* report,
+                       std::string* error);
+
+}  // namespace hion::train
+
+#endif  // HION_TRAIN_TRAINER_H_

@@ -1,0 +1,333 @@
+// Hion trainer — the schedule of Ceres solves. See trainer.h.
+#include "hion/train/trainer.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <utility>
+
+#include <ceres/ceres.h>
+
+#include "hion/cost.h"
+#include "hion/initialization.h"
+#include "hion/tmano.h"
+#include "hion/train/collocation.h"
+#include "hion/train/pmp_cost.h"
+#include "hion/train/systems.h"
+
+namespace hion::train {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// SplitMix64: decorrelated seeds for each round from one config seed.
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+std::uint64_t RoundSeed(std::uint64_t seed, int stage, int round) {
+  return Mix(Mix(seed) ^ Mix((static_cast<std::uint64_t>(stage) << 32) | static_cast<unsigned>(round)));
+}
+
+/// A system's model and cost built from the plain specs.
+template <class System>
+struct Setup {
+  static constexpr int N = System::kStates, M = System::kControls, P = System::kPrimitives;
+  using Model = TMano<System, 1, Eigen::Dynamic>;
+  using Cost = QuadraticCost<N, M, 1>;
+  using Point = CollocationPoint<N, 1>;
+  std::optional<Model> model;
+  Cost cost;
+
+  bool Build(const ProblemSpec& problem, const NetworkSpec& state_net,
+             const NetworkSpec& costate_net, std::string* error) {
+    if (problem.cost.referenced.size() != 1 || problem.cost.state_weight.size() != N ||
+        problem.cost.error_weight.size() != 1 || problem.cost.control_weight.size() != M ||
+        problem.invariant.size() != P || problem.sampling.observed.size() != N ||
+        problem.sampling.reference_noise.size() != 1) {
+      *error = "problem: sizes do not match system '" + problem.system + "'";
+      return false;
+    }
+    System system;
+    ApplyConstants(problem.constants, &system);
+    cost.referenced[0] = problem.cost.referenced[0];
+    std::copy(problem.cost.state_weight.begin(), problem.cost.state_weight.end(),
+              cost.state_weight.begin());
+    cost.error_weight[0] = problem.cost.error_weight[0];
+    std::copy(problem.cost.control_weight.begin(), problem.cost.control_weight.end(),
+              cost.control_weight.begin());
+    std::array<bool, P> invariant;
+    for (int i = 0; i < P; ++i) invariant[i] = problem.invariant[i];
+    model.emplace(system, ReferencedStates<1>{cost.referenced[0]},
+                  typename Model::StateGenerator(state_net.width, state_net.depth, state_net.blocks),
+                  typename Model::CostateGenerator(costate_net.width, costate_net.depth,
+                                                   costate_net.blocks),
+                  invariant);
+    return true;
+  }
+};
+
+/// Calls f(setup) with the problem's system; false with a message if the system is unknown or
+/// the specs do not fit it.
+template <class F>
+bool WithSetup(const ProblemSpec& problem, const NetworkSpec& state_net,
+               const NetworkSpec& costate_net, std::string* error, F&& f) {
+  bool ok = false;
+  const bool known = DispatchSystem(problem.system, [&](auto system) {
+    Setup<decltype(system)> setup;
+    if (setup.Build(problem, state_net, costate_net, error)) ok = f(setup);
+  });
+  if (!known) *error = "problem.system: unknown system '" + problem.system + "'";
+  return known && ok;
+}
+
+/// RMS of each residual group (unscaled) of `params` on `points`.
+template <class S>
+ResidualReport GroupReport(const S& setup, double horizon,
+                           const std::vector<typename S::Point>& points, const double* params) {
+  using Model = typename S::Model;
+  using L = PmpLayout<Model>;
+  const PmpScales unit{1.0, 1.0, 1.0, 1.0};
+  PmpCostFunction<Model, typename S::Cost> f(&*setup.model, &setup.cost, unit, horizon, {});
+  std::array<double, L::kResiduals> r;
+  double sums[4] = {0, 0, 0, 0};
+  for (const auto& p : points) {
+    if (!f.EvaluatePoint(p, params, r.data(), nullptr)) {
+      r.fill(std::numeric_limits<double>::quiet_NaN());
+    }
+    int k = 0;
+    for (int i = 0; i < L::kCostate; ++i, ++k) sums[0] += r[k] * r[k];
+    for (int i = 0; i < L::kStationarity; ++i, ++k) sums[1] += r[k] * r[k];
+    for (int i = 0; i < L::kTerminalState; ++i, ++k) sums[2] += r[k] * r[k];
+    for (int i = 0; i < L::kTerminalCostate; ++i, ++k) sums[3] += r[k] * r[k];
+  }
+  const double n = static_cast<double>(points.size());
+  auto rms = [n](double sum, int size) { return size > 0 ? std::sqrt(sum / (n * size)) : 0.0; };
+  return {rms(sums[2], L::kTerminalState), rms(sums[0], L::kCostate),
+          rms(sums[3], L::kTerminalCostate), rms(sums[1], L::kStationarity)};
+}
+
+bool AllFinite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+/// Reports progress after every Ceres iteration and remembers LM's trust-region radius.
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  ProgressCallback(std::function<void(const ceres::IterationSummary&)> f) : f_(std::move(f)) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    f_(s);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  std::function<void(const ceres::IterationSummary&)> f_;
+};
+
+template <class S>
+bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* state,
+                 const TrainingObserver& observer, ResidualReport* final_report,
+                 std::string* error) {
+  using Model = typename S::Model;
+  const Model& model = *setup.model;
+  const double horizon = config.problem.horizon;
+  const auto start = Clock::now();
+  const double seconds_before = state->seconds;
+  auto last_checkpoint = Clock::now();
+
+  long total = 0, done = 0;
+  for (std::size_t s = 0; s < config.schedule.size(); ++s) {
+    const long stage_iters = static_cast<long>(config.schedule[s].rounds) * config.schedule[s].iterations;
+    total += stage_iters;
+    if (static_cast<int>(s) < state->stage) done += stage_iters;
+    if (static_cast<int>(s) == state->stage)
+      done += static_cast<long>(state->round) * config.schedule[s].iterations;
+  }
+  const long done_at_start = done;
+
+  std::vector<typename S::Point> points;
+  for (int stage = state->stage; stage < static_cast<int>(config.schedule.size()); ++stage) {
+    const StageSpec& spec = config.schedule[stage];
+    for (int round = stage == state->stage ? state->round : 0; round < spec.rounds; ++round) {
+      points = DrawCollocationPoints<S::N, 1>(config.problem, spec.points,
+                                              RoundSeed(config.seed, stage, round));
+      const PmpScales scales = PmpScales::For<Model>(config.weights, spec.points);
+      const std::size_t half = points.size() / 2;
+      ceres::Problem problem;
+      for (int shard = 0; shard < 2; ++shard) {
+        std::vector<typename S::Point> part(points.begin() + (shard == 0 ? 0 : half),
+                                            shard == 0 ? points.begin() + half : points.end());
+        if (part.empty()) continue;
+        problem.AddResidualBlock(
+            new PmpCostFunction<Model, typename S::Cost>(&model, &setup.cost, scales, horizon,
+                                                         std::move(part)),
+            nullptr, state->params.data());
+      }
+
+      ceres::Solver::Options options;
+      options.num_threads = config.threads;
+      options.max_num_iterations = spec.iterations;
+      options.function_tolerance = 0.0;
+      options.gradient_tolerance = 0.0;
+      options.parameter_tolerance = 0.0;
+      options.logging_type = ceres::SILENT;
+      options.update_state_every_iteration = true;
+      if (spec.solver == StageSpec::Solver::kLbfgs) {
+        options.minimizer_type = ceres::LINE_SEARCH;
+        options.line_search_direction_type = ceres::LBFGS;
+      } else {
+        options.minimizer_type = ceres::TRUST_REGION;
+        options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+        options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+        options.initial_trust_region_radius = state->trust_region_radius;
+        options.max_trust_region_radius = 1e16;
+      }
+      double radius = state->trust_region_radius;
+      auto last_groups = Clock::now() - std::chrono::hours(1);
+      ProgressCallback callback([&](const ceres::IterationSummary& it) {
+        radius = it.trust_region_radius;
+        if (!observer.on_progress) return;
+        TrainingProgress p;
+        p.stage = stage;
+        p.stages = static_cast<int>(config.schedule.size());
+        p.round = round;
+        p.rounds = spec.rounds;
+        p.iteration = it.iteration;
+        p.cost = it.cost;
+        p.elapsed = seconds_before + SecondsSince(start);
+        const long now_done = done + it.iteration - done_at_start;
+        p.eta = now_done > 0 ? SecondsSince(start) / now_done * (total - done - it.iteration) : 0.0;
+        if (std::chrono::duration<double>(Clock::now() - last_groups).count() >=
+            observer.progress_seconds) {
+          p.groups = GroupReport(setup, horizon, points, state->params.data());
+          p.has_groups = true;
+          last_groups = Clock::now();
+        }
+        observer.on_progress(p);
+      });
+      options.callbacks.push_back(&callback);
+
+      const std::vector<double> before = state->params;
+      ceres::Solver::Summary summary;
+      ceres::Solve(options, &problem, &summary);
+      if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost) ||
+          !AllFinite(state->params)) {
+        state->params = before;
+        *error = "training diverged at stage " + std::to_string(stage) + ", round " +
+                 std::to_string(round) + ": " + summary.message;
+        return false;
+      }
+      const int iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+      state->iterations += iterations;
+      done += spec.iterations;
+      if (spec.solver == StageSpec::Solver::kLevenbergMarquardt) state->trust_region_radius = radius;
+      state->stage = round + 1 < spec.rounds ? stage : stage + 1;
+      state->round = round + 1 < spec.rounds ? round + 1 : 0;
+      state->seconds = seconds_before + SecondsSince(start);
+      const bool last = state->stage >= static_cast<int>(config.schedule.size());
+      if (observer.on_checkpoint &&
+          (last || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+                       config.checkpoint_seconds)) {
+        observer.on_checkpoint(*state);
+        last_checkpoint = Clock::now();
+      }
+    }
+  }
+  if (points.empty()) {  // resumed after the last round: report on the last round's points
+    const int stage = static_cast<int>(config.schedule.size()) - 1;
+    points = DrawCollocationPoints<S::N, 1>(config.problem, config.schedule[stage].points,
+                                            RoundSeed(config.seed, stage, config.schedule[stage].rounds - 1));
+  }
+  *final_report = GroupReport(setup, horizon, points, state->params.data());
+  return true;
+}
+
+}  // namespace
+
+bool CountParams(const ProblemSpec& problem, const NetworkSpec& state_network,
+                 const NetworkSpec& costate_network, int* state_params, int* costate_params,
+                 std::string* error) {
+  return WithSetup(problem, state_network, costate_network, error, [&](const auto& setup) {
+    *state_params = setup.model->state_generator().num_params();
+    *costate_params = setup.model->costate_generator().num_params();
+    return true;
+  });
+}
+
+bool InitialParams(const TrainingConfig& config, std::vector<double>* params, std::string* error) {
+  return WithSetup(config.problem, config.state_network, config.costate_network, error,
+                   [&](const auto& setup) {
+                     const auto& model = *setup.model;
+                     params->assign(static_cast<std::size_t>(model.num_params()), 0.0);
+                     InitializeUniform(model.state_generator(), Mix(config.seed), params->data());
+                     InitializeUniform(model.costate_generator(), Mix(config.seed + 1),
+                                       params->data() + model.costate_offset());
+                     return true;
+                   });
+}
+
+bool Train(const TrainingConfig& config, TrainingState state, const std::string& parent,
+           const TrainingObserver& observer, WeightsFile* out, std::string* error) {
+  if (config.schedule.empty()) {
+    *error = "schedule: no stages to run";
+    return false;
+  }
+  return WithSetup(config.problem, config.state_network, config.costate_network, error,
+                   [&](const auto& setup) {
+                     const auto& model = *setup.model;
+                     if (static_cast<int>(state.params.size()) != model.num_params()) {
+                       *error = "initial weights: expected " + std::to_string(model.num_params()) +
+                                " parameters for this architecture, found " +
+                                std::to_string(state.params.size());
+                       return false;
+                     }
+                     if (!AllFinite(state.params)) {
+                       *error = "initial weights: non-finite parameter";
+                       return false;
+                     }
+                     ResidualReport report;
+                     if (!RunSchedule(setup, config, &state, observer, &report, error)) return false;
+                     WeightsFile w;
+                     w.problem = config.problem;
+                     w.state_network = config.state_network;
+                     w.costate_network = config.costate_network;
+                     const auto split = state.params.begin() + model.costate_offset();
+                     w.state_params.assign(state.params.begin(), split);
+                     w.costate_params.assign(split, state.params.end());
+                     w.provenance.config = config;
+                     w.provenance.parent = parent;
+                     w.provenance.iterations = state.iterations;
+                     w.provenance.residuals = report;
+                     *out = std::move(w);
+                     return true;
+                   });
+}
+
+bool EvaluateResiduals(const WeightsFile& weights, const ResidualWeights& /*residual_weights*/,
+                       int points, std::uint64_t seed, ResidualReport* report,
+                       std::string* error) {
+  return WithSetup(weights.problem, weights.state_network, weights.costate_network, error,
+                   [&](const auto& setup) {
+                     using S = std::decay_t<decltype(setup)>;
+                     std::vector<double> params = weights.state_params;
+                     params.insert(params.end(), weights.costate_params.begin(),
+                                   weights.costate_params.end());
+                     if (static_cast<int>(params.size()) != setup.model->num_params()) {
+                       *error = "weights: parameter count does not match the architecture";
+                       return false;
+                     }
+                     const auto pts = DrawCollocationPoints<S::N, 1>(weights.problem, points, seed);
+                     *report = GroupReport(setup, weights.problem.horizon, pts, params.data());
+                     return true;
+                   });
+}
+
+}  // namespace hion::train
