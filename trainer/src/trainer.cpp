@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <optional>
 #include <utility>
@@ -187,6 +188,8 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
         options.minimizer_type = ceres::TRUST_REGION;
         options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
         options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+        if (const char* lib = std::getenv("HION_DENSE_LIBRARY"); lib && std::string(lib) == "lapack")
+          options.dense_linear_algebra_library_type = ceres::LAPACK;
         options.initial_trust_region_radius = state->trust_region_radius;
         options.max_trust_region_radius = 1e16;
       }
@@ -218,6 +221,7 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
       const std::vector<double> before = state->params;
       ceres::Solver::Summary summary;
       ceres::Solve(options, &problem, &summary);
+      if (observer.on_solve_report) observer.on_solve_report(summary.FullReport());
       if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost) ||
           !AllFinite(state->params)) {
         state->params = before;

@@ -99,7 +99,7 @@ struct Provenance {
   TrainingConfig config;      ///< the config of the run that wrote the file
   std::string parent;         ///< weights the run started from (--init), or empty
   int iterations = 0;         ///< Ceres iterations over all stages
-  double seconds = 0.0;       ///< wall time of the run
+  // No wall time here: the same config and seed must give the same bytes.
   ResidualReport residuals;
 };
 

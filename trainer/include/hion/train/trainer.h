@@ -48,6 +48,8 @@ struct TrainingObserver {
   /// Called between rounds, at most every checkpoint_seconds, and after the last round.
   std::function<void(const TrainingState&)> on_checkpoint;
   double progress_seconds = 2.0;  ///< at most this often, on_progress gets residual groups
+  /// Called after each Ceres solve with its report (ceres::Solver::Summary::FullReport()).
+  std::function<void(const std::string&)> on_solve_report;
 };
 
 /// Number of parameters of the state and co-state generators a config describes.

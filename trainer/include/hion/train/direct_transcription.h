@@ -1,0 +1,760 @@
+// Hion trainer — the optimal-control oracle: direct transcription of the fixed-horizon
+// two-point boundary-value problem, solved with Ceres.
+//
+// Problem. For a System (hion/system.h) and a Lagrangian L (hion/cost.h), horizon t_f > 0,
+// initial state x_o and reference x_r:
+//
+//   minimise  J = ∫_0^{t_f} L(t, x, x_r, u) dt
+//   subject to x' = f(t, x, u),  x(0) = x_o,  x[referenced[j]](t_f) = x_r[j]  (others free).
+//
+// t is the time since the start of the horizon (the paper's t̂). Controls are unbounded.
+//
+// Method, and why:
+//
+//  * Multiple shooting on the uniform grid t_k = k t_f / N with a piecewise-constant control u_k
+//    on [t_k, t_{k+1}). Multiple shooting (node states are unknowns) keeps unstable dynamics such
+//    as Van der Pol well conditioned where single shooting is not, and gives a banded Jacobian,
+//    so sparse Cholesky makes one iteration O(N). A zero-order hold is what a sampled controller
+//    plays, and it approximates the impulsive optima of singular problems (DESIGN.md §3) by a
+//    large first-interval control; a piecewise-linear control adds smoothness the optimum lacks.
+//  * Each interval is integrated by `substeps` classic RK4 steps. Control switches fall on step
+//    boundaries, so every step sees a smooth right-hand side and keeps fourth order.
+//  * The objective is the same RK4 applied to the running cost as an extra state (Mayer form):
+//    per step ΔJ = dt/6 (L_1 + 2 L_2 + 2 L_3 + L_4) at the four stage points. The discrete
+//    problem is thus exactly the RK4 discretisation of the augmented system, and the weights are
+//    positive, so with L = Σ_i ℓ_i² (LagrangianResiduals) every term is a Ceres residual
+//    sqrt(2 w_stage) ℓ_i and ½ Σ r² = J.
+//  * x(0) = x_o and the terminal reference are eliminated: node 0 is a constant parameter block
+//    and the referenced components of node N are held at x_r by a ceres::SubsetManifold, so they
+//    hold exactly. The shooting defects d_k = x_{k+1} − Φ_k(x_k, u_k) are enforced by an
+//    augmented Lagrangian (method of multipliers), since Ceres has no equality constraints:
+//    each outer round minimises J + Σ_k (ρ/2) |d_k + λ_k/ρ|² with Levenberg–Marquardt, then sets
+//    λ_k ← λ_k + ρ d_k, and multiplies ρ by 10 when max|d| did not shrink by 10×. Moderate ρ
+//    (1e4..1e7) reaches |d| ~ 1e-13; a pure penalty would need ρ so large that the normal
+//    equations lose all precision. Early rounds are solved inexactly (function tolerance
+//    ~ max|d|² of the previous round), the accepted round to a function tolerance of 1e-15.
+//  * The multipliers are the discrete adjoint: λ_k → −λ(t_{k+1}), the PMP co-state with
+//    H = L + λᵀf. They are returned as co-state estimates and carried in warm starts.
+//  * Derivatives come from ceres::AutoDiffCostFunction (Jets through the system's own templated
+//    Dynamics), one residual block per interval.
+//  * The reported cost re-simulates the piecewise-constant control from x_o with a finer RK4
+//    (`evaluation_substeps`) and integrates Cost::operator() directly, independently of the
+//    residual form; `simulation_error` says how far that re-simulation lands from the nodes.
+//
+// For singular problems (u absent from L) the discrete optimum has a cost above the continuous
+// infimum that converges to it as N grows (roughly like 1/N, the width of the first interval,
+// which is where the impulsive part of the optimum lives); for regular problems the gap shrinks
+// like 1/N². The solve is deterministic for num_threads = 1.
+//
+// Cost: one Levenberg–Marquardt iteration is O(N) (~0.3 ms at N = 100 for a 2-state system with
+// SPARSE_NORMAL_CHOLESKY; DENSE_QR is ~600× slower at N = 200). A cold solve takes 15–300
+// iterations (Gauss–Newton converges linearly here: it drops the multipliers' curvature term
+// λᵀ∇²Φ); a warm start from the previous solution, shifted, a handful.
+//
+// Host-side (Ceres, heap, std::string). Nothing here is differentiated by hand: a new system or
+// cost needs no code in this file (a non-quadratic cost needs a LagrangianResiduals).
+#ifndef HION_TRAIN_DIRECT_TRANSCRIPTION_H_
+#define HION_TRAIN_DIRECT_TRANSCRIPTION_H_
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <ceres/ceres.h>
+
+#include "hion/cost.h"
+#include "hion/scalar.h"
+#include "hion/system.h"
+
+namespace hion::train {
+
+/// A Lagrangian written as a sum of squares, L = Σ_i ℓ_i², the form a least-squares solver
+/// minimises. Specialise this for a cost type other than QuadraticCost; the specialisation
+/// provides the constructor from the cost, `bool Valid(std::string* error) const`,
+/// `int size() const` and `template <class T> void operator()(t, x, x_r, u, T* terms) const`.
+template <class Cost>
+class LagrangianResiduals {
+  static_assert(sizeof(Cost) == 0,
+                "hion::train::LagrangianResiduals has no specialisation for this cost type");
+};
+
+/// QuadraticCost as residuals: sqrt(w) x_i, sqrt(w) (x_{referenced[j]} − x_r[j]), sqrt(w) u_c.
+/// Zero weights contribute no residual.
+template <int N, int M, int R>
+class LagrangianResiduals<QuadraticCost<N, M, R>> {
+ public:
+  explicit LagrangianResiduals(const QuadraticCost<N, M, R>& cost) : cost_(cost) {
+    for (int i = 0; i < N; ++i) Add(Term::kState, i, cost.state_weight[i]);
+    for (int j = 0; j < R; ++j) Add(Term::kError, j, cost.error_weight[j]);
+    for (int c = 0; c < M; ++c) Add(Term::kControl, c, cost.control_weight[c]);
+  }
+
+  /// False, with a reason, unless every weight is finite and non-negative and every referenced
+  /// index names a state.
+  bool Valid(std::string* error) const {
+    const auto bad = [](double w) { return !std::isfinite(w) || w < 0.0; };
+    for (double w : cost_.state_weight) {
+      if (bad(w)) return Fail(error, "cost: state weights must be finite and >= 0");
+    }
+    for (double w : cost_.error_weight) {
+      if (bad(w)) return Fail(error, "cost: error weights must be finite and >= 0");
+    }
+    for (double w : cost_.control_weight) {
+      if (bad(w)) return Fail(error, "cost: control weights must be finite and >= 0");
+    }
+    for (int r : cost_.referenced) {
+      if (r < 0 || r >= N) return Fail(error, "cost: referenced state index out of range");
+    }
+    return true;
+  }
+
+  /// Number of terms ℓ_i.
+  int size() const { return static_cast<int>(terms_.size()); }
+
+  /// Writes the size() terms ℓ_i with Σ ℓ_i² = L(t, x, x_r, u).
+  template <class T>
+  void operator()(const T& /*t*/, const StateVector<T, N>& x, const ReferenceVector<T, R>& x_r,
+                  const ControlVector<T, M>& u, T* out) const {
+    for (const Term& term : terms_) {
+      T value = Constant<T>(0);
+      switch (term.kind) {
+        case Term::kState: value = x[term.index]; break;
+        case Term::kControl: value = u[term.index]; break;
+        case Term::kError:
+          if constexpr (R > 0) {  // x_r has no entries to index when R = 0
+            value = x[cost_.referenced[term.index]] - x_r[term.index];
+          }
+          break;
+      }
+      *out++ = Constant<T>(term.sqrt_weight) * value;
+    }
+  }
+
+ private:
+  struct Term {
+    enum Kind { kState, kError, kControl } kind;
+    int index;
+    double sqrt_weight;
+  };
+  void Add(typename Term::Kind kind, int index, double weight) {
+    // Non-finite or negative weights are kept out and reported by Valid().
+    if (weight > 0.0 && std::isfinite(weight)) terms_.push_back({kind, index, std::sqrt(weight)});
+  }
+  static bool Fail(std::string* error, const char* what) {
+    if (error != nullptr) *error = what;
+    return false;
+  }
+
+  QuadraticCost<N, M, R> cost_;
+  std::vector<Term> terms_;
+};
+
+/// The linear solver the transcription uses by default: sparse Cholesky on the normal equations
+/// when Ceres was built with a sparse library (Debian's has SuiteSparse), else dense QR.
+inline ceres::LinearSolverType DefaultTranscriptionLinearSolver() {
+  return ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
+                 ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)
+             ? ceres::SPARSE_NORMAL_CHOLESKY
+             : ceres::DENSE_QR;
+}
+
+/// The sparse library that goes with DefaultTranscriptionLinearSolver().
+inline ceres::SparseLinearAlgebraLibraryType DefaultTranscriptionSparseLibrary() {
+  return ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
+             ? ceres::SUITE_SPARSE
+             : ceres::EIGEN_SPARSE;
+}
+
+/// Discretisation and solver settings.
+struct TranscriptionOptions {
+  int intervals = 100;            ///< N: control intervals of the uniform grid, >= 1
+  /// RK4 steps per interval in the transcription, >= 1. The error of an impulsive first interval
+  /// scales like substeps^-4 independently of N (its time scale shrinks with the interval).
+  int substeps = 8;
+  int evaluation_substeps = 64;   ///< RK4 steps per interval when re-simulating the result
+  /// Accept when every defect satisfies |d_k,i| <= constraint_tolerance (1 + max_k |x_k,i|):
+  /// relative to the size of state i so that fast states (an impulsive velocity) are judged
+  /// against their own round-off. J then has an error of about N |λ| times this.
+  double constraint_tolerance = 1e-12;
+  double initial_penalty = 1e4;   ///< ρ of the augmented Lagrangian when the guess has none
+  double max_penalty = 1e9;       ///< ρ stops growing here (the normal equations lose precision)
+  int max_outer_iterations = 30;  ///< multiplier updates (one Ceres solve each)
+  int max_iterations = 500;       ///< Levenberg–Marquardt iterations per Ceres solve
+  ceres::LinearSolverType linear_solver = DefaultTranscriptionLinearSolver();
+  ceres::SparseLinearAlgebraLibraryType sparse_library = DefaultTranscriptionSparseLibrary();
+  /// Threads for residual evaluation. With more than one, Ceres sums in a thread-dependent order,
+  /// so results may differ in the last bits from run to run.
+  int num_threads = 1;
+  bool verbose = false;           ///< print Ceres' per-iteration log and one line per outer round
+};
+
+/// An initial guess on the grid t_k = k t_f / N (for example a previous solution, see
+/// TranscriptionResult::AsGuess and ShiftedGuess).
+template <int N, int M>
+struct TranscriptionGuess {
+  /// x(t_k), k = 0..N. Node 0 and the referenced components of node N are replaced by x_o, x_r.
+  std::vector<StateVector<double, N>> states;
+  /// u on [t_k, t_{k+1}), k = 0..N−1.
+  std::vector<ControlVector<double, M>> controls;
+  /// λ(t_k), k = 0..N (node 0 unused), or empty to start the multipliers at zero.
+  std::vector<StateVector<double, N>> costates;
+  /// ρ to start from; 0 for TranscriptionOptions::initial_penalty.
+  double penalty = 0.0;
+};
+
+/// What DirectTranscription::Solve found. After invalid input only `message` is set; after a
+/// Ceres failure also the last iterate (times, states, controls).
+template <int N, int M>
+struct TranscriptionResult {
+  /// True when the defects meet constraint_tolerance and the last Ceres solve converged.
+  bool converged = false;
+  std::string message;  ///< why it stopped, or what was wrong with the input
+
+  std::vector<double> times;                      ///< t_k = k t_f / N, k = 0..N
+  std::vector<StateVector<double, N>> states;     ///< x(t_k) at the nodes
+  std::vector<ControlVector<double, M>> controls; ///< u on [t_k, t_{k+1}), k = 0..N−1
+  /// Estimates of the PMP co-state λ(t_k) (H = L + λᵀf), k = 0..N, from the multipliers.
+  std::vector<StateVector<double, N>> costates;
+
+  /// J of the piecewise-constant control applied from x_o, re-simulated with
+  /// evaluation_substeps RK4 steps per interval: the cost a plant would incur.
+  double cost = std::numeric_limits<double>::quiet_NaN();
+  /// J of the discrete problem (the transcription's RK4 and quadrature at the nodes).
+  double transcription_cost = std::numeric_limits<double>::quiet_NaN();
+  /// Max |x_{k+1} − Φ_k(x_k, u_k)| and |x_N[referenced] − x_r| (infinity norm, state units).
+  double constraint_violation = std::numeric_limits<double>::infinity();
+  /// Max |x_k − x̃(t_k)| with x̃ the re-simulation behind `cost`, including the terminal
+  /// reference: the transcription's integration error plus its defects, accumulated.
+  double simulation_error = std::numeric_limits<double>::quiet_NaN();
+
+  int iterations = 0;        ///< Levenberg–Marquardt iterations over all outer rounds
+  int outer_iterations = 0;  ///< Ceres solves (multiplier updates)
+  double penalty = 0.0;      ///< final ρ
+  double solve_seconds = 0.0;
+
+  /// This solution as the initial guess of a problem on the same grid.
+  TranscriptionGuess<N, M> AsGuess() const { return {states, controls, costates, penalty}; }
+};
+
+/// A warm start for the problem that begins `shift` seconds later with a horizon of the same
+/// length, discretised with `intervals` intervals (the receding-horizon use): states and
+/// co-states interpolated linearly at t + shift, controls taken at the middle of each new
+/// interval, and all three held at their last value beyond the old horizon.
+template <int N, int M>
+TranscriptionGuess<N, M> ShiftedGuess(const TranscriptionResult<N, M>& previous, double shift,
+                                      int intervals);
+
+/// Direct-transcription solver for one System and Cost; Solve may be called repeatedly (for
+/// example at every sample of an NMPC loop, warm-started from the previous solution).
+template <class System, class Cost>
+class DirectTranscription {
+ public:
+  static constexpr int kStates = System::kStates;
+  static constexpr int kControls = System::kControls;
+  static constexpr int kReferenced = Cost::kReferenced;
+  static_assert(Cost::kStates == kStates && Cost::kControls == kControls,
+                "the cost's sizes must match the system's");
+
+  using State = StateVector<double, kStates>;
+  using Control = ControlVector<double, kControls>;
+  using Reference = ReferenceVector<double, kReferenced>;
+  using Result = TranscriptionResult<kStates, kControls>;
+  using Guess = TranscriptionGuess<kStates, kControls>;
+
+  DirectTranscription(System system, Cost cost, TranscriptionOptions options = {})
+      : system_(std::move(system)), cost_(std::move(cost)), terms_(cost_),
+        options_(std::move(options)) {}
+
+  const TranscriptionOptions& options() const { return options_; }
+
+  /// Solves the problem from x_o to x_r over [0, horizon]. Without a guess, the states start on
+  /// the straight line from x_o to x_o with its referenced components replaced by x_r, and the
+  /// controls at zero. Never throws for bad input: the result then has converged = false and
+  /// says why in `message`.
+  Result Solve(const State& x_o, const Reference& x_r, double horizon,
+               const Guess* guess = nullptr) const;
+
+ private:
+  class IntervalResidual;
+
+  bool Validate(const State& x_o, const Reference& x_r, double horizon, const Guess* guess,
+                std::string* error) const;
+  State Propagate(double t0, double h, int substeps, const State& x, const Control& u,
+                  const Reference& x_r, double* cost) const;
+
+  System system_;
+  Cost cost_;
+  LagrangianResiduals<Cost> terms_;
+  TranscriptionOptions options_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Implementation.
+
+namespace internal {
+
+/// Integrates x' = f(t, x, u) over [t0, t0 + h] with `substeps` RK4 steps, u constant, and calls
+/// stage(weight, t, y) at each RK4 stage with the weight that stage's running cost carries in
+/// the RK4 step of the augmented state (dt/6, dt/3, dt/3, dt/6). Returns x(t0 + h).
+template <class System, class T, class Stage>
+StateVector<T, System::kStates> IntegrateInterval(
+    const System& system, double t0, double h, int substeps, StateVector<T, System::kStates> x,
+    const ControlVector<T, System::kControls>& u, Stage&& stage) {
+  constexpr int N = System::kStates;
+  using Vec = StateVector<T, N>;
+  const auto axpy = [](const Vec& a, double s, const Vec& b) {
+    Vec out;
+    for (int i = 0; i < N; ++i) out[i] = a[i] + Constant<T>(s) * b[i];
+    return out;
+  };
+  const double dt = h / substeps;
+  for (int s = 0; s < substeps; ++s) {
+    const double t = t0 + h * s / substeps;
+    const Vec k1 = system.Dynamics(Constant<T>(t), x, u);
+    stage(dt / 6.0, t, x);
+    const Vec y2 = axpy(x, dt / 2.0, k1);
+    const Vec k2 = system.Dynamics(Constant<T>(t + dt / 2.0), y2, u);
+    stage(dt / 3.0, t + dt / 2.0, y2);
+    const Vec y3 = axpy(x, dt / 2.0, k2);
+    const Vec k3 = system.Dynamics(Constant<T>(t + dt / 2.0), y3, u);
+    stage(dt / 3.0, t + dt / 2.0, y3);
+    const Vec y4 = axpy(x, dt, k3);
+    const Vec k4 = system.Dynamics(Constant<T>(t + dt), y4, u);
+    stage(dt / 6.0, t + dt, y4);
+    for (int i = 0; i < N; ++i) {
+      x[i] += Constant<T>(dt / 6.0) * (k1[i] + Constant<T>(2) * (k2[i] + k3[i]) + k4[i]);
+    }
+  }
+  return x;
+}
+
+template <std::size_t N>
+double MaxAbsDifference(const std::array<double, N>& a, const std::array<double, N>& b) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < N; ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+template <class Array>
+bool AllFinite(const Array& a) {
+  for (double v : a) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+/// Linear interpolation of node values at time t (clamped to the grid).
+template <std::size_t N>
+std::array<double, N> InterpolateNodes(const std::vector<double>& times,
+                                       const std::vector<std::array<double, N>>& values, double t) {
+  if (t <= times.front()) return values.front();
+  if (t >= times.back()) return values.back();
+  const auto upper = std::upper_bound(times.begin(), times.end(), t);
+  const std::size_t k = static_cast<std::size_t>(upper - times.begin()) - 1;
+  const double s = (t - times[k]) / (times[k + 1] - times[k]);
+  std::array<double, N> out;
+  for (std::size_t i = 0; i < N; ++i) out[i] = (1.0 - s) * values[k][i] + s * values[k + 1][i];
+  return out;
+}
+
+}  // namespace internal
+
+/// Residual block of interval k over (x_k, u_k, x_{k+1}): first the shifted, scaled defect
+/// sqrt(ρ) d_k + λ_k / sqrt(ρ) (n entries), then the RK4-stage cost terms sqrt(2 w) ℓ_i.
+template <class System, class Cost>
+class DirectTranscription<System, Cost>::IntervalResidual {
+ public:
+  IntervalResidual(const DirectTranscription* owner, double t0, double h, const Reference& x_r)
+      : owner_(owner), t0_(t0), h_(h), x_r_(x_r) {}
+
+  int num_residuals() const {
+    return kStates + 4 * owner_->options_.substeps * owner_->terms_.size();
+  }
+
+  /// Sets ρ and λ_k for the next Ceres solve.
+  void SetMultiplier(double penalty, const State& multiplier) {
+    sqrt_penalty_ = std::sqrt(penalty);
+    for (int i = 0; i < kStates; ++i) shift_[i] = multiplier[i] / sqrt_penalty_;
+  }
+
+  template <class T>
+  bool operator()(const T* x_k, const T* u_k, const T* x_next, T* residuals) const {
+    StateVector<T, kStates> x;
+    ControlVector<T, kControls> u;
+    ReferenceVector<T, kReferenced> x_r;
+    for (int i = 0; i < kStates; ++i) x[i] = x_k[i];
+    for (int c = 0; c < kControls; ++c) u[c] = u_k[c];
+    for (int j = 0; j < kReferenced; ++j) x_r[j] = Constant<T>(x_r_[j]);
+    T* cost_terms = residuals + kStates;
+    const int num_terms = owner_->terms_.size();
+    const StateVector<T, kStates> end = internal::IntegrateInterval(
+        owner_->system_, t0_, h_, owner_->options_.substeps, x, u,
+        [&](double weight, double t, const StateVector<T, kStates>& y) {
+          owner_->terms_(Constant<T>(t), y, x_r, u, cost_terms);
+          const T scale = Constant<T>(std::sqrt(2.0 * weight));
+          for (int i = 0; i < num_terms; ++i) cost_terms[i] *= scale;
+          cost_terms += num_terms;
+        });
+    for (int i = 0; i < kStates; ++i) {
+      residuals[i] = Constant<T>(sqrt_penalty_) * (x_next[i] - end[i]) + Constant<T>(shift_[i]);
+    }
+    return true;
+  }
+
+ private:
+  const DirectTranscription* owner_;
+  double t0_, h_;
+  Reference x_r_;
+  double sqrt_penalty_ = 1.0;
+  State shift_{};
+};
+
+template <class System, class Cost>
+bool DirectTranscription<System, Cost>::Validate(const State& x_o, const Reference& x_r,
+                                                 double horizon, const Guess* guess,
+                                                 std::string* error) const {
+  const TranscriptionOptions& o = options_;
+  const auto fail = [&](std::string what) {
+    *error = "invalid input: " + std::move(what);
+    return false;
+  };
+  if (!(std::isfinite(horizon) && horizon > 0.0)) return fail("horizon must be finite and > 0");
+  if (!internal::AllFinite(x_o)) return fail("initial state x_o must be finite");
+  if (!internal::AllFinite(x_r)) return fail("reference x_r must be finite");
+  if (o.intervals < 1) return fail("intervals must be >= 1");
+  if (o.substeps < 1 || o.evaluation_substeps < 1) return fail("substeps must be >= 1");
+  if (!(o.constraint_tolerance > 0.0)) return fail("constraint_tolerance must be > 0");
+  if (!(o.initial_penalty > 0.0 && std::isfinite(o.max_penalty) &&
+        o.max_penalty >= o.initial_penalty)) {
+    return fail("penalties must satisfy 0 < initial_penalty <= max_penalty < inf");
+  }
+  if (o.max_outer_iterations < 1 || o.max_iterations < 1) {
+    return fail("iteration limits must be >= 1");
+  }
+  if (o.num_threads < 1) return fail("num_threads must be >= 1");
+  std::string why;
+  if (!terms_.Valid(&why)) return fail(why);
+  for (int a = 0; a < kReferenced; ++a) {
+    for (int b = 0; b < a; ++b) {
+      if (cost_.referenced[a] == cost_.referenced[b]) {
+        return fail("cost: referenced states must be distinct");
+      }
+    }
+  }
+  if (guess != nullptr) {
+    const std::size_t n = static_cast<std::size_t>(o.intervals);
+    if (guess->states.size() != n + 1 || guess->controls.size() != n ||
+        !(guess->costates.empty() || guess->costates.size() == n + 1)) {
+      return fail("guess must have intervals + 1 states, intervals controls and intervals + 1 "
+                  "co-states (or none)");
+    }
+    for (const State& x : guess->states) {
+      if (!internal::AllFinite(x)) return fail("guess states must be finite");
+    }
+    for (const Control& u : guess->controls) {
+      if (!internal::AllFinite(u)) return fail("guess controls must be finite");
+    }
+    for (const State& l : guess->costates) {
+      if (!internal::AllFinite(l)) return fail("guess co-states must be finite");
+    }
+    if (!(guess->penalty >= 0.0 && std::isfinite(guess->penalty))) {
+      return fail("guess penalty must be finite and >= 0");
+    }
+  }
+  return true;
+}
+
+template <class System, class Cost>
+typename DirectTranscription<System, Cost>::State DirectTranscription<System, Cost>::Propagate(
+    double t0, double h, int substeps, const State& x, const Control& u, const Reference& x_r,
+    double* cost) const {
+  double sum = 0.0;
+  const State end = internal::IntegrateInterval(
+      system_, t0, h, substeps, x, u, [&](double weight, double t, const State& y) {
+        if (cost != nullptr) sum += weight * cost_(t, y, x_r, u);
+      });
+  if (cost != nullptr) *cost = sum;
+  return end;
+}
+
+template <class System, class Cost>
+typename DirectTranscription<System, Cost>::Result DirectTranscription<System, Cost>::Solve(
+    const State& x_o, const Reference& x_r, double horizon, const Guess* guess) const {
+  const auto start_time = std::chrono::steady_clock::now();
+  Result result;
+  if (!Validate(x_o, x_r, horizon, guess, &result.message)) return result;
+
+  const TranscriptionOptions& o = options_;
+  const int n_int = o.intervals;
+  const double h = horizon / n_int;
+
+  ceres::Solver::Options solver_options;
+  solver_options.minimizer_type = ceres::TRUST_REGION;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver_options.linear_solver_type = o.linear_solver;
+  solver_options.sparse_linear_algebra_library_type = o.sparse_library;
+  solver_options.num_threads = o.num_threads;
+  solver_options.max_num_iterations = o.max_iterations;
+  // The oracle must not stop early: the final round stops on (almost) no progress rather than
+  // on Ceres' defaults. Earlier rounds, whose multipliers are still off, stop sooner (below).
+  const double kFinalFunctionTolerance = 1e-15;
+  solver_options.function_tolerance = kFinalFunctionTolerance;
+  solver_options.gradient_tolerance = 1e-15;
+  solver_options.parameter_tolerance = 1e-13;
+  solver_options.logging_type = o.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = o.verbose;
+  {
+    std::string why;
+    if (!solver_options.IsValid(&why)) {
+      result.message = "invalid input: Ceres options: " + why;
+      return result;
+    }
+  }
+
+  // Unknowns, contiguous so that each node and control is one parameter block.
+  result.times.resize(n_int + 1);
+  for (int k = 0; k <= n_int; ++k) result.times[k] = horizon * k / n_int;
+  result.times[n_int] = horizon;
+  std::vector<State>& x = result.states;
+  std::vector<Control>& u = result.controls;
+  std::vector<State> multipliers(n_int, State{});
+  double penalty = o.initial_penalty;
+  State x_end = x_o;
+  for (int j = 0; j < kReferenced; ++j) x_end[cost_.referenced[j]] = x_r[j];
+  if (guess != nullptr) {
+    x = guess->states;
+    u = guess->controls;
+    if (!guess->costates.empty()) {
+      for (int k = 0; k < n_int; ++k) {
+        for (int i = 0; i < kStates; ++i) multipliers[k][i] = -guess->costates[k + 1][i];
+      }
+    }
+    if (guess->penalty > 0.0) penalty = std::min(guess->penalty, o.max_penalty);
+  } else {
+    x.resize(n_int + 1);
+    u.assign(n_int, Control{});
+    for (int k = 0; k <= n_int; ++k) {
+      const double s = static_cast<double>(k) / n_int;
+      for (int i = 0; i < kStates; ++i) x[k][i] = (1.0 - s) * x_o[i] + s * x_end[i];
+    }
+  }
+  x[0] = x_o;
+  for (int j = 0; j < kReferenced; ++j) x[n_int][cost_.referenced[j]] = x_r[j];
+
+  ceres::Problem problem;
+  std::vector<IntervalResidual*> blocks(n_int);
+  std::vector<ceres::CostFunction*> cost_functions(n_int);
+  for (int k = 0; k < n_int; ++k) {
+    auto functor = std::make_unique<IntervalResidual>(this, result.times[k], h, x_r);
+    blocks[k] = functor.get();
+    const int num_residuals = functor->num_residuals();
+    cost_functions[k] =
+        new ceres::AutoDiffCostFunction<IntervalResidual, ceres::DYNAMIC, kStates, kControls,
+                                        kStates>(functor.release(), num_residuals);
+    problem.AddResidualBlock(cost_functions[k], nullptr, x[k].data(), u[k].data(),
+                             x[k + 1].data());
+  }
+  problem.SetParameterBlockConstant(x[0].data());
+  if (kReferenced == kStates) {
+    problem.SetParameterBlockConstant(x[n_int].data());
+  } else if (kReferenced > 0) {
+    const std::vector<int> held(cost_.referenced.begin(), cost_.referenced.end());
+    problem.SetManifold(x[n_int].data(), new ceres::SubsetManifold(kStates, held));
+  }
+
+  // Defects relative to the size of each state: |d_k,i| / (1 + max_k |x_k,i|).
+  const auto measure_defects = [&](double* absolute, double* relative) {
+    State scale;
+    for (int i = 0; i < kStates; ++i) scale[i] = 1.0;
+    for (const State& node : x) {
+      for (int i = 0; i < kStates; ++i) scale[i] = std::max(scale[i], 1.0 + std::abs(node[i]));
+    }
+    *absolute = *relative = 0.0;
+    std::vector<State> defects(n_int);
+    for (int k = 0; k < n_int; ++k) {
+      const State end = Propagate(result.times[k], h, o.substeps, x[k], u[k], x_r, nullptr);
+      for (int i = 0; i < kStates; ++i) {
+        defects[k][i] = x[k + 1][i] - end[i];
+        *absolute = std::max(*absolute, std::abs(defects[k][i]));
+        *relative = std::max(*relative, std::abs(defects[k][i]) / scale[i]);
+      }
+    }
+    if (!std::isfinite(*relative)) *absolute = *relative = std::numeric_limits<double>::infinity();
+    return defects;
+  };
+
+  // Non-finite dynamics or cost at the guess: say so here rather than through Ceres' log.
+  double violation = 0.0, scaled_violation = 0.0;
+  measure_defects(&violation, &scaled_violation);
+  for (int k = 0; k < n_int && std::isfinite(scaled_violation); ++k) {
+    double interval_cost = 0.0;
+    Propagate(result.times[k], h, o.substeps, x[k], u[k], x_r, &interval_cost);
+    if (!std::isfinite(interval_cost)) scaled_violation = interval_cost;
+  }
+  if (!std::isfinite(scaled_violation)) {
+    result.message = "the dynamics or the cost are not finite along the initial guess";
+    result.solve_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    return result;
+  }
+
+  // Method of multipliers around Levenberg–Marquardt.
+  const double kMinDefectReduction = 0.1;  // raise ρ when a round shrinks max|d| by less than 10×
+  double previous_violation = scaled_violation;
+  State costate_0{};
+  bool inner_converged = false;
+  std::string ceres_message;
+  for (int outer = 0; outer < o.max_outer_iterations; ++outer) {
+    for (int k = 0; k < n_int; ++k) blocks[k]->SetMultiplier(penalty, multipliers[k]);
+    // Inexact inner solves: resolving the round's optimum much beyond the defects it leaves is
+    // wasted, since the multiplier update moves it. Gauss–Newton converges only linearly here (it
+    // drops the multipliers' curvature term λᵀ∇²Φ), so this saves most of the iterations.
+    solver_options.function_tolerance =
+        std::clamp(previous_violation * previous_violation, kFinalFunctionTolerance, 1e-6);
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options, &problem, &summary);
+    // Levenberg–Marquardt restarts from the default radius at every Solve(); the next round starts
+    // next to this round's solution, so continue with the radius it ended with.
+    if (!summary.iterations.empty()) {
+      solver_options.initial_trust_region_radius =
+          std::clamp(summary.iterations.back().trust_region_radius, 1e4, 1e12);
+    }
+    ++result.outer_iterations;
+    result.iterations += std::max(0, summary.num_successful_steps) +
+                         std::max(0, summary.num_unsuccessful_steps);
+    ceres_message = summary.message;
+    if (summary.termination_type == ceres::FAILURE ||
+        summary.termination_type == ceres::USER_FAILURE) {
+      result.message = "Ceres failed: " + summary.message;
+      result.penalty = penalty;
+      result.solve_seconds = std::chrono::duration<double>(
+          std::chrono::steady_clock::now() - start_time).count();
+      return result;
+    }
+    inner_converged = summary.termination_type == ceres::CONVERGENCE;
+
+    // λ(t_0) = ∂J/∂x_0: the gradient of interval 0's block with the multipliers of this round.
+    {
+      const int num_residuals = cost_functions[0]->num_residuals();
+      std::vector<double> r(num_residuals), jac(num_residuals * kStates);
+      const double* params[] = {x[0].data(), u[0].data(), x[1].data()};
+      double* jacobians[] = {jac.data(), nullptr, nullptr};
+      cost_functions[0]->Evaluate(params, r.data(), jacobians);
+      for (int i = 0; i < kStates; ++i) {
+        double g = 0.0;
+        for (int row = 0; row < num_residuals; ++row) g += jac[row * kStates + i] * r[row];
+        costate_0[i] = g;
+      }
+    }
+
+    const std::vector<State> defects = measure_defects(&violation, &scaled_violation);
+    for (int k = 0; k < n_int; ++k) {
+      for (int i = 0; i < kStates; ++i) multipliers[k][i] += penalty * defects[k][i];
+    }
+    if (o.verbose) {
+      std::printf("outer %d: penalty %.1e, max defect %.3e (scaled %.3e), %s\n", outer, penalty,
+                  violation, scaled_violation, summary.BriefReport().c_str());
+    }
+    if (scaled_violation <= o.constraint_tolerance && inner_converged &&
+        solver_options.function_tolerance <= kFinalFunctionTolerance) {
+      result.converged = true;
+      break;
+    }
+    // A stalled round also raises ρ: near round-off the objective's decrease is too small for
+    // Ceres to see, and a larger ρ makes the remaining defect visible again.
+    if (scaled_violation > kMinDefectReduction * previous_violation) {
+      penalty = std::min(10.0 * penalty, o.max_penalty);
+    }
+    previous_violation = scaled_violation;
+  }
+  result.penalty = penalty;
+
+  // Terminal reference (held by the manifold, so exact unless the guess was overwritten).
+  for (int j = 0; j < kReferenced; ++j) {
+    violation = std::max(violation, std::abs(x[n_int][cost_.referenced[j]] - x_r[j]));
+  }
+  result.constraint_violation = violation;
+
+  result.costates.assign(n_int + 1, State{});
+  result.costates[0] = costate_0;
+  for (int k = 0; k < n_int; ++k) {
+    for (int i = 0; i < kStates; ++i) result.costates[k + 1][i] = -multipliers[k][i];
+  }
+
+  // Cost of the discrete problem, and of the control re-simulated finely from x_o.
+  double transcription_cost = 0.0, cost = 0.0, simulation_error = 0.0;
+  State simulated = x_o;
+  for (int k = 0; k < n_int; ++k) {
+    double interval_cost = 0.0;
+    Propagate(result.times[k], h, o.substeps, x[k], u[k], x_r, &interval_cost);
+    transcription_cost += interval_cost;
+    simulated = Propagate(result.times[k], h, o.evaluation_substeps, simulated, u[k], x_r,
+                          &interval_cost);
+    cost += interval_cost;
+    // Node N holds x_r in its referenced components, so the plant's miss of x_r counts too.
+    simulation_error = std::max(simulation_error, internal::MaxAbsDifference(simulated, x[k + 1]));
+  }
+  result.transcription_cost = transcription_cost;
+  result.cost = cost;
+  result.simulation_error = simulation_error;
+
+  char summary_line[200];
+  std::snprintf(summary_line, sizeof summary_line,
+                "%s: max defect %.2e (%.2e relative, tolerance %.1e) after %d Ceres solves, "
+                "%d iterations, penalty %.1e",
+                result.converged ? "converged" : "did not converge", violation, scaled_violation,
+                o.constraint_tolerance, result.outer_iterations, result.iterations, penalty);
+  result.message = summary_line;
+  if (!result.converged) {
+    result.message += inner_converged ? "; the defects did not reach the tolerance"
+                                      : "; last Ceres solve: " + ceres_message;
+  }
+  result.solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return result;
+}
+
+template <int N, int M>
+TranscriptionGuess<N, M> ShiftedGuess(const TranscriptionResult<N, M>& previous, double shift,
+                                      int intervals) {
+  TranscriptionGuess<N, M> guess;
+  const std::size_t nodes = previous.times.size();
+  if (nodes < 2 || previous.states.size() != nodes || previous.controls.size() + 1 != nodes ||
+      !(previous.costates.empty() || previous.costates.size() == nodes) || intervals < 1 ||
+      !std::isfinite(shift)) {
+    return guess;  // empty: Solve reports the size mismatch
+  }
+  const double horizon = previous.times.back();
+  const double h = horizon / intervals;
+  guess.penalty = previous.penalty;
+  guess.states.resize(intervals + 1);
+  if (!previous.costates.empty()) guess.costates.resize(intervals + 1);
+  for (int k = 0; k <= intervals; ++k) {
+    const double t = horizon * k / intervals + shift;
+    guess.states[k] = internal::InterpolateNodes(previous.times, previous.states, t);
+    if (!previous.costates.empty()) {
+      guess.costates[k] = internal::InterpolateNodes(previous.times, previous.costates, t);
+    }
+  }
+  guess.controls.resize(intervals);
+  for (int k = 0; k < intervals; ++k) {
+    const double t = (k + 0.5) * h + shift;
+    const auto upper = std::upper_bound(previous.times.begin(), previous.times.end(), t);
+    const std::ptrdiff_t j = std::clamp<std::ptrdiff_t>(
+        (upper - previous.times.begin()) - 1, 0,
+        static_cast<std::ptrdiff_t>(previous.controls.size()) - 1);
+    guess.controls[k] = previous.controls[static_cast<std::size_t>(j)];
+  }
+  return guess;
+}
+
+}  // namespace hion::train
+
+#endif  // HION_TRAIN_DIRECT_TRANSCRIPTION_H_

@@ -1,0 +1,1283 @@
+// Hion trainer — reading and writing training configs and weights files (docs/formats.md).
+#include "hion/train/json_io.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <initializer_list>
+#include <limits>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "hion/cost.h"
+#include "hion/mlp.h"
+#include "hion/tmano.h"
+#include "hion/train/systems.h"
+
+namespace hion::train {
+namespace {
+
+using Json = nlohmann::json;
+
+// ---------------------------------------------------------------------------------------------
+// Errors and paths
+
+// The first problem found in a document. Thrown deep inside the readers and caught at the public
+// boundary, so that each reader is a plain sequence of "read a field, check it" instead of a bool
+// threaded through every call. It never leaves this file.
+struct InvalidDocument {
+  std::string message;
+};
+
+std::string Where(const std::string& path) { return path.empty() ? "(top level)" : path; }
+
+[[noreturn]] void Fail(const std::string& path, const std::string& problem) {
+  throw InvalidDocument{Where(path) + ": " + problem};
+}
+
+std::string FieldPath(const std::string& path, const std::string& name) {
+  return path.empty() ? name : path + "." + name;
+}
+
+std::string ElementPath(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
+}
+
+void SetError(std::string* error, std::string message) {
+  if (error != nullptr) *error = std::move(message);
+}
+
+// Runs a reader or writer, turning every exception into `error`.
+template <class Body>
+bool ReportErrors(std::string* error, Body&& body) {
+  try {
+    body();
+    return true;
+  } catch (const InvalidDocument& e) {
+    SetError(error, e.message);
+  } catch (const std::exception& e) {
+    SetError(error, std::string("internal error: ") + e.what());
+  }
+  return false;
+}
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
+// "1 number", "2 numbers".
+std::string Count(std::size_t count, const std::string& noun) {
+  return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
+}
+
+// A double as the writer spells it (text that reads back to the same bits), or nan/inf.
+std::string NumberText(double value) {
+  if (std::isnan(value)) return "NaN";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  return Json(value).dump();
+}
+
+// How a value appears in messages: scalars by value, containers by kind.
+std::string Describe(const Json& j) {
+  switch (j.type()) {
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::object:
+      return "an object";
+    case Json::value_t::array:
+      return "an array of " + Count(j.size(), "element");
+    case Json::value_t::string: {
+      const std::string& s = j.get_ref<const std::string&>();
+      if (s.size() > 60) return "a string of " + std::to_string(s.size()) + " bytes";
+      return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
+    }
+    case Json::value_t::number_float:
+      return NumberText(j.get<double>());
+    default:
+      return j.dump();  // booleans and integers
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Typed field readers. Each checks the JSON type and the range, then converts; none throws
+// anything but InvalidDocument.
+
+const Json& RequireObject(const Json& j, const std::string& path) {
+  if (!j.is_object()) Fail(path, "expected an object; found " + Describe(j));
+  return j;
+}
+
+const Json& RequireArray(const Json& j, const std::string& path) {
+  if (!j.is_array()) Fail(path, "expected an array; found " + Describe(j));
+  return j;
+}
+
+void RequireSize(const Json& array, const std::string& path, std::size_t expected,
+                 const std::string& what) {
+  if (array.size() != expected) {
+    Fail(path, "expected " + what + "; found " + std::to_string(array.size()));
+  }
+}
+
+double ReadNumber(const Json& j, const std::string& path) {
+  if (!j.is_number()) Fail(path, "expected a number; found " + Describe(j));
+  const double value = j.get<double>();
+  // Text never holds NaN or infinities (ParseJsonText rejects overflowing literals), but a
+  // document built in memory can.
+  if (!std::isfinite(value)) Fail(path, "expected a finite number; found " + Describe(j));
+  return value;
+}
+
+double ReadNonNegative(const Json& j, const std::string& path) {
+  const double value = ReadNumber(j, path);
+  if (value < 0) Fail(path, "expected a number >= 0; found " + Describe(j));
+  return value;
+}
+
+double ReadPositive(const Json& j, const std::string& path) {
+  const double value = ReadNumber(j, path);
+  if (!(value > 0)) Fail(path, "expected a number > 0; found " + Describe(j));
+  return value;
+}
+
+// Doubles represent every integer up to 2^53 exactly; beyond it "integral" means little.
+constexpr double kMaxExactInteger = 9007199254740992.0;
+
+// An integer in [min, max]. JSON does not distinguish 20 from 20.0, so integral floats are
+// accepted; 20.5 is not.
+std::int64_t ReadInteger(const Json& j, const std::string& path, std::int64_t min, std::int64_t max,
+                         const std::string& what = "an integer") {
+  const std::string range = what + " in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  if (!j.is_number()) Fail(path, "expected " + range + "; found " + Describe(j));
+  bool in_range = false;
+  std::int64_t value = 0;
+  if (j.is_number_unsigned()) {
+    const std::uint64_t u = j.get<std::uint64_t>();
+    in_range = u <= static_cast<std::uint64_t>(max) && static_cast<std::int64_t>(u) >= min;
+    value = static_cast<std::int64_t>(u);
+  } else if (j.is_number_integer()) {
+    value = j.get<std::int64_t>();
+    in_range = value >= min && value <= max;
+  } else {
+    const double d = j.get<double>();
+    if (!std::isfinite(d) || std::floor(d) != d) {
+      Fail(path, "expected " + what + "; found " + Describe(j));
+    }
+    in_range = std::fabs(d) <= kMaxExactInteger && d >= static_cast<double>(min) &&
+               d <= static_cast<double>(max);
+    if (in_range) value = static_cast<std::int64_t>(d);
+  }
+  if (!in_range) Fail(path, "expected " + range + "; found " + Describe(j));
+  return value;
+}
+
+int ReadInt(const Json& j, const std::string& path, int min, int max,
+            const std::string& what = "an integer") {
+  return static_cast<int>(ReadInteger(j, path, min, max, what));
+}
+
+// Any unsigned 64-bit integer, as seeds are.
+std::uint64_t ReadUnsigned64(const Json& j, const std::string& path) {
+  const std::string expected = "expected an integer in [0, 2^64 - 1]; found ";
+  if (j.is_number_unsigned()) return j.get<std::uint64_t>();
+  if (j.is_number_integer()) {
+    const std::int64_t value = j.get<std::int64_t>();
+    if (value < 0) Fail(path, expected + Describe(j));
+    return static_cast<std::uint64_t>(value);
+  }
+  if (j.is_number_float()) {
+    const double d = j.get<double>();
+    if (std::isfinite(d) && std::floor(d) == d && d >= 0 && d <= kMaxExactInteger) {
+      return static_cast<std::uint64_t>(d);
+    }
+  }
+  Fail(path,
+       expected + Describe(j) +
+           (j.is_number_float() ? " (write large integers without a fraction or exponent)" : ""));
+}
+
+bool ReadBool(const Json& j, const std::string& path) {
+  if (!j.is_boolean()) Fail(path, "expected true or false; found " + Describe(j));
+  return j.get<bool>();
+}
+
+std::string ReadString(const Json& j, const std::string& path) {
+  if (!j.is_string()) Fail(path, "expected a string; found " + Describe(j));
+  return j.get<std::string>();
+}
+
+// The fields of one JSON object, with the list of names it may contain.
+class ObjectReader {
+ public:
+  ObjectReader(const Json& j, std::string path, std::vector<std::string> known)
+      : object_(RequireObject(j, path)), path_(std::move(path)), known_(std::move(known)) {}
+
+  const std::string& path() const { return path_; }
+  std::string PathOf(const std::string& name) const { return FieldPath(path_, name); }
+
+  /// Rejects any field not in the known list: a misspelt optional field would otherwise be
+  /// ignored and its default used without a word.
+  void RejectUnknownFields() const {
+    for (auto it = object_.begin(); it != object_.end(); ++it) {
+      if (std::find(known_.begin(), known_.end(), it.key()) == known_.end()) {
+        Fail(PathOf(it.key()), "unknown field (known: " + Join(known_) + ")");
+      }
+    }
+  }
+
+  /// The field, or null if absent.
+  const Json* Find(const std::string& name) const {
+    const auto it = object_.find(name);
+    return it == object_.end() ? nullptr : &*it;
+  }
+
+  const Json& Required(const std::string& name, const std::string& hint = "") const {
+    const Json* value = Find(name);
+    if (value == nullptr) Fail(PathOf(name), "required field is missing" + hint);
+    return *value;
+  }
+
+ private:
+  const Json& object_;
+  std::string path_;
+  std::vector<std::string> known_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Compile-time dispatch on the run-time sizes the runtime's templates need.
+
+// Calls visit(std::integral_constant<int, R>) for the R in [0, Max] equal to `count`.
+template <class Visitor, int... Rs>
+bool DispatchCountImpl(int count, Visitor&& visit, std::integer_sequence<int, Rs...>) {
+  bool found = false;
+  ((count == Rs ? (visit(std::integral_constant<int, Rs>{}), found = true) : false), ...);
+  return found;
+}
+
+// Referenced indices are distinct states, so R <= n: every valid R has an instantiation.
+template <int Max, class Visitor>
+bool DispatchReferencedCount(int count, Visitor&& visit) {
+  return DispatchCountImpl(count, std::forward<Visitor>(visit),
+                                std::make_integer_sequence<int, Max + 1>{});
+}
+
+bool ArchitectureInBounds(const NetworkSpec& network) {
+  return network.width >= kMinWidth && network.width <= kMaxWidth && network.depth >= kMinDepth &&
+         network.depth <= kMaxDepth && network.blocks >= kMinBlocks && network.blocks <= kMaxBlocks;
+}
+
+// Parameter count of a runtime Mlp type (Width = Eigen::Dynamic) under `network`.
+template <class Network>
+std::int64_t CountParams(const NetworkSpec& network) {
+  const Network mlp(network.width, network.depth, network.blocks);
+  // num_params() returns an int; sum the runtime's own layer list in 64 bits first, so an
+  // architecture that is in bounds but absurd (4096 x 64 x 64) cannot overflow it.
+  std::int64_t total = 0;
+  mlp.ForEachLayer([&](int out, int in) { total += std::int64_t{out} * in + out; });
+  return total > kMaxNetworkParams ? total : mlp.num_params();
+}
+
+enum class Generator { kState, kCostate };
+
+// The count from the runtime's TMano generator types for the problem's system and R;
+// -1 if the system is unknown, R > n or the architecture is out of bounds.
+std::int64_t GeneratorParams(const ProblemSpec& problem, const NetworkSpec& network,
+                             Generator generator) {
+  if (!ArchitectureInBounds(network)) return -1;
+  std::int64_t count = -1;
+  DispatchSystem(problem.system, [&](auto system) {
+    using System = decltype(system);
+    const int referenced = static_cast<int>(
+        std::min<std::size_t>(problem.cost.referenced.size(), System::kStates + 1));
+    DispatchReferencedCount<System::kStates>(referenced, [&](auto r) {
+      using Model = TMano<System, decltype(r)::value, Eigen::Dynamic>;
+      count = generator == Generator::kState
+                  ? CountParams<typename Model::StateGenerator>(network)
+                  : CountParams<typename Model::CostateGenerator>(network);
+    });
+  });
+  return count;
+}
+
+std::string ArchitectureText(const NetworkSpec& network) {
+  return "width " + std::to_string(network.width) + ", depth " + std::to_string(network.depth) +
+         ", blocks " + std::to_string(network.blocks);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Build limits
+
+// What the current trainer build cannot do although the format can say it. The only place such
+// restrictions live: lifting one is deleting its check here (and its test).
+void CheckTrainerBuildLimits(const CostSpec& cost, const std::string& cost_path) {
+  if (cost.referenced.size() != 1) {
+    Fail(FieldPath(cost_path, "referenced"),
+         "this build supports exactly 1 referenced state; found " +
+             std::to_string(cost.referenced.size()));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Problem
+
+Distribution ReadDistribution(const Json& j, const std::string& path) {
+  const Json& object = RequireObject(j, path);
+  if (object.size() != 1) {
+    Fail(path,
+         "expected one field, \"uniform\" or \"normal\"; found " + Count(object.size(), "field"));
+  }
+  const auto field = object.begin();
+  const std::string kind_path = FieldPath(path, field.key());
+  Distribution d;
+  if (field.key() == "uniform") {
+    d.kind = Distribution::Kind::kUniform;
+  } else if (field.key() == "normal") {
+    d.kind = Distribution::Kind::kNormal;
+  } else {
+    Fail(kind_path, "unknown distribution (known: uniform, normal)");
+  }
+  const bool uniform = d.kind == Distribution::Kind::kUniform;
+  const Json& pair = RequireArray(field.value(), kind_path);
+  RequireSize(pair, kind_path, 2, uniform ? "2 numbers [lo, hi]" : "2 numbers [mean, std]");
+  d.a = ReadNumber(pair[0], ElementPath(kind_path, 0));
+  d.b = ReadNumber(pair[1], ElementPath(kind_path, 1));
+  if (uniform) {
+    if (!(d.a < d.b)) {
+      Fail(kind_path, "expected lo < hi; found [" + NumberText(d.a) + ", " + NumberText(d.b) + "]");
+    }
+    if (!std::isfinite(d.b - d.a)) Fail(kind_path, "the interval is wider than a double can hold");
+  } else if (d.b < 0) {
+    Fail(ElementPath(kind_path, 1), "expected a standard deviation >= 0; found " + NumberText(d.b));
+  }
+  return d;
+}
+
+std::vector<Distribution> ReadDistributions(const Json& j, const std::string& path,
+                                            std::size_t count, const std::string& why) {
+  const Json& array = RequireArray(j, path);
+  RequireSize(array, path, count, Count(count, "distribution") + " (" + why + ")");
+  std::vector<Distribution> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    out.push_back(ReadDistribution(array[i], ElementPath(path, i)));
+  }
+  return out;
+}
+
+// A weight vector of `count` non-negative numbers; all zero when absent.
+std::vector<double> ReadWeights(const ObjectReader& fields, const std::string& name,
+                                std::size_t count, const std::string& why) {
+  const Json* j = fields.Find(name);
+  if (j == nullptr) return std::vector<double>(count, 0.0);
+  const std::string path = fields.PathOf(name);
+  const Json& array = RequireArray(*j, path);
+  RequireSize(array, path, count, Count(count, "number") + " (" + why + ")");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    out.push_back(ReadNonNegative(array[i], ElementPath(path, i)));
+  }
+  return out;
+}
+
+// Which primitives the cost lets T-mano shift (QuadraticCost::IsShiftInvariant), asked of the
+// runtime's own cost type so the rule lives in one place.
+template <class System>
+std::vector<bool> ShiftInvariantPrimitives(const CostSpec& spec) {
+  constexpr int n = System::kStates, m = System::kControls;
+  std::vector<bool> out(System::kPrimitives, false);
+  DispatchReferencedCount<n>(static_cast<int>(spec.referenced.size()), [&](auto r) {
+    constexpr int R = decltype(r)::value;
+    QuadraticCost<n, m, R> cost;
+    for (int j = 0; j < R; ++j) cost.referenced[j] = spec.referenced[j];
+    for (int j = 0; j < R; ++j) cost.error_weight[j] = spec.error_weight[j];
+    for (int i = 0; i < n; ++i) cost.state_weight[i] = spec.state_weight[i];
+    for (int c = 0; c < m; ++c) cost.control_weight[c] = spec.control_weight[c];
+    // Primitive i is state i in the derivative-major layout.
+    for (int i = 0; i < System::kPrimitives; ++i) out[i] = cost.IsShiftInvariant(i);
+  });
+  return out;
+}
+
+CostSpec ReadCost(const Json& j, const std::string& path, const std::string& system, int n, int m) {
+  const ObjectReader fields(j, path,
+                            {"referenced", "state_weight", "error_weight", "control_weight"});
+  fields.RejectUnknownFields();
+  CostSpec cost;
+  const std::string referenced_path = fields.PathOf("referenced");
+  const Json& referenced = RequireArray(fields.Required("referenced"), referenced_path);
+  // Distinct and in range, so the list never grows past n whatever the file says.
+  for (std::size_t j = 0; j < referenced.size(); ++j) {
+    const std::string element = ElementPath(referenced_path, j);
+    const int index = ReadInt(referenced[j], element, 0, n - 1, "a state index of " + system);
+    if (std::find(cost.referenced.begin(), cost.referenced.end(), index) != cost.referenced.end()) {
+      Fail(element, "state " + std::to_string(index) + " is referenced twice");
+    }
+    cost.referenced.push_back(index);
+  }
+  CheckTrainerBuildLimits(cost, path);
+  const std::size_t r = cost.referenced.size();
+  cost.state_weight = ReadWeights(fields, "state_weight", n, "one per state of " + system);
+  cost.error_weight = ReadWeights(fields, "error_weight", r, "one per referenced state");
+  cost.control_weight = ReadWeights(fields, "control_weight", m, "one per control of " + system);
+  const auto all_zero = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double w) { return w == 0.0; });
+  };
+  if (all_zero(cost.state_weight) && all_zero(cost.error_weight) && all_zero(cost.control_weight)) {
+    // Then every path to the reference is optimal and PMP gives nothing to train on; most
+    // likely the weights were left out by mistake (absent weights are zero).
+    Fail(path, "every weight is zero, so the problem has nothing to minimise");
+  }
+  return cost;
+}
+
+template <class System>
+void ReadProblemFor(System system, const ObjectReader& fields, ProblemSpec* spec) {
+  constexpr int n = System::kStates, p = System::kPrimitives, m = System::kControls;
+  const std::string name = System::kName;
+
+  spec->constants = DefaultConstants(system);
+  if (const Json* constants = fields.Find("constants")) {
+    const std::string path = fields.PathOf("constants");
+    std::vector<std::string> known;
+    for (const auto& constant : spec->constants) known.push_back(constant.first);
+    for (auto it = RequireObject(*constants, path).begin(); it != constants->end(); ++it) {
+      const std::string field = FieldPath(path, it.key());
+      const auto constant = spec->constants.find(it.key());
+      if (constant == spec->constants.end()) {
+        Fail(field, "unknown constant of " + name +
+                        (known.empty() ? " (it has none)" : " (known: " + Join(known) + ")"));
+      }
+      constant->second = ReadNumber(it.value(), field);
+    }
+  }
+
+  spec->cost = ReadCost(fields.Required("cost"), fields.PathOf("cost"), name, n, m);
+  const std::size_t r = spec->cost.referenced.size();
+
+  if (const Json* horizon = fields.Find("horizon")) {
+    spec->horizon = ReadPositive(*horizon, fields.PathOf("horizon"));
+  }
+
+  // The mask is valid only where the dynamics (System::kInvariant, Theorem 2) and the cost
+  // (IsShiftInvariant) are both unchanged by the shift; by default it is on exactly there.
+  const std::vector<bool> cost_allows = ShiftInvariantPrimitives<System>(spec->cost);
+  spec->invariant.assign(p, false);
+  for (int i = 0; i < p; ++i) spec->invariant[i] = System::kInvariant[i] && cost_allows[i];
+  if (const Json* invariant = fields.Find("invariant")) {
+    const std::string path = fields.PathOf("invariant");
+    const Json& array = RequireArray(*invariant, path);
+    RequireSize(array, path, p, Count(p, "boolean") + " (one per primitive of " + name + ")");
+    for (int i = 0; i < p; ++i) {
+      const std::string element = ElementPath(path, i);
+      const bool on = ReadBool(array[i], element);
+      const std::string state = std::to_string(i);
+      if (on && !System::kInvariant[i]) {
+        Fail(element, "the dynamics of " + name + " depend on primitive " + state +
+                          ", so it cannot be invariant");
+      }
+      if (on && !cost_allows[i]) {
+        Fail(element, "the cost penalises state " + state + " (" +
+                          FieldPath(fields.PathOf("cost"), "state_weight") + "[" + state +
+                          "] = " + NumberText(spec->cost.state_weight[i]) +
+                          "), so shifting it would change the optimal solution; set this to "
+                          "false or that weight to 0");
+      }
+      spec->invariant[i] = on;
+    }
+  }
+
+  // Defaults after the paper (§4): primitives uniform on [-5, 5), derivatives and reference
+  // offsets standard normal.
+  spec->sampling.observed.clear();
+  for (int i = 0; i < n; ++i) {
+    spec->sampling.observed.push_back(i < p ? Distribution{Distribution::Kind::kUniform, -5.0, 5.0}
+                                            : Distribution{Distribution::Kind::kNormal, 0.0, 1.0});
+  }
+  spec->sampling.reference_noise.assign(r, Distribution{Distribution::Kind::kNormal, 0.0, 1.0});
+  if (const Json* sampling = fields.Find("sampling")) {
+    const ObjectReader sampling_fields(*sampling, fields.PathOf("sampling"),
+                                       {"observed", "reference_noise"});
+    sampling_fields.RejectUnknownFields();
+    if (const Json* observed = sampling_fields.Find("observed")) {
+      spec->sampling.observed = ReadDistributions(*observed, sampling_fields.PathOf("observed"), n,
+                                                  "one per state of " + name);
+    }
+    if (const Json* noise = sampling_fields.Find("reference_noise")) {
+      spec->sampling.reference_noise = ReadDistributions(
+          *noise, sampling_fields.PathOf("reference_noise"), r, "one per referenced state");
+    }
+  }
+}
+
+ProblemSpec ReadProblem(const Json& j, const std::string& path) {
+  const ObjectReader fields(j, path,
+                            {"system", "constants", "cost", "horizon", "invariant", "sampling"});
+  fields.RejectUnknownFields();
+  const std::string known = " (known: " + Join(SystemNames()) + ")";
+  ProblemSpec spec;
+  spec.system = ReadString(fields.Required("system", "; a problem must name its system" + known),
+                           fields.PathOf("system"));
+  const bool found =
+      DispatchSystem(spec.system, [&](auto system) { ReadProblemFor(system, fields, &spec); });
+  if (!found) {
+    Fail(fields.PathOf("system"), "unknown system " + Describe(Json(spec.system)) + known);
+  }
+  return spec;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Networks
+
+// width/depth/blocks from `fields`; absent ones keep NetworkSpec's defaults unless required.
+NetworkSpec ReadArchitecture(const ObjectReader& fields, bool required) {
+  NetworkSpec network;
+  const auto read = [&](const char* name, int min, int max, int* value) {
+    const Json* j = required ? &fields.Required(name) : fields.Find(name);
+    if (j != nullptr) *value = ReadInt(*j, fields.PathOf(name), min, max);
+  };
+  read("width", kMinWidth, kMaxWidth, &network.width);
+  read("depth", kMinDepth, kMaxDepth, &network.depth);
+  read("blocks", kMinBlocks, kMaxBlocks, &network.blocks);
+  return network;
+}
+
+// The generator's parameter count, checked against kMaxNetworkParams.
+int CheckedParamCount(const ProblemSpec& problem, const NetworkSpec& network, Generator generator,
+                      const std::string& path) {
+  const std::int64_t count = GeneratorParams(problem, network, generator);
+  if (count > kMaxNetworkParams) {
+    Fail(path, ArchitectureText(network) + " give " + std::to_string(count) + " parameters for " +
+                   problem.system + "; at most " + std::to_string(kMaxNetworkParams) +
+                   " are supported");
+  }
+  if (count < 0) Fail(path, "internal error: no parameter count");  // validated above
+  return static_cast<int>(count);
+}
+
+NetworkSpec ReadConfigNetwork(const ObjectReader& top, const std::string& name,
+                              const ProblemSpec& problem, Generator generator) {
+  const Json* j = top.Find(name);
+  if (j == nullptr) return NetworkSpec{};
+  const ObjectReader fields(*j, top.PathOf(name), {"width", "depth", "blocks"});
+  fields.RejectUnknownFields();
+  const NetworkSpec network = ReadArchitecture(fields, /*required=*/false);
+  CheckedParamCount(problem, network, generator, fields.path());
+  return network;
+}
+
+void ReadGenerator(const ObjectReader& top, const std::string& name, const ProblemSpec& problem,
+                   Generator generator, NetworkSpec* network, std::vector<double>* params) {
+  const ObjectReader fields(top.Required(name), top.PathOf(name),
+                            {"width", "depth", "blocks", "params"});
+  fields.RejectUnknownFields();
+  *network = ReadArchitecture(fields, /*required=*/true);
+  const int count = CheckedParamCount(problem, *network, generator, fields.path());
+  const std::string path = fields.PathOf("params");
+  const Json& array = RequireArray(fields.Required("params"), path);
+  RequireSize(array, path, count, Count(count, "number") + " for " + ArchitectureText(*network));
+  params->clear();
+  params->reserve(array.size());  // == count, which is bounded
+  for (std::size_t i = 0; i < array.size(); ++i) {
+    params->push_back(ReadNumber(array[i], ElementPath(path, i)));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Config
+
+void CheckFormatAndVersion(const ObjectReader& top, const std::string& expected) {
+  const std::string quoted = Describe(Json(expected));
+  const Json& format = top.Required("format", "; expected " + quoted);
+  if (format != Json(expected)) {
+    std::string hint;
+    if (format == Json(kWeightsFormat)) hint = " (this is a weights file, not a training config)";
+    if (format == Json(kConfigFormat)) hint = " (this is a training config, not a weights file)";
+    Fail(top.PathOf("format"), "expected " + quoted + "; found " + Describe(format) + hint);
+  }
+  const std::string path = top.PathOf("version");
+  const std::int64_t version = ReadInteger(
+      top.Required("version", "; expected " + std::to_string(kFormatVersion)), path,
+      std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+  if (version != kFormatVersion) {
+    Fail(path, "unsupported version " + std::to_string(version) + " (this build reads version " +
+                   std::to_string(kFormatVersion) + ")");
+  }
+}
+
+// Reads an object of named non-negative numbers into the given fields; absent ones keep their
+// value.
+void ReadNamedNonNegatives(const Json& j, const std::string& path,
+                           std::initializer_list<std::pair<const char*, double*>> fields) {
+  std::vector<std::string> names;
+  for (const auto& field : fields) names.emplace_back(field.first);
+  const ObjectReader reader(j, path, names);
+  reader.RejectUnknownFields();
+  for (const auto& field : fields) {
+    if (const Json* value = reader.Find(field.first)) {
+      *field.second = ReadNonNegative(*value, reader.PathOf(field.first));
+    }
+  }
+}
+
+StageSpec ReadStage(const Json& j, const std::string& path) {
+  const ObjectReader fields(j, path, {"solver", "rounds", "iterations", "points"});
+  fields.RejectUnknownFields();
+  StageSpec stage;
+  const std::string solver = ReadString(fields.Required("solver", "; expected \"lbfgs\" or \"lm\""),
+                                        fields.PathOf("solver"));
+  if (solver == "lbfgs") {
+    stage.solver = StageSpec::Solver::kLbfgs;
+  } else if (solver == "lm") {
+    stage.solver = StageSpec::Solver::kLevenbergMarquardt;
+  } else {
+    Fail(fields.PathOf("solver"),
+         "unknown solver " + Describe(Json(solver)) + " (known: lbfgs, lm)");
+  }
+  const auto read = [&](const char* name, int max, int* value) {
+    if (const Json* v = fields.Find(name)) *value = ReadInt(*v, fields.PathOf(name), 1, max);
+  };
+  read("rounds", kMaxRounds, &stage.rounds);
+  read("iterations", kMaxIterations, &stage.iterations);
+  read("points", kMaxPoints, &stage.points);
+  return stage;
+}
+
+TrainingConfig ReadConfig(const Json& j, const std::string& path) {
+  const ObjectReader top(j, path,
+                         {"format", "version", "problem", "state_network", "costate_network",
+                          "residual_weights", "schedule", "seed", "threads", "checkpoint_seconds"});
+  // Format first: given a weights file, "wrong format" says more than "unknown field".
+  CheckFormatAndVersion(top, kConfigFormat);
+  top.RejectUnknownFields();
+  TrainingConfig config;
+  config.problem = ReadProblem(top.Required("problem"), top.PathOf("problem"));
+  config.state_network = ReadConfigNetwork(top, "state_network", config.problem, Generator::kState);
+  config.costate_network =
+      ReadConfigNetwork(top, "costate_network", config.problem, Generator::kCostate);
+  if (const Json* weights = top.Find("residual_weights")) {
+    ResidualWeights& w = config.weights;
+    ReadNamedNonNegatives(*weights, top.PathOf("residual_weights"),
+                          {{"terminal_state", &w.terminal_state},
+                           {"costate", &w.costate},
+                           {"terminal_costate", &w.terminal_costate},
+                           {"stationarity", &w.stationarity}});
+  }
+  if (const Json* schedule = top.Find("schedule")) {
+    const std::string schedule_path = top.PathOf("schedule");
+    const Json& stages = RequireArray(*schedule, schedule_path);
+    if (stages.empty()) Fail(schedule_path, "expected at least one stage; found none");
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      config.schedule.push_back(ReadStage(stages[i], ElementPath(schedule_path, i)));
+    }
+  } else {
+    config.schedule = {StageSpec{}};
+  }
+  if (const Json* seed = top.Find("seed")) config.seed = ReadUnsigned64(*seed, top.PathOf("seed"));
+  if (const Json* threads = top.Find("threads")) {
+    config.threads = ReadInt(*threads, top.PathOf("threads"), 1, kMaxThreads);
+  }
+  if (const Json* seconds = top.Find("checkpoint_seconds")) {
+    config.checkpoint_seconds = ReadPositive(*seconds, top.PathOf("checkpoint_seconds"));
+  }
+  return config;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writers
+
+Json DistributionToJson(const Distribution& d) {
+  Json j = Json::object();
+  j[d.kind == Distribution::Kind::kUniform ? "uniform" : "normal"] = Json::array({d.a, d.b});
+  return j;
+}
+
+Json DistributionsToJson(const std::vector<Distribution>& distributions) {
+  Json j = Json::array();
+  for (const Distribution& d : distributions) j.push_back(DistributionToJson(d));
+  return j;
+}
+
+Json NumbersToJson(const std::vector<double>& values) {
+  Json j = Json::array();
+  for (double v : values) j.push_back(v);
+  return j;
+}
+
+Json ProblemToJson(const ProblemSpec& problem) {
+  Json constants = Json::object();
+  for (const auto& [name, value] : problem.constants) constants[name] = value;
+  Json referenced = Json::array();
+  for (int index : problem.cost.referenced) referenced.push_back(index);
+  Json invariant = Json::array();
+  for (bool on : problem.invariant) invariant.push_back(on);
+  Json j = Json::object();
+  j["system"] = problem.system;
+  j["constants"] = std::move(constants);
+  j["cost"] = {{"referenced", std::move(referenced)},
+               {"state_weight", NumbersToJson(problem.cost.state_weight)},
+               {"error_weight", NumbersToJson(problem.cost.error_weight)},
+               {"control_weight", NumbersToJson(problem.cost.control_weight)}};
+  j["horizon"] = problem.horizon;
+  j["invariant"] = std::move(invariant);
+  j["sampling"] = {{"observed", DistributionsToJson(problem.sampling.observed)},
+                   {"reference_noise", DistributionsToJson(problem.sampling.reference_noise)}};
+  return j;
+}
+
+Json ArchitectureToJson(const NetworkSpec& network) {
+  return {{"width", network.width}, {"depth", network.depth}, {"blocks", network.blocks}};
+}
+
+Json StageToJson(const StageSpec& stage) {
+  return {{"solver", stage.solver == StageSpec::Solver::kLbfgs ? "lbfgs" : "lm"},
+          {"rounds", stage.rounds},
+          {"iterations", stage.iterations},
+          {"points", stage.points}};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Weights
+
+// `pointer` (a location in `document`) as a dotted path: ".cost.state_weight[1]".
+std::string DottedPath(const Json& document, Json::json_pointer pointer) {
+  std::vector<std::string> tokens;
+  for (; !pointer.empty(); pointer.pop_back()) tokens.push_back(pointer.back());
+  std::reverse(tokens.begin(), tokens.end());
+  std::string path;
+  const Json* node = &document;
+  for (const std::string& token : tokens) {
+    if (node != nullptr && node->is_array()) {
+      // JSON Patch writes "-" for "one past the end".
+      const std::size_t index = token == "-" ? node->size() : std::stoul(token);
+      path += "[" + std::to_string(index) + "]";
+      node = index < node->size() ? &(*node)[index] : nullptr;
+    } else {
+      path += "." + token;
+      node = node != nullptr && node->is_object() && node->contains(token) ? &node->at(token)
+                                                                           : nullptr;
+    }
+  }
+  return path;
+}
+
+void CheckProvenanceMatches(const WeightsFile& w) {
+  // The weights solve the problem of the run that wrote them; a file whose two copies disagree
+  // has been edited by hand, and code generated from it would not be what was trained.
+  const Json problem = ProblemToJson(w.problem);
+  const Json recorded = ProblemToJson(w.provenance.config.problem);
+  if (problem != recorded) {
+    const Json::json_pointer pointer(
+        Json::diff(problem, recorded).at(0).at("path").get<std::string>());
+    const std::string where = DottedPath(problem, pointer);
+    const auto value = [&](const Json& document) {
+      return document.contains(pointer) ? Describe(document.at(pointer)) : std::string("absent");
+    };
+    Fail("provenance.config.problem" + where,
+         "is " + value(recorded) + " but problem" + where + " is " + value(problem) +
+             "; a weights file must record the config of the run that trained it");
+  }
+  const auto check = [](const NetworkSpec& file, const NetworkSpec& config,
+                        const std::string& config_path, const std::string& file_path) {
+    if (file.width != config.width || file.depth != config.depth || file.blocks != config.blocks) {
+      Fail(config_path, ArchitectureText(config) + " differs from " + file_path + " (" +
+                            ArchitectureText(file) + ")");
+    }
+  };
+  check(w.state_network, w.provenance.config.state_network, "provenance.config.state_network",
+        "state_generator");
+  check(w.costate_network, w.provenance.config.costate_network, "provenance.config.costate_network",
+        "costate_generator");
+}
+
+WeightsFile ReadWeights(const Json& j) {
+  const ObjectReader top(
+      j, "",
+      {"format", "version", "problem", "state_generator", "costate_generator", "provenance"});
+  CheckFormatAndVersion(top, kWeightsFormat);
+  top.RejectUnknownFields();
+  WeightsFile w;
+  w.problem = ReadProblem(top.Required("problem"), top.PathOf("problem"));
+  ReadGenerator(top, "state_generator", w.problem, Generator::kState, &w.state_network,
+                &w.state_params);
+  ReadGenerator(top, "costate_generator", w.problem, Generator::kCostate, &w.costate_network,
+                &w.costate_params);
+
+  const ObjectReader provenance(top.Required("provenance"), top.PathOf("provenance"),
+                                {"config", "parent", "iterations", "residuals"});
+  provenance.RejectUnknownFields();
+  Provenance& p = w.provenance;
+  p.config =
+      ReadConfig(provenance.Required("config", "; the config of the run that wrote the file"),
+                 provenance.PathOf("config"));
+  if (const Json* parent = provenance.Find("parent")) {
+    p.parent = ReadString(*parent, provenance.PathOf("parent"));
+  }
+  if (const Json* iterations = provenance.Find("iterations")) {
+    p.iterations =
+        ReadInt(*iterations, provenance.PathOf("iterations"), 0, std::numeric_limits<int>::max());
+  }
+  if (const Json* residuals = provenance.Find("residuals")) {
+    ResidualReport& r = p.residuals;
+    ReadNamedNonNegatives(*residuals, provenance.PathOf("residuals"),
+                          {{"terminal_state", &r.terminal_state},
+                           {"costate", &r.costate},
+                           {"terminal_costate", &r.terminal_costate},
+                           {"stationarity", &r.stationarity}});
+  }
+  CheckProvenanceMatches(w);
+  return w;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Text
+
+// Builds the document from nlohmann's SAX events, rejecting what its DOM parser lets through
+// (duplicate keys) and knowing, at any moment, the path of the field being read, so syntax
+// errors can say where they are.
+class StrictDomBuilder {
+ public:
+  static constexpr std::size_t kMaxNesting = 64;
+
+  explicit StrictDomBuilder(Json* root) : root_(root) {}
+  const std::string& error() const { return error_; }
+
+  bool null() { return Insert(Json(nullptr)); }
+  bool boolean(bool value) { return Insert(Json(value)); }
+  bool number_integer(Json::number_integer_t value) { return Insert(Json(value)); }
+  bool number_unsigned(Json::number_unsigned_t value) { return Insert(Json(value)); }
+  bool number_float(Json::number_float_t value, const Json::string_t& /*text*/) {
+    return Insert(Json(value));
+  }
+  bool string(Json::string_t& value) { return Insert(Json(std::move(value))); }
+  bool binary(Json::binary_t& value) { return Insert(Json(Json::binary_t(std::move(value)))); }
+
+  bool start_object(std::size_t /*elements*/) { return Open(Json::object()); }
+  bool start_array(std::size_t /*elements*/) { return Open(Json::array()); }
+  bool end_object() { return Close(); }
+  bool end_array() { return Close(); }
+
+  bool key(Json::string_t& key) {
+    Frame& frame = frames_.back();
+    if (frame.node->contains(key)) {
+      error_ = Where(FieldPath(frame.path, key)) + ": duplicate field";
+      return false;
+    }
+    frame.key = std::move(key);
+    frame.has_key = true;
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string& /*last_token*/,
+                   const Json::exception& e) {
+    // Drop nlohmann's "[json.exception.parse_error.101] " tag; keep its line and column.
+    std::string what = e.what();
+    const std::size_t tag_end = what.find("] ");
+    if (what.rfind("[json.exception.", 0) == 0 && tag_end != std::string::npos) {
+      what.erase(0, tag_end + 2);
+    }
+    const char* kind = e.id == 406 ? "number out of range" : "not valid JSON";
+    error_ = Where(NextPath()) + ": " + kind + " at byte " + std::to_string(position) + ": " + what;
+    return false;
+  }
+
+ private:
+  struct Frame {
+    Json* node = nullptr;
+    std::string path;
+    std::size_t next_index = 0;
+    std::string key;
+    bool has_key = false;
+  };
+
+  // Path of the value about to be read.
+  std::string NextPath() const {
+    if (frames_.empty()) return "";
+    const Frame& frame = frames_.back();
+    if (frame.node->is_array()) return ElementPath(frame.path, frame.next_index);
+    return frame.has_key ? FieldPath(frame.path, frame.key) : frame.path;
+  }
+
+  // Places `value` where the next value goes and returns it. Pointers to open containers stay
+  // valid: a container only grows while it is the innermost open one.
+  Json* Place(Json&& value) {
+    if (frames_.empty()) {
+      *root_ = std::move(value);
+      return root_;
+    }
+    Frame& frame = frames_.back();
+    if (frame.node->is_array()) {
+      ++frame.next_index;
+      frame.node->push_back(std::move(value));
+      return &frame.node->back();
+    }
+    frame.has_key = false;
+    Json& slot = (*frame.node)[frame.key];
+    slot = std::move(value);
+    return &slot;
+  }
+
+  bool Insert(Json&& value) {
+    Place(std::move(value));
+    return true;
+  }
+
+  bool Open(Json&& container) {
+    std::string path = NextPath();
+    if (frames_.size() >= kMaxNesting) {
+      error_ = Where(path) + ": nested deeper than " + std::to_string(kMaxNesting) + " levels";
+      return false;
+    }
+    Frame frame;
+    frame.node = Place(std::move(container));
+    frame.path = std::move(path);
+    frames_.push_back(std::move(frame));
+    return true;
+  }
+
+  bool Close() {
+    frames_.pop_back();
+    return true;
+  }
+
+  Json* root_;
+  std::vector<Frame> frames_;
+  std::string error_;
+};
+
+// A scalar as nlohmann writes it: doubles by Grisu2 (at most 17 significant digits, reads back
+// to the same bits), strings escaped. Throws type_error on invalid UTF-8.
+std::string ScalarText(const Json& j) {
+  return j.dump(-1, ' ', /*ensure_ascii=*/false, Json::error_handler_t::strict);
+}
+
+constexpr std::size_t kLineWidth = 100;
+
+// Appends `j` to `*out`, whose last line holds what precedes the value. Objects: one field a
+// line, "format" and "version" first, the rest in sorted order. Arrays of scalars: packed into
+// lines of at most kLineWidth columns (a default model's 2,413 parameters take a few hundred
+// lines, not 2,413). Other arrays: one element a line.
+void AppendFormatted(const Json& j, std::size_t indent, std::string* out) {
+  const std::string inner(indent + 2, ' ');
+  const std::string outer(indent, ' ');
+  if (j.is_object()) {
+    if (j.empty()) {
+      *out += "{}";
+      return;
+    }
+    std::vector<std::string> keys;
+    for (const char* first : {"format", "version"}) {
+      if (j.contains(first)) keys.emplace_back(first);
+    }
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it.key() != "format" && it.key() != "version") keys.push_back(it.key());
+    }
+    *out += "{";
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      *out += (i == 0 ? "\n" : ",\n") + inner + ScalarText(Json(keys[i])) + ": ";
+      AppendFormatted(j.at(keys[i]), indent + 2, out);
+    }
+    *out += "\n" + outer + "}";
+  } else if (j.is_array()) {
+    if (j.empty()) {
+      *out += "[]";
+      return;
+    }
+    const bool scalars =
+        std::none_of(j.begin(), j.end(), [](const Json& e) { return e.is_structured(); });
+    if (!scalars) {
+      *out += "[";
+      for (std::size_t i = 0; i < j.size(); ++i) {
+        *out += (i == 0 ? "\n" : ",\n") + inner;
+        AppendFormatted(j[i], indent + 2, out);
+      }
+      *out += "\n" + outer + "]";
+      return;
+    }
+    std::vector<std::string> items;
+    std::size_t one_line = 2;  // "[" and "]"
+    for (const Json& e : j) {
+      items.push_back(ScalarText(e));
+      one_line += items.back().size() + 2;
+    }
+    const std::size_t column = out->size() - (out->rfind('\n') + 1);
+    if (column + one_line + 1 <= kLineWidth) {  // + 1: a following comma
+      *out += "[";
+      for (std::size_t i = 0; i < items.size(); ++i) *out += (i == 0 ? "" : ", ") + items[i];
+      *out += "]";
+      return;
+    }
+    *out += "[\n" + inner;
+    std::size_t line = inner.size();
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const bool last = i + 1 == items.size();
+      const std::size_t needed = items[i].size() + (last ? 0 : 1);
+      if (line > inner.size() && line + 1 + needed > kLineWidth) {
+        *out += "\n" + inner;
+        line = inner.size();
+      } else if (line > inner.size()) {
+        *out += " ";
+        ++line;
+      }
+      *out += items[i] + (last ? "" : ",");
+      line += needed;
+    }
+    *out += "\n" + outer + "]";
+  } else {
+    *out += ScalarText(j);
+  }
+}
+
+bool ReadFile(const std::string& path, std::string* contents, std::string* error) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    SetError(error, path + ": cannot open: " + std::strerror(errno));
+    return false;
+  }
+  struct stat status {};
+  if (::fstat(fd, &status) == 0 && S_ISDIR(status.st_mode)) {
+    ::close(fd);
+    SetError(error, path + ": is a directory");
+    return false;
+  }
+  contents->clear();
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got == 0) break;
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      const int saved = errno;
+      ::close(fd);
+      SetError(error, path + ": cannot read: " + std::strerror(saved));
+      return false;
+    }
+    contents->append(buffer, static_cast<std::size_t>(got));
+  }
+  ::close(fd);
+  return true;
+}
+
+// Reads, parses and validates a file with `parse`; messages start with the path.
+template <class Out, class Parse>
+bool LoadFile(const std::string& path, Out* out, std::string* error, Parse&& parse) {
+  std::string text;
+  if (!ReadFile(path, &text, error)) return false;
+  Json j;
+  std::string why;
+  if (!ParseJsonText(text, &j, &why) || !parse(j, out, &why)) {
+    SetError(error, path + ": " + why);
+    return false;
+  }
+  return true;
+}
+
+template <class Spec, class Parse, class ToJson>
+bool SaveFile(const std::string& path, const Spec& spec, std::string* error, Parse&& parse,
+              ToJson&& to_json) {
+  std::string why, text;
+  bool ok = ReportErrors(&why, [&] {
+    const Json j = to_json(spec);
+    Spec check;
+    std::string invalid;
+    if (!parse(j, &check, &invalid)) throw InvalidDocument{"not saved: " + invalid};
+    if (!FormatJson(j, &text, &invalid)) throw InvalidDocument{"not saved: " + invalid};
+  });
+  if (!ok) {
+    SetError(error, path + ": " + why);
+    return false;
+  }
+  return WriteFileAtomically(path, text, error);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Public API
+
+bool ParseJsonText(const std::string& text, nlohmann::json* out, std::string* error) {
+  Json j;
+  std::string message;
+  const bool ok = ReportErrors(&message, [&] {
+    StrictDomBuilder builder(&j);
+    if (!Json::sax_parse(text, &builder, Json::input_format_t::json, /*strict=*/true,
+                         /*ignore_comments=*/false)) {
+      throw InvalidDocument{builder.error().empty() ? "(top level): not valid JSON"
+                                                    : builder.error()};
+    }
+  });
+  if (!ok) {
+    SetError(error, message);
+    return false;
+  }
+  *out = std::move(j);
+  return true;
+}
+
+bool FormatJson(const nlohmann::json& j, std::string* text, std::string* error) {
+  std::string out;
+  const bool ok = ReportErrors(error, [&] {
+    try {
+      AppendFormatted(j, 0, &out);
+    } catch (const Json::type_error& e) {
+      throw InvalidDocument{std::string("cannot format: ") + e.what()};
+    }
+    out.push_back('\n');
+  });
+  if (ok) *text = std::move(out);
+  return ok;
+}
+
+bool ParseTrainingConfig(const nlohmann::json& j, TrainingConfig* out, std::string* error) {
+  TrainingConfig config;
+  if (!ReportErrors(error, [&] { config = ReadConfig(j, ""); })) return false;
+  *out = std::move(config);
+  return true;
+}
+
+bool LoadTrainingConfig(const std::string& path, TrainingConfig* out, std::string* error) {
+  return LoadFile(path, out, error, ParseTrainingConfig);
+}
+
+nlohmann::json TrainingConfigToJson(const TrainingConfig& config) {
+  Json schedule = Json::array();
+  for (const StageSpec& stage : config.schedule) schedule.push_back(StageToJson(stage));
+  const ResidualWeights& w = config.weights;
+  Json j = Json::object();
+  j["format"] = kConfigFormat;
+  j["version"] = kFormatVersion;
+  j["problem"] = ProblemToJson(config.problem);
+  j["state_network"] = ArchitectureToJson(config.state_network);
+  j["costate_network"] = ArchitectureToJson(config.costate_network);
+  j["residual_weights"] = {{"terminal_state", w.terminal_state},
+                           {"costate", w.costate},
+                           {"terminal_costate", w.terminal_costate},
+                           {"stationarity", w.stationarity}};
+  j["schedule"] = std::move(schedule);
+  j["seed"] = config.seed;
+  j["threads"] = config.threads;
+  j["checkpoint_seconds"] = config.checkpoint_seconds;
+  return j;
+}
+
+bool ParseWeightsFile(const nlohmann::json& j, WeightsFile* out, std::string* error) {
+  WeightsFile weights;
+  if (!ReportErrors(error, [&] { weights = ReadWeights(j); })) return false;
+  *out = std::move(weights);
+  return true;
+}
+
+bool LoadWeightsFile(const std::string& path, WeightsFile* out, std::string* error) {
+  return LoadFile(path, out, error, ParseWeightsFile);
+}
+
+nlohmann::json WeightsFileToJson(const WeightsFile& weights) {
+  const auto generator = [](const NetworkSpec& network, const std::vector<double>& params) {
+    Json j = ArchitectureToJson(network);
+    j["params"] = NumbersToJson(params);
+    return j;
+  };
+  const Provenance& p = weights.provenance;
+  Json j = Json::object();
+  j["format"] = kWeightsFormat;
+  j["version"] = kFormatVersion;
+  j["problem"] = ProblemToJson(weights.problem);
+  j["state_generator"] = generator(weights.state_network, weights.state_params);
+  j["costate_generator"] = generator(weights.costate_network, weights.costate_params);
+  j["provenance"] = {{"config", TrainingConfigToJson(p.config)},
+                     {"parent", p.parent},
+                     {"iterations", p.iterations},
+                     {"residuals",
+                      {{"terminal_state", p.residuals.terminal_state},
+                       {"costate", p.residuals.costate},
+                       {"terminal_costate", p.residuals.terminal_costate},
+                       {"stationarity", p.residuals.stationarity}}}};
+  return j;
+}
+
+bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::string prefix = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+  const std::string base = path.substr(prefix.size());
+  const std::string directory = prefix.empty() ? "." : prefix;
+  if (base.empty() || base == "." || base == "..") {
+    SetError(error, path + ": not a file name");
+    return false;
+  }
+  const auto fail = [&](const std::string& what, int errno_value) {
+    SetError(error, path + ": " + what + ": " + std::strerror(errno_value));
+    return false;
+  };
+
+  // Same directory, so the rename cannot cross file systems; hidden, and named after the target
+  // and this process so a leftover is recognisable; O_EXCL so two writers never share one.
+  static std::atomic<unsigned> counter{0};
+  std::string temp;
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    temp = prefix + "." + base + ".tmp-" + std::to_string(::getpid()) + "-" +
+           std::to_string(counter++);
+    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
+  }
+  if (fd < 0) return fail("cannot create a temporary file in " + directory, errno);
+
+  const auto discard = [&](const std::string& what) {
+    const int saved = errno;
+    if (fd >= 0) ::close(fd);
+    ::unlink(temp.c_str());
+    return fail(what, saved);
+  };
+  const char* data = contents.data();
+  std::size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t written = ::write(fd, data, left);
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      return discard("cannot write " + temp);
+    }
+    data += written;
+    left -= static_cast<std::size_t>(written);
+  }
+  if (::fsync(fd) != 0) return discard("cannot sync " + temp);
+  const int closed = ::close(fd);
+  fd = -1;
+  if (closed != 0) return discard("cannot close " + temp);
+  if (::rename(temp.c_str(), path.c_str()) != 0) return discard("cannot rename " + temp);
+
+  // Makes the rename itself durable. Best effort: the new file is complete and in place, and
+  // some file systems cannot sync a directory.
+  const int directory_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (directory_fd >= 0) {
+    (void)::fsync(directory_fd);
+    ::close(directory_fd);
+  }
+  return true;
+}
+
+bool SaveTrainingConfig(const std::string& path, const TrainingConfig& config, std::string* error) {
+  return SaveFile(path, config, error, ParseTrainingConfig, TrainingConfigToJson);
+}
+
+bool SaveWeightsFile(const std::string& path, const WeightsFile& weights, std::string* error) {
+  return SaveFile(path, weights, error, ParseWeightsFile, WeightsFileToJson);
+}
+
+int StateGeneratorParams(const ProblemSpec& problem, const NetworkSpec& network) {
+  const std::int64_t count = GeneratorParams(problem, network, Generator::kState);
+  return count > kMaxNetworkParams ? -1 : static_cast<int>(count);
+}
+
+int CostateGeneratorParams(const ProblemSpec& problem, const NetworkSpec& network) {
+  const std::int64_t count = GeneratorParams(problem, network, Generator::kCostate);
+  return count > kMaxNetworkParams ? -1 : static_cast<int>(count);
+}
+
+}  // namespace hion::train

@@ -1,0 +1,150 @@
+// hion-train: fits a T-mano controller to the PMP conditions of a config.
+//
+//   hion-train CONFIG.json -o OUT.json [--init WEIGHTS.json] [--resume CHECKPOINT.json]
+//              [--checkpoint PATH] [--quiet]
+//
+// --init fine-tunes existing weights under the config (another cost, constants, horizon or
+// distribution; the architecture must match). Checkpoints go to PATH (default OUT.checkpoint)
+// between rounds; --resume continues one exactly. Progress goes to stderr. Exit status: 0 done,
+// 1 training or I/O failure (no weights written), 2 usage.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "hion/train/checkpoint.h"
+#include "hion/train/json_io.h"
+#include "hion/train/trainer.h"
+
+namespace {
+
+using namespace hion::train;
+
+constexpr const char* kUsage =
+    "usage: hion-train CONFIG.json -o OUT.json [--init WEIGHTS.json] [--resume CHECKPOINT.json]\n"
+    "                  [--checkpoint PATH] [--quiet]\n";
+
+int Usage(const std::string& message) {
+  std::fprintf(stderr, "hion-train: %s\n%s", message.c_str(), kUsage);
+  return 2;
+}
+int Fail(const std::string& message) {
+  std::fprintf(stderr, "hion-train: error: %s\n", message.c_str());
+  return 1;
+}
+
+std::string Duration(double seconds) {
+  char buf[32];
+  if (seconds < 120) std::snprintf(buf, sizeof buf, "%.0fs", seconds);
+  else if (seconds < 7200) std::snprintf(buf, sizeof buf, "%.1fmin", seconds / 60);
+  else std::snprintf(buf, sizeof buf, "%.1fh", seconds / 3600);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config_path, out_path, init_path, resume_path, checkpoint_path;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](std::string* dst) {
+      if (i + 1 >= argc) return false;
+      *dst = argv[++i];
+      return true;
+    };
+    if (arg == "-o" || arg == "--output") {
+      if (!value(&out_path)) return Usage(arg + " needs a path");
+    } else if (arg == "--init") {
+      if (!value(&init_path)) return Usage("--init needs a weights file");
+    } else if (arg == "--resume") {
+      if (!value(&resume_path)) return Usage("--resume needs a checkpoint file");
+    } else if (arg == "--checkpoint") {
+      if (!value(&checkpoint_path)) return Usage("--checkpoint needs a path");
+    } else if (arg == "--quiet") {
+      quiet = true;
+    } else if (arg == "-h" || arg == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (!arg.empty() && arg[0] == '-') {
+      return Usage("unknown option '" + arg + "'");
+    } else if (config_path.empty()) {
+      config_path = arg;
+    } else {
+      return Usage("more than one config given ('" + config_path + "', '" + arg + "')");
+    }
+  }
+  if (config_path.empty()) return Usage("no config given");
+  if (out_path.empty()) return Usage("no output given (-o OUT.json)");
+  if (!init_path.empty() && !resume_path.empty())
+    return Usage("--init and --resume exclude each other (a checkpoint knows its start)");
+  if (checkpoint_path.empty()) checkpoint_path = out_path + ".checkpoint";
+
+  std::string error;
+  TrainingConfig config;
+  if (!LoadTrainingConfig(config_path, &config, &error)) return Fail(error);
+
+  TrainingState state;
+  std::string parent;
+  if (!resume_path.empty()) {
+    Checkpoint c;
+    if (!LoadCheckpoint(resume_path, &c, &error)) return Fail(error);
+    if (TrainingConfigToJson(c.config) != TrainingConfigToJson(config))
+      return Fail(resume_path + ": the checkpoint was made with a different config than " + config_path);
+    state = c.state;
+    parent = c.parent;
+  } else if (!init_path.empty()) {
+    WeightsFile init;
+    if (!LoadWeightsFile(init_path, &init, &error)) return Fail(error);
+    if (init.problem.system != config.problem.system)
+      return Fail("--init: weights are for system '" + init.problem.system + "', the config trains '" +
+                  config.problem.system + "'");
+    auto same = [](const NetworkSpec& a, const NetworkSpec& b) {
+      return a.width == b.width && a.depth == b.depth && a.blocks == b.blocks;
+    };
+    if (!same(init.state_network, config.state_network) ||
+        !same(init.costate_network, config.costate_network))
+      return Fail("--init: the weights' network architecture differs from the config's");
+    state.params = init.state_params;
+    state.params.insert(state.params.end(), init.costate_params.begin(), init.costate_params.end());
+    parent = init_path;
+  } else if (!InitialParams(config, &state.params, &error)) {
+    return Fail(error);
+  }
+
+  TrainingObserver observer;
+  if (!quiet) {
+    observer.on_progress = [](const TrainingProgress& p) {
+      if (!p.has_groups) return;
+      std::fprintf(stderr,
+                   "[stage %d/%d round %d/%d iter %3d] cost %.3e | rms terminal %.2e costate %.2e "
+                   "terminal-costate %.2e stationarity %.2e | %s elapsed, ETA %s\n",
+                   p.stage + 1, p.stages, p.round + 1, p.rounds, p.iteration, p.cost,
+                   p.groups.terminal_state, p.groups.costate, p.groups.terminal_costate,
+                   p.groups.stationarity, Duration(p.elapsed).c_str(), Duration(p.eta).c_str());
+    };
+  }
+  bool checkpoint_failed = false;
+  observer.on_checkpoint = [&](const TrainingState& s) {
+    std::string e;
+    if (!SaveCheckpoint(checkpoint_path, {config, parent, s}, &e)) {
+      std::fprintf(stderr, "hion-train: warning: checkpoint not written: %s\n", e.c_str());
+      checkpoint_failed = true;
+    }
+  };
+
+  WeightsFile weights;
+  if (!Train(config, state, parent, observer, &weights, &error)) {
+    return Fail(error + (checkpoint_failed ? "" : "; the last checkpoint (" + checkpoint_path +
+                                                      ", if any) is intact"));
+  }
+  if (!SaveWeightsFile(out_path, weights, &error)) return Fail(error);
+  std::remove(checkpoint_path.c_str());
+  const auto& r = weights.provenance.residuals;
+  std::fprintf(stderr,
+               "hion-train: wrote %s after %d iterations; rms terminal %.2e costate %.2e "
+               "terminal-costate %.2e stationarity %.2e\n",
+               out_path.c_str(), weights.provenance.iterations, r.terminal_state, r.costate,
+               r.terminal_costate, r.stationarity);
+  return 0;
+}
