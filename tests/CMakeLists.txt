@@ -16,6 +16,7 @@ hion_add_test(hamiltonian_test Ceres::ceres)
 hion_add_test(pmp_cost_test hion::trainer)
 hion_add_test(direct_transcription_test hion::trainer)
 hion_add_test(json_io_test hion::trainer GTest::gmock)
+hion_add_test(trainer_test hion::trainer)
 hion_add_test(no_heap_test Ceres::ceres)
 target_link_options(no_heap_test PRIVATE
   -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)

@@ -1,0 +1,111 @@
+// The trainer end to end on a tiny double-integrator config: the PMP loss falls by two orders
+// of magnitude, two runs give the same bytes, and a run resumed from a checkpoint gives the same
+// bytes as one that was never interrupted.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "hion/train/json_io.h"
+#include "hion/train/trainer.h"
+
+namespace hion::train {
+namespace {
+
+TrainingConfig TinyConfig() {
+  TrainingConfig c;
+  c.problem.system = "double_integrator";
+  c.problem.horizon = 2.0;
+  c.problem.cost.referenced = {0};
+  c.problem.cost.state_weight = {0.0, 1.0};
+  c.problem.cost.error_weight = {0.0};
+  c.problem.cost.control_weight = {0.5};
+  c.problem.invariant = {true};
+  c.problem.sampling.observed = {{Distribution::Kind::kUniform, -5, 5},
+                                 {Distribution::Kind::kNormal, 0, 1}};
+  c.problem.sampling.reference_noise = {{Distribution::Kind::kNormal, 0, 1}};
+  c.state_network = {8, 1, 1};
+  c.costate_network = {8, 1, 1};
+  c.schedule = {{StageSpec::Solver::kLbfgs, 1, 60, 200},
+                {StageSpec::Solver::kLevenbergMarquardt, 3, 8, 200}};
+  c.seed = 7;
+  c.threads = 2;
+  return c;
+}
+
+std::string Bytes(const WeightsFile& w) {
+  std::string text, error;
+  EXPECT_TRUE(FormatJson(WeightsFileToJson(w), &text, &error)) << error;
+  return text;
+}
+
+struct TrainingRun {
+  WeightsFile weights;
+  double first_cost = -1.0, last_cost = -1.0;
+  std::vector<TrainingState> checkpoints;
+};
+
+TrainingRun RunTraining(const TrainingConfig& config, TrainingState state) {
+  TrainingRun run;
+  TrainingObserver observer;
+  observer.on_progress = [&](const TrainingProgress& p) {
+    if (run.first_cost < 0) run.first_cost = p.cost;
+    run.last_cost = p.cost;
+  };
+  observer.on_checkpoint = [&](const TrainingState& s) { run.checkpoints.push_back(s); };
+  std::string error;
+  EXPECT_TRUE(hion::train::Train(config, state, "", observer, &run.weights, &error)) << error;
+  return run;
+}
+
+TEST(TrainerTest, TinyConfigReducesTheLossAndIsDeterministic) {
+  TrainingConfig config = TinyConfig();
+  config.checkpoint_seconds = 1e-9;  // checkpoint after every round
+  TrainingState start;
+  std::string error;
+  ASSERT_TRUE(InitialParams(config, &start.params, &error)) << error;
+
+  const TrainingRun a = RunTraining(config, start);
+  ASSERT_GT(a.first_cost, 0.0);
+  EXPECT_LT(a.last_cost, a.first_cost / 100.0)
+      << "cost " << a.first_cost << " -> " << a.last_cost;
+
+  const TrainingRun b = RunTraining(config, start);
+  EXPECT_EQ(Bytes(a.weights), Bytes(b.weights));
+
+  // Resume from the checkpoint after the first LM round (stage 1, round 1).
+  ASSERT_GE(a.checkpoints.size(), 3u);
+  const TrainingState& middle = a.checkpoints[1];
+  ASSERT_EQ(middle.stage, 1);
+  ASSERT_EQ(middle.round, 1);
+  const TrainingRun resumed = RunTraining(config, middle);
+  EXPECT_EQ(Bytes(resumed.weights), Bytes(a.weights));
+}
+
+TEST(TrainerTest, OneThreadGivesTheSameBytesAsTwo) {
+  TrainingConfig config = TinyConfig();
+  config.schedule = {{StageSpec::Solver::kLbfgs, 1, 10, 100},
+                     {StageSpec::Solver::kLevenbergMarquardt, 1, 3, 100}};
+  TrainingState start;
+  std::string error;
+  ASSERT_TRUE(InitialParams(config, &start.params, &error)) << error;
+  const TrainingRun two = RunTraining(config, start);
+  config.threads = 1;
+  const TrainingRun one = RunTraining(config, start);
+  // The provenance records the config, which differs in `threads`; the weights must not.
+  EXPECT_EQ(one.weights.state_params, two.weights.state_params);
+  EXPECT_EQ(one.weights.costate_params, two.weights.costate_params);
+}
+
+TEST(TrainerTest, RejectsWeightsThatDoNotFitTheArchitecture) {
+  TrainingConfig config = TinyConfig();
+  TrainingState state;
+  state.params.assign(10, 0.0);
+  WeightsFile out;
+  std::string error;
+  EXPECT_FALSE(hion::train::Train(config, state, "", {}, &out, &error));
+  EXPECT_NE(error.find("expected"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace hion::train
