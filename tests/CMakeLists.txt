@@ -1,3 +1,7 @@
+if(NOT HION_WITH_CERES)
+  message(FATAL_ERROR "the tests use ceres::Jet as an oracle: configure with -DHION_WITH_CERES=ON "
+                      "or -DHION_BUILD_TESTS=OFF")
+endif()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -17,6 +21,7 @@ hion_add_test(pmp_cost_test hion::trainer)
 hion_add_test(direct_transcription_test hion::trainer)
 hion_add_test(json_io_test hion::trainer GTest::gmock)
 hion_add_test(trainer_test hion::trainer)
+hion_add_test(evaluation_test hion::trainer)
 hion_add_test(no_heap_test Ceres::ceres)
 target_link_options(no_heap_test PRIVATE
   -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)

@@ -16,6 +16,7 @@
 #include "hion/tmano.h"
 #include "hion/train/collocation.h"
 #include "hion/train/pmp_cost.h"
+#include "hion/train/setup.h"
 #include "hion/train/systems.h"
 
 namespace hion::train {
@@ -36,58 +37,6 @@ std::uint64_t Mix(std::uint64_t x) {
 }
 std::uint64_t RoundSeed(std::uint64_t seed, int stage, int round) {
   return Mix(Mix(seed) ^ Mix((static_cast<std::uint64_t>(stage) << 32) | static_cast<unsigned>(round)));
-}
-
-/// A system's model and cost built from the plain specs.
-template <class System>
-struct Setup {
-  static constexpr int N = System::kStates, M = System::kControls, P = System::kPrimitives;
-  using Model = TMano<System, 1, Eigen::Dynamic>;
-  using Cost = QuadraticCost<N, M, 1>;
-  using Point = CollocationPoint<N, 1>;
-  std::optional<Model> model;
-  Cost cost;
-
-  bool Build(const ProblemSpec& problem, const NetworkSpec& state_net,
-             const NetworkSpec& costate_net, std::string* error) {
-    if (problem.cost.referenced.size() != 1 || problem.cost.state_weight.size() != N ||
-        problem.cost.error_weight.size() != 1 || problem.cost.control_weight.size() != M ||
-        problem.invariant.size() != P || problem.sampling.observed.size() != N ||
-        problem.sampling.reference_noise.size() != 1) {
-      *error = "problem: sizes do not match system '" + problem.system + "'";
-      return false;
-    }
-    System system;
-    ApplyConstants(problem.constants, &system);
-    cost.referenced[0] = problem.cost.referenced[0];
-    std::copy(problem.cost.state_weight.begin(), problem.cost.state_weight.end(),
-              cost.state_weight.begin());
-    cost.error_weight[0] = problem.cost.error_weight[0];
-    std::copy(problem.cost.control_weight.begin(), problem.cost.control_weight.end(),
-              cost.control_weight.begin());
-    std::array<bool, P> invariant;
-    for (int i = 0; i < P; ++i) invariant[i] = problem.invariant[i];
-    model.emplace(system, ReferencedStates<1>{cost.referenced[0]},
-                  typename Model::StateGenerator(state_net.width, state_net.depth, state_net.blocks),
-                  typename Model::CostateGenerator(costate_net.width, costate_net.depth,
-                                                   costate_net.blocks),
-                  invariant);
-    return true;
-  }
-};
-
-/// Calls f(setup) with the problem's system; false with a message if the system is unknown or
-/// the specs do not fit it.
-template <class F>
-bool WithSetup(const ProblemSpec& problem, const NetworkSpec& state_net,
-               const NetworkSpec& costate_net, std::string* error, F&& f) {
-  bool ok = false;
-  const bool known = DispatchSystem(problem.system, [&](auto system) {
-    Setup<decltype(system)> setup;
-    if (setup.Build(problem, state_net, costate_net, error)) ok = f(setup);
-  });
-  if (!known) *error = "problem.system: unknown system '" + problem.system + "'";
-  return known && ok;
 }
 
 /// RMS of each residual group (unscaled) of `params` on `points`.

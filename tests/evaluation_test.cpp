@@ -1,0 +1,55 @@
+// Evaluation of trained controllers: the closed-form limits against the direct-transcription
+// oracle on a fine grid, and the quantiles.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "hion/cost.h"
+#include "hion/systems/van_der_pol.h"
+#include "hion/train/direct_transcription.h"
+#include "hion/train/evaluation.h"
+
+namespace hion::train {
+namespace {
+
+CostSpec Spec(const SecondOrderCost& c) {
+  return {{c.referenced[0]}, {c.state_weight[0], c.state_weight[1]}, {c.error_weight[0]},
+          {c.control_weight[0]}};
+}
+
+// J* of the oracle decreases towards the limit like 1/N (tests/direct_transcription_test.cpp);
+// at N = 400 it is within 1.5 % of it and above it.
+TEST(CalculusOfVariationsLimitTest, OracleApproachesTheLimitFromAbove) {
+  TranscriptionOptions options;
+  options.intervals = 400;
+  for (const SecondOrderCost& cost : {SpeedCost(0.7), TrackingAndSpeedCost()}) {
+    const DirectTranscription<VanDerPol, SecondOrderCost> oracle(VanDerPol{}, cost, options);
+    const auto solution = oracle.Solve({1.5, -0.5}, {-1.0}, 2.5);
+    ASSERT_TRUE(solution.converged) << solution.message;
+    const auto limit = CalculusOfVariationsLimit(Spec(cost), 1, 2, 1.5, -1.0, 2.5);
+    ASSERT_TRUE(limit.has_value());
+    EXPECT_GT(solution.cost, *limit);
+    EXPECT_LT(solution.cost, *limit * 1.015);
+  }
+}
+
+TEST(CalculusOfVariationsLimitTest, OnlyForCostsOfTheCoveredForm) {
+  EXPECT_EQ(CalculusOfVariationsLimit(Spec(TrackingCost(2.0)), 1, 2, 1.0, 0.0, 5.0), 0.0);
+  EXPECT_FALSE(CalculusOfVariationsLimit(Spec(ControlAndSpeedCost()), 1, 2, 1.0, 0.0, 2.0));
+  SecondOrderCost position = SpeedCost(1.0);
+  position.state_weight[0] = 1.0;
+  EXPECT_FALSE(CalculusOfVariationsLimit(Spec(position), 1, 2, 1.0, 0.0, 2.0));
+}
+
+TEST(QuantilesTest, InterpolatesOrderStatisticsAndSkipsNaN) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Quantiles q = ComputeQuantiles({5, 1, nan, 3, 2, 4});
+  EXPECT_EQ(q.count, 5);
+  EXPECT_DOUBLE_EQ(q.median, 3.0);
+  EXPECT_DOUBLE_EQ(q.p95, 4.8);
+  EXPECT_DOUBLE_EQ(q.max, 5.0);
+}
+
+}  // namespace
+}  // namespace hion::train

@@ -1,0 +1,72 @@
+// Hion trainer — how good a trained controller is, judged by what users see.
+//
+// On held-out (x_o, x_r) drawn from the weights' own distribution: the terminal error of the
+// predicted plan, its open-loop cost J_h = ∫_0^{t_f} L(x_h, u_h) dt against the optimum J* of the
+// direct-transcription oracle from the same (x_o, x_r), and, where the problem has one, the
+// closed-form limit J_lim that J* approaches as its grid is refined (calculus of variations; see
+// CalculusOfVariationsLimit). Plus the PMP residual RMS per group.
+#ifndef HION_TRAIN_EVALUATION_H_
+#define HION_TRAIN_EVALUATION_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hion/train/spec.h"
+
+namespace hion::train {
+
+struct EvaluationOptions {
+  int samples = 200;
+  std::uint64_t seed = 20261213;  ///< held out: training derives its seeds differently
+  int oracle_intervals = 400;     ///< N of the direct-transcription grid
+  int quadrature_intervals = 8000;  ///< Simpson intervals for J_h
+  int residual_points = 2000;
+};
+
+/// One held-out sample.
+struct SampleEvaluation {
+  std::vector<double> x_o, x_r;
+  double terminal_error = 0.0;  ///< max_j |x_h[referenced j](t_f) - x_r[j]|
+  double cost = 0.0;            ///< J_h
+  double oracle_cost = 0.0;     ///< J* (direct transcription); NaN if it did not converge
+  double limit_cost = 0.0;      ///< J_lim; NaN where no closed form is known
+};
+
+/// Median and 95th percentile of a quantity over the samples (NaNs excluded; count says how
+/// many entered).
+struct Quantiles {
+  double median = 0.0, p95 = 0.0, max = 0.0;
+  int count = 0;
+};
+Quantiles ComputeQuantiles(std::vector<double> values);
+
+struct Evaluation {
+  std::vector<SampleEvaluation> samples;
+  Quantiles terminal_error;
+  Quantiles cost_ratio;         ///< J_h / J*
+  Quantiles limit_ratio;        ///< J_h / J_lim (empty where no limit is known or it is 0)
+  Quantiles oracle_limit_ratio; ///< J* / J_lim: how close the oracle's grid is to the limit
+  int oracle_failures = 0;
+  ResidualReport residuals;
+};
+
+/// Evaluates a weights file. False with a message if the file does not describe a known setup.
+bool EvaluateWeights(const WeightsFile& weights, const EvaluationOptions& options,
+                     Evaluation* out, std::string* error);
+
+/// The infimum of J = ∫_0^T L dt over C² paths q with q(0) = q0, q(T) = r and a free initial
+/// velocity, for a second-order system whose one control enters q'' with coefficient 1 and is
+/// unbounded, and a cost with no control term: L = a q'^2 + b (q - r)^2 (a, b >= 0, no weight on
+/// q itself). Then every path is feasible and
+///   b = 0:         J = a (r - q0)^2 / T                  (constant speed)
+///   a > 0, b > 0:  J = e0^2 sqrt(a b) coth(sqrt(b / a) T)  (e'' = (b/a) e, e = q - r)
+///   a = 0:         J = 0 (move infinitely fast)
+/// Empty when the cost is not of this form.
+std::optional<double> CalculusOfVariationsLimit(const CostSpec& cost, int primitives, int order,
+                                                double q0, double r, double horizon);
+
+}  // namespace hion::train
+
+#endif  // HION_TRAIN_EVALUATION_H_

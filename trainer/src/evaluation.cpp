@@ -1,0 +1,122 @@
+// Hion trainer — evaluation of trained controllers. See evaluation.h.
+#include "hion/train/evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hion/train/direct_transcription.h"
+#include "hion/train/setup.h"
+#include "hion/train/trainer.h"
+
+namespace hion::train {
+
+Quantiles ComputeQuantiles(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }),
+               values.end());
+  Quantiles q;
+  q.count = static_cast<int>(values.size());
+  if (values.empty()) return q;
+  std::sort(values.begin(), values.end());
+  auto at = [&](double p) {  // linear interpolation between order statistics
+    const double pos = p * (values.size() - 1);
+    const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, values.size() - 1);
+    return values[lo] + (pos - lo) * (values[hi] - values[lo]);
+  };
+  q.median = at(0.5);
+  q.p95 = at(0.95);
+  q.max = values.back();
+  return q;
+}
+
+std::optional<double> CalculusOfVariationsLimit(const CostSpec& cost, int primitives, int order,
+                                                double q0, double r, double horizon) {
+  if (primitives != 1 || order != 2 || cost.state_weight.size() != 2 ||
+      cost.error_weight.size() != 1 || cost.referenced != std::vector<int>{0})
+    return std::nullopt;
+  for (double w : cost.control_weight)
+    if (w != 0.0) return std::nullopt;
+  if (cost.state_weight[0] != 0.0) return std::nullopt;
+  const double a = cost.state_weight[1], b = cost.error_weight[0], e0 = q0 - r;
+  if (a == 0.0) return 0.0;
+  if (b == 0.0) return a * e0 * e0 / horizon;
+  return e0 * e0 * std::sqrt(a * b) / std::tanh(std::sqrt(b / a) * horizon);
+}
+
+bool EvaluateWeights(const WeightsFile& weights, const EvaluationOptions& options,
+                     Evaluation* out, std::string* error) {
+  Evaluation result;
+  const bool ok = WithSetup(
+      weights.problem, weights.state_network, weights.costate_network, error,
+      [&](const auto& setup) {
+        using S = std::decay_t<decltype(setup)>;
+        using Model = typename S::Model;
+        using System = std::decay_t<decltype(setup.model->system())>;
+        const Model& model = *setup.model;
+        std::vector<double> params = weights.state_params;
+        params.insert(params.end(), weights.costate_params.begin(), weights.costate_params.end());
+        if (static_cast<int>(params.size()) != model.num_params()) {
+          *error = "weights: parameter count does not match the architecture";
+          return false;
+        }
+        const double horizon = weights.problem.horizon;
+        TranscriptionOptions dt_options;
+        dt_options.intervals = options.oracle_intervals;
+        const DirectTranscription<System, typename S::Cost> oracle(model.system(), setup.cost,
+                                                                    dt_options);
+        const auto points = DrawCollocationPoints<S::N, 1>(weights.problem, options.samples,
+                                                           options.seed);
+        const int n = options.quadrature_intervals + options.quadrature_intervals % 2;
+        for (const auto& p : points) {
+          SampleEvaluation s;
+          s.x_o.assign(p.x_o.begin(), p.x_o.end());
+          s.x_r.assign(p.x_r.begin(), p.x_r.end());
+          const auto at_final = model.template Evaluate<System::kOrder, false>(
+              params.data(), horizon, p.x_o, p.x_r);
+          s.terminal_error = std::abs(at_final.State()[model.referenced()[0]] - p.x_r[0]);
+          // Composite Simpson on the plan's own L(x_h, u_h).
+          double sum = 0.0;
+          for (int i = 0; i <= n; ++i) {
+            const double t = horizon * i / n;
+            const auto plan =
+                model.template Evaluate<System::kOrder, false>(params.data(), t, p.x_o, p.x_r);
+            const double l = setup.cost(t, plan.State(), p.x_r, plan.Control());
+            sum += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * l;
+          }
+          s.cost = sum * horizon / (3.0 * n);
+          const auto solution = oracle.Solve(p.x_o, p.x_r, horizon);
+          s.oracle_cost = solution.converged ? solution.cost
+                                             : std::numeric_limits<double>::quiet_NaN();
+          if (!solution.converged) ++result.oracle_failures;
+          const auto limit =
+              CalculusOfVariationsLimit(weights.problem.cost, System::kPrimitives,
+                                        System::kOrder, p.x_o[0], p.x_r[0], horizon);
+          s.limit_cost = limit ? *limit : std::numeric_limits<double>::quiet_NaN();
+          result.samples.push_back(std::move(s));
+        }
+        return true;
+      });
+  if (!ok) return false;
+  std::vector<double> terminal, ratio, limit_ratio, oracle_limit;
+  for (const auto& s : result.samples) {
+    terminal.push_back(s.terminal_error);
+    ratio.push_back(s.oracle_cost > 0 ? s.cost / s.oracle_cost
+                                      : std::numeric_limits<double>::quiet_NaN());
+    const bool has_limit = std::isfinite(s.limit_cost) && s.limit_cost > 0;
+    limit_ratio.push_back(has_limit ? s.cost / s.limit_cost : std::numeric_limits<double>::quiet_NaN());
+    oracle_limit.push_back(has_limit ? s.oracle_cost / s.limit_cost
+                                     : std::numeric_limits<double>::quiet_NaN());
+  }
+  result.terminal_error = ComputeQuantiles(terminal);
+  result.cost_ratio = ComputeQuantiles(ratio);
+  result.limit_ratio = ComputeQuantiles(limit_ratio);
+  result.oracle_limit_ratio = ComputeQuantiles(oracle_limit);
+  if (!EvaluateResiduals(weights, weights.provenance.config.weights, options.residual_points,
+                         options.seed + 1, &result.residuals, error))
+    return false;
+  *out = std::move(result);
+  return true;
+}
+
+}  // namespace hion::train
