@@ -11,6 +11,7 @@
 
 #include "hion/cost.h"
 #include "hion/hamiltonian.h"
+#include "hion/receding_controller.h"
 #include "hion/systems/damped_pendulum.h"
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
@@ -110,6 +111,28 @@ TYPED_TEST(NoHeapTest, ModelEvaluationAllocatesNothing) {
   double sink = 0.0;
   EXPECT_EQ(AllocationsDuring([&] { EvaluateEverything(model, params, &sink); }), 0);
   EXPECT_EQ(AllocationsDuring([&] { EvaluateEverything(model, paramsf, &sink); }), 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+TYPED_TEST(NoHeapTest, RecedingControllerAllocatesNothing) {
+  using Model = TMano<TypeParam>;
+  const Model model(TypeParam{}, {0}, typename Model::StateGenerator(),
+                    typename Model::CostateGenerator());
+  const std::vector<double> paramsd = testing::RandomParams(model, 2);
+  const std::vector<float> params(paramsd.begin(), paramsd.end());
+  double sink = 0.0;
+  EXPECT_EQ(AllocationsDuring([&] {
+              RecedingController<TManoPlanner<Model, float>> c({&model, params.data(), 2.5f});
+              c.SetReference({0.5f}, 0.0f);
+              c.Observe({1.0f, 0.0f}, 0.0f);
+              std::array<float, 1> u;
+              for (int tick = 0; tick < 6000; ++tick) {  // 6 s at 1 kHz: crosses the horizon
+                c.Command(0.001f * static_cast<float>(tick), &u);
+                sink += u[0];
+              }
+              c.SetReference({-0.5f}, 6.0f);
+            }),
+            0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 

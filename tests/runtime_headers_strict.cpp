@@ -3,6 +3,7 @@
 #include "hion/cost.h"
 #include "hion/initialization.h"
 #include "hion/mlp.h"
+#include "hion/receding_controller.h"
 #include "hion/scalar.h"
 #include "hion/system.h"
 #include "hion/systems/damped_pendulum.h"
@@ -25,6 +26,12 @@ T Exercise(const T* params) {
   T sum = p.Control()[0] + p.Costate()[0] + p.State()[1];
   const hion::Taylor<T, 4> t = hion::Taylor<T, 4>::Variable(T(0.5));
   sum += (tanh(t) + exp(t) / (t + T(2)) + log(t) + sin(t) * cos(t) + pow(t, 3))[4];
+  const hion::TManoPlanner<Model, T> planner(&model, params, T(2.5));
+  hion::RecedingController<hion::TManoPlanner<Model, T>> controller(planner);
+  controller.SetReference({T(0)}, T(0));
+  controller.Observe({T(1), T(0)}, T(0));
+  std::array<T, 1> u;
+  if (controller.Command(T(3), &u) & hion::kStatusBeyondHorizon) sum += u[0];
 #ifdef HION_STRICT_WITH_CERES
   const auto g = hion::HamiltonianGradients(System{}, hion::TrackingAndSpeedCost(), T(0),
                                             {T(1), T(0)}, {T(0)}, {T(1)}, {T(1), T(1)});

@@ -93,15 +93,26 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
   const double seconds_before = state->seconds;
   auto last_checkpoint = Clock::now();
 
-  long total = 0, done = 0;
-  for (std::size_t s = 0; s < config.schedule.size(); ++s) {
-    const long stage_iters = static_cast<long>(config.schedule[s].rounds) * config.schedule[s].iterations;
-    total += stage_iters;
-    if (static_cast<int>(s) < state->stage) done += stage_iters;
-    if (static_cast<int>(s) == state->stage)
-      done += static_cast<long>(state->round) * config.schedule[s].iterations;
-  }
-  const long done_at_start = done;
+  // ETA: remaining iterations of each solver at that solver's measured seconds per iteration
+  // (an LM iteration costs ~20 L-BFGS ones), falling back to the overall rate.
+  double solver_seconds[2] = {0, 0};
+  long solver_iterations[2] = {0, 0};
+  auto eta = [&](int stage, int round, int iteration) {
+    double overall_s = solver_seconds[0] + solver_seconds[1];
+    long overall_n = solver_iterations[0] + solver_iterations[1];
+    double seconds = 0.0;
+    for (int s = stage; s < static_cast<int>(config.schedule.size()); ++s) {
+      const StageSpec& spec = config.schedule[s];
+      long left = static_cast<long>(spec.rounds) * spec.iterations;
+      if (s == stage) left -= static_cast<long>(round) * spec.iterations + iteration;
+      const int k = spec.solver == StageSpec::Solver::kLbfgs ? 0 : 1;
+      const double rate = solver_iterations[k] > 0 ? solver_seconds[k] / solver_iterations[k]
+                          : overall_n > 0           ? overall_s / overall_n
+                                                    : 0.0;
+      seconds += rate * std::max(0L, left);
+    }
+    return seconds;
+  };
 
   std::vector<typename S::Point> points;
   for (int stage = state->stage; stage < static_cast<int>(config.schedule.size()); ++stage) {
@@ -143,9 +154,19 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
         options.max_trust_region_radius = 1e16;
       }
       double radius = state->trust_region_radius;
+      const int solver_kind = spec.solver == StageSpec::Solver::kLbfgs ? 0 : 1;
+      const auto round_start = Clock::now();
+      int iterations_seen = 0;
+      double round_seconds_counted = 0.0;
       auto last_groups = Clock::now() - std::chrono::hours(1);
       ProgressCallback callback([&](const ceres::IterationSummary& it) {
         radius = it.trust_region_radius;
+        if (it.iteration > iterations_seen) {  // fold this round's rate in as it goes
+          solver_seconds[solver_kind] += SecondsSince(round_start) - round_seconds_counted;
+          round_seconds_counted = SecondsSince(round_start);
+          solver_iterations[solver_kind] += it.iteration - iterations_seen;
+          iterations_seen = it.iteration;
+        }
         if (!observer.on_progress) return;
         TrainingProgress p;
         p.stage = stage;
@@ -155,8 +176,7 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
         p.iteration = it.iteration;
         p.cost = it.cost;
         p.elapsed = seconds_before + SecondsSince(start);
-        const long now_done = done + it.iteration - done_at_start;
-        p.eta = now_done > 0 ? SecondsSince(start) / now_done * (total - done - it.iteration) : 0.0;
+        p.eta = eta(stage, round, it.iteration);
         if (std::chrono::duration<double>(Clock::now() - last_groups).count() >=
             observer.progress_seconds) {
           p.groups = GroupReport(setup, horizon, points, state->params.data());
@@ -180,7 +200,6 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
       }
       const int iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
       state->iterations += iterations;
-      done += spec.iterations;
       if (spec.solver == StageSpec::Solver::kLevenbergMarquardt) state->trust_region_radius = radius;
       state->stage = round + 1 < spec.rounds ? stage : stage + 1;
       state->round = round + 1 < spec.rounds ? round + 1 : 0;

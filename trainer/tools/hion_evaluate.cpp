@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   }
   auto line = [](const char* name, const Quantiles& q) {
     if (q.count == 0) std::printf("%-26s n/a\n", name);
-    else std::printf("%-26s median %.4g  p95 %.4g  max %.4g  (n=%d)\n", name, q.median, q.p95, q.max, q.count);
+    else std::printf("%-26s median %.6g  p95 %.6g  max %.6g  (n=%d)\n", name, q.median, q.p95, q.max, q.count);
   };
   std::printf("%s: %s, horizon %g, %d held-out samples (seed %llu), oracle N = %d\n",
               weights_path.c_str(), weights.problem.system.c_str(), weights.problem.horizon,

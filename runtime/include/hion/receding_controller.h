@@ -1,0 +1,233 @@
+// Hion — the receding-horizon controller for firmware loops (paper §4.3–4.4).
+//
+// A Hion controller is an explicit NMPC: one observation x_o at time t_o gives a whole plan
+// x_h(t̂), u_h(t̂) for t̂ = t - t_o in [0, t_f]. Between observations the firmware plays the plan;
+// a new observation restarts it; a reference change before the next observation re-plans from
+// the predicted state (x_o := x_h(t̂), t̂ := 0), as in paper §4.4.
+//
+// The controller is templated on a Planner, so it runs the template T-mano model (TManoPlanner
+// below) and a generated header alike. A Planner provides
+//
+//   using Scalar;                         float or double
+//   static constexpr int kStates, kControls, kReferenced;
+//   Scalar Horizon() const;               t_f
+//   void Plan(Scalar t_hat, const std::array<Scalar, kStates>& x_o,
+//             const std::array<Scalar, kReferenced>& x_r,
+//             std::array<Scalar, kStates>* x_h, std::array<Scalar, kControls>* u_h) const;
+//
+// Guards, reported as Status flags (no exceptions): non-finite observations and references are
+// rejected and the last valid plan continues; a non-finite plan never reaches the actuator (a
+// fallback command does, flagged); t̂ beyond t_f is handled by a chosen policy (flagged);
+// optional actuator limits; observations outside the training box are flagged.
+//
+// Header-only, no heap, no exceptions, no RTTI.
+#ifndef HION_RECEDING_CONTROLLER_H_
+#define HION_RECEDING_CONTROLLER_H_
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "hion/tmano.h"
+
+namespace hion {
+
+/// Bit flags describing what a controller call did. Several may be set at once.
+enum ControllerStatus : std::uint32_t {
+  kStatusOk = 0,
+  kStatusNoPlan = 1u << 0,             ///< no valid observation yet: fallback command
+  kStatusRejectedObservation = 1u << 1,  ///< non-finite observation ignored
+  kStatusRejectedReference = 1u << 2,    ///< non-finite reference ignored
+  kStatusBeyondHorizon = 1u << 3,        ///< t̂ > t_f: the BeyondHorizon policy applied
+  kStatusSaturated = 1u << 4,            ///< command clamped to the actuator limits
+  kStatusFallback = 1u << 5,             ///< the plan was not finite: fallback command
+  kStatusOutOfDistribution = 1u << 6,    ///< observation outside the training box (still used)
+  kStatusTimeReversed = 1u << 7,         ///< t earlier than the last observation: t̂ = 0 used
+  kStatusReplanned = 1u << 8,            ///< the plan restarted from its own prediction
+};
+
+/// What to do when no observation has arrived by the end of the plan (t̂ > t_f).
+enum class BeyondHorizon {
+  kReplanFromPrediction,  ///< x_o := x_h(t_f), t̂ -= t_f: keep receding on the prediction
+  kHoldEnd,               ///< play the plan's end point x_h(t_f), u_h(t_f)
+  kExtrapolate,           ///< evaluate the model beyond t_f (outside its training range)
+};
+
+/// Settings of a RecedingController.
+template <class Scalar, int N, int M>
+struct ControllerOptions {
+  BeyondHorizon beyond_horizon = BeyondHorizon::kReplanFromPrediction;
+  std::array<Scalar, M> fallback{};  ///< command when there is no valid plan
+  std::array<Scalar, M> u_min;       ///< actuator limits (default: none)
+  std::array<Scalar, M> u_max;
+  std::array<Scalar, N> x_min;       ///< training box, for kStatusOutOfDistribution
+  std::array<Scalar, N> x_max;
+  ControllerOptions() {
+    u_min.fill(-std::numeric_limits<Scalar>::infinity());
+    u_max.fill(std::numeric_limits<Scalar>::infinity());
+    x_min.fill(-std::numeric_limits<Scalar>::infinity());
+    x_max.fill(std::numeric_limits<Scalar>::infinity());
+  }
+};
+
+/// Receding-horizon control with a Hion planner (see file comment).
+template <class Planner>
+class RecedingController {
+ public:
+  using Scalar = typename Planner::Scalar;
+  static constexpr int kStates = Planner::kStates;
+  static constexpr int kControls = Planner::kControls;
+  static constexpr int kReferenced = Planner::kReferenced;
+  using State = std::array<Scalar, kStates>;
+  using Control = std::array<Scalar, kControls>;
+  using Reference = std::array<Scalar, kReferenced>;
+  using Options = ControllerOptions<Scalar, kStates, kControls>;
+
+  explicit RecedingController(const Planner& planner, const Options& options = Options())
+      : planner_(planner), options_(options) {}
+
+  /// A measured state at time t: the plan restarts from it.
+  std::uint32_t Observe(const State& x, Scalar t) {
+    if (!AllFinite(x) || !std::isfinite(t)) return kStatusRejectedObservation;
+    std::uint32_t status = kStatusOk;
+    for (int i = 0; i < kStates; ++i)
+      if (x[i] < options_.x_min[i] || x[i] > options_.x_max[i]) status |= kStatusOutOfDistribution;
+    x_o_ = x;
+    t_o_ = t;
+    has_observation_ = true;
+    return status;
+  }
+
+  /// A new reference at time t. With a plan under way, re-plans from the predicted state.
+  std::uint32_t SetReference(const Reference& x_r, Scalar t) {
+    if (!AllFinite(x_r) || !std::isfinite(t)) return kStatusRejectedReference;
+    std::uint32_t status = kStatusOk;
+    if (has_observation_ && has_reference_ && x_r != x_r_) {
+      State x;
+      Control u;
+      status |= Predict(t, &x, &u);
+      if (AllFinite(x)) {
+        x_o_ = x;
+        t_o_ = t;
+        status |= kStatusReplanned;
+      }
+    }
+    x_r_ = x_r;
+    has_reference_ = true;
+    return status;
+  }
+
+  /// The command at time t (the plan's u_h at t̂ = t - t_o), guarded and limited.
+  std::uint32_t Command(Scalar t, Control* u) {
+    State x;
+    std::uint32_t status = Predict(t, &x, u);
+    if (status & (kStatusNoPlan | kStatusFallback)) return status;
+    for (int c = 0; c < kControls; ++c) {
+      if ((*u)[c] < options_.u_min[c]) {
+        (*u)[c] = options_.u_min[c];
+        status |= kStatusSaturated;
+      } else if ((*u)[c] > options_.u_max[c]) {
+        (*u)[c] = options_.u_max[c];
+        status |= kStatusSaturated;
+      }
+    }
+    return status;
+  }
+
+  /// The predicted state and (unlimited) control at time t, with the same guards as Command().
+  std::uint32_t Predict(Scalar t, State* x, Control* u) {
+    if (!has_observation_ || !has_reference_ || !std::isfinite(t)) {
+      *u = options_.fallback;
+      x->fill(std::numeric_limits<Scalar>::quiet_NaN());
+      return kStatusNoPlan;
+    }
+    std::uint32_t status = kStatusOk;
+    Scalar t_hat = t - t_o_;
+    if (t_hat < Scalar(0)) {
+      t_hat = Scalar(0);
+      status |= kStatusTimeReversed;
+    }
+    const Scalar horizon = planner_.Horizon();
+    if (t_hat > horizon) {
+      status |= kStatusBeyondHorizon;
+      switch (options_.beyond_horizon) {
+        case BeyondHorizon::kReplanFromPrediction:
+          while (t_hat > horizon) {  // roll the plan forward one horizon at a time
+            State end;
+            Control u_end;
+            planner_.Plan(horizon, x_o_, x_r_, &end, &u_end);
+            if (!AllFinite(end)) break;
+            x_o_ = end;
+            t_o_ += horizon;
+            t_hat -= horizon;
+            status |= kStatusReplanned;
+          }
+          break;
+        case BeyondHorizon::kHoldEnd:
+          t_hat = horizon;
+          break;
+        case BeyondHorizon::kExtrapolate:
+          break;
+      }
+    }
+    planner_.Plan(t_hat, x_o_, x_r_, x, u);
+    if (!AllFinite(*u)) {
+      *u = options_.fallback;
+      status |= kStatusFallback;
+    }
+    return status;
+  }
+
+  bool has_plan() const { return has_observation_ && has_reference_; }
+  const State& plan_origin() const { return x_o_; }  ///< x_o of the plan under way
+  Scalar plan_time() const { return t_o_; }          ///< t_o of the plan under way
+  const Reference& reference() const { return x_r_; }
+
+ private:
+  template <class A>
+  static bool AllFinite(const A& a) {
+    for (const auto& v : a)
+      if (!std::isfinite(v)) return false;
+    return true;
+  }
+
+  Planner planner_;
+  Options options_;
+  State x_o_{};
+  Reference x_r_{};
+  Scalar t_o_ = Scalar(0);
+  bool has_observation_ = false;
+  bool has_reference_ = false;
+};
+
+/// A Planner over the template T-mano model and a flat weights array (not owned).
+template <class Model, class S>
+class TManoPlanner {
+ public:
+  using Scalar = S;
+  static constexpr int kStates = Model::kStates;
+  static constexpr int kControls = Model::kControls;
+  static constexpr int kReferenced = Model::kReferenced;
+
+  TManoPlanner(const Model* model, const Scalar* params, Scalar horizon)
+      : model_(model), params_(params), horizon_(horizon) {}
+
+  Scalar Horizon() const { return horizon_; }
+  void Plan(Scalar t_hat, const std::array<Scalar, kStates>& x_o,
+            const std::array<Scalar, kReferenced>& x_r, std::array<Scalar, kStates>* x_h,
+            std::array<Scalar, kControls>* u_h) const {
+    const auto p = model_->template Evaluate<Model::kOrder, false>(params_, t_hat, x_o, x_r);
+    *x_h = p.State();
+    *u_h = p.Control();
+  }
+
+ private:
+  const Model* model_;
+  const Scalar* params_;
+  Scalar horizon_;
+};
+
+}  // namespace hion
+
+#endif  // HION_RECEDING_CONTROLLER_H_

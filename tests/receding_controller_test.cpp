@@ -1,0 +1,148 @@
+// RecedingController: plan playback, re-planning on a reference change from the prediction,
+// and every guard, against the planner itself as the oracle.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "hion/receding_controller.h"
+#include "hion/systems/van_der_pol.h"
+#include "test_support.h"
+
+namespace hion {
+namespace {
+
+using Model = TMano<VanDerPol>;
+
+class RecedingControllerTest : public ::testing::Test {
+ protected:
+  RecedingControllerTest()
+      : model_(VanDerPol{}, {0}, Model::StateGenerator(), Model::CostateGenerator()),
+        params_(testing::RandomParams(model_, 17)),
+        planner_(&model_, params_.data(), 2.5) {}
+  Model model_;
+  std::vector<double> params_;
+  TManoPlanner<Model, double> planner_;
+};
+
+TEST_F(RecedingControllerTest, PlaysThePlanBetweenObservations) {
+  RecedingController<TManoPlanner<Model, double>> c(planner_);
+  EXPECT_EQ(c.SetReference({0.5}, 0.0), kStatusOk);
+  EXPECT_EQ(c.Observe({1.0, -0.2}, 10.0), kStatusOk);
+  for (double t : {10.0, 10.3, 11.7, 12.5}) {
+    std::array<double, 1> u;
+    EXPECT_EQ(c.Command(t, &u), kStatusOk);
+    std::array<double, 2> x_expected;
+    std::array<double, 1> u_expected;
+    planner_.Plan(t - 10.0, {1.0, -0.2}, {0.5}, &x_expected, &u_expected);
+    EXPECT_EQ(u[0], u_expected[0]);
+  }
+}
+
+TEST_F(RecedingControllerTest, ReferenceChangeReplansFromThePrediction) {
+  RecedingController<TManoPlanner<Model, double>> c(planner_);
+  c.SetReference({0.5}, 0.0);
+  c.Observe({1.0, -0.2}, 0.0);
+  std::array<double, 2> predicted;
+  std::array<double, 1> u_before;
+  planner_.Plan(0.8, {1.0, -0.2}, {0.5}, &predicted, &u_before);
+  EXPECT_EQ(c.SetReference({-1.0}, 0.8), kStatusReplanned);
+  EXPECT_EQ(c.plan_origin(), predicted);
+  EXPECT_EQ(c.plan_time(), 0.8);
+  std::array<double, 1> u;
+  c.Command(1.1, &u);
+  std::array<double, 2> x_expected;
+  std::array<double, 1> u_expected;
+  planner_.Plan(1.1 - 0.8, predicted, {-1.0}, &x_expected, &u_expected);
+  EXPECT_EQ(u[0], u_expected[0]);
+  // The same reference again changes nothing.
+  EXPECT_EQ(c.SetReference({-1.0}, 1.0), kStatusOk);
+  EXPECT_EQ(c.plan_time(), 0.8);
+}
+
+TEST_F(RecedingControllerTest, RejectsNonFiniteInputsAndKeepsThePlan) {
+  RecedingController<TManoPlanner<Model, double>> c(planner_);
+  std::array<double, 1> u;
+  EXPECT_EQ(c.Command(0.0, &u), kStatusNoPlan);
+  EXPECT_EQ(u[0], 0.0);  // the fallback
+  c.SetReference({0.5}, 0.0);
+  c.Observe({1.0, -0.2}, 0.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(c.Observe({nan, 0.0}, 0.5), kStatusRejectedObservation);
+  EXPECT_EQ(c.Observe({0.0, 0.0}, std::numeric_limits<double>::infinity()),
+            kStatusRejectedObservation);
+  EXPECT_EQ(c.SetReference({nan}, 0.5), kStatusRejectedReference);
+  std::array<double, 2> x_expected;
+  std::array<double, 1> u_expected;
+  planner_.Plan(0.7, {1.0, -0.2}, {0.5}, &x_expected, &u_expected);
+  EXPECT_EQ(c.Command(0.7, &u), kStatusOk);
+  EXPECT_EQ(u[0], u_expected[0]);
+}
+
+TEST_F(RecedingControllerTest, LimitsTheCommandAndFlagsOutOfDistribution) {
+  ControllerOptions<double, 2, 1> options;
+  options.u_min = {-0.01};
+  options.u_max = {0.01};
+  options.x_min = {-5.0, -3.0};
+  options.x_max = {5.0, 3.0};
+  RecedingController<TManoPlanner<Model, double>> c(planner_, options);
+  c.SetReference({0.0}, 0.0);
+  EXPECT_EQ(c.Observe({7.0, 0.0}, 0.0), kStatusOutOfDistribution);
+  std::array<double, 1> u;
+  const auto status = c.Command(0.5, &u);
+  EXPECT_TRUE(status & kStatusSaturated);
+  EXPECT_LE(std::abs(u[0]), 0.01);
+}
+
+TEST_F(RecedingControllerTest, BeyondTheHorizonPolicies) {
+  ControllerOptions<double, 2, 1> options;
+  options.beyond_horizon = BeyondHorizon::kHoldEnd;
+  RecedingController<TManoPlanner<Model, double>> hold(planner_, options);
+  hold.SetReference({0.5}, 0.0);
+  hold.Observe({1.0, -0.2}, 0.0);
+  std::array<double, 1> u;
+  std::array<double, 2> x_end;
+  std::array<double, 1> u_end;
+  planner_.Plan(2.5, {1.0, -0.2}, {0.5}, &x_end, &u_end);
+  EXPECT_EQ(hold.Command(3.4, &u), kStatusBeyondHorizon);
+  EXPECT_EQ(u[0], u_end[0]);
+
+  RecedingController<TManoPlanner<Model, double>> recede(planner_);
+  recede.SetReference({0.5}, 0.0);
+  recede.Observe({1.0, -0.2}, 0.0);
+  EXPECT_EQ(recede.Command(3.4, &u), kStatusBeyondHorizon | kStatusReplanned);
+  EXPECT_EQ(recede.plan_origin(), x_end);  // the new plan starts where the old one ended
+  EXPECT_EQ(recede.plan_time(), 2.5);
+  std::array<double, 2> x;
+  std::array<double, 1> u_expected;
+  planner_.Plan(3.4 - 2.5, x_end, {0.5}, &x, &u_expected);
+  EXPECT_EQ(u[0], u_expected[0]);
+}
+
+// A planner whose plan is not finite: the actuator must get the fallback.
+struct BrokenPlanner {
+  using Scalar = float;
+  static constexpr int kStates = 2, kControls = 1, kReferenced = 1;
+  float Horizon() const { return 1.0f; }
+  void Plan(float, const std::array<float, 2>&, const std::array<float, 1>&,
+            std::array<float, 2>* x, std::array<float, 1>* u) const {
+    *x = {0.0f, 0.0f};
+    *u = {std::numeric_limits<float>::quiet_NaN()};
+  }
+};
+
+TEST(RecedingControllerGuardTest, NonFinitePlanGivesTheFallback) {
+  ControllerOptions<float, 2, 1> options;
+  options.fallback = {0.25f};
+  RecedingController<BrokenPlanner> c(BrokenPlanner{}, options);
+  c.SetReference({0.0f}, 0.0f);
+  c.Observe({0.0f, 0.0f}, 0.0f);
+  std::array<float, 1> u;
+  EXPECT_EQ(c.Command(0.5f, &u), kStatusFallback);
+  EXPECT_EQ(u[0], 0.25f);
+  EXPECT_EQ(c.Command(-1.0f, &u), kStatusFallback | kStatusTimeReversed);
+}
+
+}  // namespace
+}  // namespace hion
