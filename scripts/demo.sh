@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job, end to end: installs missing Debian packages, builds, and runs the demo.
-# Today: evaluates a T-mano controller for the Van der Pol oscillator and prints its plan.
+# Today: loads the shipped double-integrator controller, prints the plan it predicts from one
+# observation, and compares its open-loop cost with the direct-transcription optimum.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh

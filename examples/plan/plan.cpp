@@ -1,28 +1,27 @@
-// hion-plan: evaluates a T-mano controller for the Van der Pol oscillator and prints the plan
-// it predicts from one observation: state, velocity, acceleration, control, and co-state over
-// the horizon, with the residual of the plant's ODE along the plan.
+// hion-plan: loads a trained T-mano controller and prints the plan it predicts from one
+// observation: state, velocity, acceleration, control and co-state over the horizon, with the
+// residual of the plant's own ODE along the plan (zero by construction of T-mano).
 //
-// Until trained weights ship (weights/), the model has deterministic random weights: the plan
-// is not optimal, but it shows what the runtime computes and that the T-mano structure holds
-// (the initial condition exactly, the ODE to rounding) whatever the weights.
+//   hion-plan [WEIGHTS.json] [--x0 Q] [--v0 V] [--ref R] [--steps N]
 //
-//   hion-plan [--seed N] [--x0 Q] [--v0 V] [--ref R] [--horizon T] [--steps N]
+// Default weights: weights/vdp-compare.json next to the source tree.
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
 
-#include "hion/initialization.h"
-#include "hion/systems/van_der_pol.h"
-#include "hion/tmano.h"
+#include "hion/train/direct_transcription.h"
+#include "hion/train/json_io.h"
+#include "hion/train/setup.h"
 
 namespace {
 
 struct Options {
-  unsigned long long seed = 1;
-  double x0 = 1.0, v0 = 0.0, ref = -0.5, horizon = 2.5;
+  std::string weights = HION_DEFAULT_WEIGHTS;
+  double x0 = 1.0, v0 = 0.0, ref = -0.5;
   int steps = 10;
 };
 
@@ -34,58 +33,101 @@ bool ParseDouble(const char* text, double* out) {
 
 int Usage(const char* message) {
   std::fprintf(stderr,
-               "hion-plan: %s\nusage: hion-plan [--seed N] [--x0 Q] [--v0 V] [--ref R] "
-               "[--horizon T] [--steps N]\n",
+               "hion-plan: %s\nusage: hion-plan [WEIGHTS.json] [--x0 Q] [--v0 V] [--ref R] "
+               "[--steps N]\n",
                message);
   return 2;
+}
+
+template <class Setup>
+int PrintPlan(const Setup& setup, const hion::train::WeightsFile& w, const Options& opt) {
+  const auto& model = *setup.model;
+  std::vector<double> params = w.state_params;
+  params.insert(params.end(), w.costate_params.begin(), w.costate_params.end());
+  const double horizon = w.problem.horizon;
+  std::printf("# %s: T-mano plan for %s, horizon %g, %d parameters\n", opt.weights.c_str(),
+              w.problem.system.c_str(), horizon, model.num_params());
+  std::printf("# observed x_o = (%g, %g), reference x_r = %g\n", opt.x0, opt.v0, opt.ref);
+  std::printf("%8s %12s %12s %12s %12s %12s %12s %10s\n", "t_hat", "x", "x'", "x''", "u",
+              "lambda0", "lambda1", "ode_resid");
+  const std::array<double, 2> x_o{opt.x0, opt.v0};
+  const std::array<double, 1> x_r{opt.ref};
+  for (int s = 0; s <= opt.steps; ++s) {
+    const double t = horizon * s / opt.steps;
+    const auto p = model.template Evaluate<2>(params.data(), t, x_o, x_r);
+    const auto x = p.State();
+    const auto u = p.Control();
+    const auto lambda = p.Costate();
+    const double acceleration = p.primitive[0].derivative(2);
+    const double residual = acceleration - model.system().Dynamics(t, x, u)[1];
+    std::printf("%8.3f %12.6f %12.6f %12.6f %12.6f %12.6f %12.6f %10.2e\n", t, x[0], x[1],
+                acceleration, u[0], lambda[0], lambda[1], residual);
+  }
+  // The plan's open-loop cost (Simpson) against the direct-transcription optimum.
+  const int n = 4000;
+  double sum = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = horizon * i / n;
+    const auto p = model.template Evaluate<2, false>(params.data(), t, x_o, x_r);
+    sum += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * setup.cost(t, p.State(), x_r, p.Control());
+  }
+  const double j_plan = sum * horizon / (3.0 * n);
+  using System = std::decay_t<decltype(model.system())>;
+  hion::train::TranscriptionOptions dt;
+  dt.intervals = 400;
+  const auto optimum =
+      hion::train::DirectTranscription<System, typename Setup::Cost>(model.system(), setup.cost, dt)
+          .Solve(x_o, x_r, horizon);
+  if (optimum.converged)
+    std::printf("# open-loop cost of the plan J_h = %.6g; direct-transcription optimum (N = 400) "
+                "J* = %.6g; J_h / J* = %.4f\n", j_plan, optimum.cost, j_plan / optimum.cost);
+  else
+    std::printf("# open-loop cost of the plan J_h = %.6g (optimum not found: %s)\n", j_plan,
+                optimum.message.c_str());
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Options opt;
+  bool weights_given = false;
   for (int i = 1; i < argc; ++i) {
     const char* flag = argv[i];
+    if (flag[0] != '-') {
+      if (weights_given) return Usage("more than one weights file given");
+      opt.weights = flag;
+      weights_given = true;
+      continue;
+    }
     if (i + 1 >= argc) return Usage("every option takes a value");
-    const char* value = argv[++i];
     double number = 0.0;
-    if (!ParseDouble(value, &number)) return Usage("option values must be finite numbers");
-    if (!std::strcmp(flag, "--seed")) opt.seed = static_cast<unsigned long long>(number);
-    else if (!std::strcmp(flag, "--x0")) opt.x0 = number;
+    if (!ParseDouble(argv[++i], &number)) return Usage("option values must be finite numbers");
+    if (!std::strcmp(flag, "--x0")) opt.x0 = number;
     else if (!std::strcmp(flag, "--v0")) opt.v0 = number;
     else if (!std::strcmp(flag, "--ref")) opt.ref = number;
-    else if (!std::strcmp(flag, "--horizon") && number > 0) opt.horizon = number;
-    else if (!std::strcmp(flag, "--steps") && number >= 1) opt.steps = static_cast<int>(number);
+    else if (!std::strcmp(flag, "--steps") && number >= 1 && number <= 1e6) opt.steps = static_cast<int>(number);
     else return Usage("unknown option or value out of range");
   }
-
-  using Model = hion::TMano<hion::VanDerPol>;
-  const hion::VanDerPol plant{};
-  const Model model(plant, {0}, Model::StateGenerator(), Model::CostateGenerator());
-  std::vector<double> params(static_cast<std::size_t>(model.num_params()));
-  hion::InitializeUniform(model.state_generator(), opt.seed, params.data());
-  hion::InitializeUniform(model.costate_generator(), opt.seed + 1,
-                          params.data() + model.costate_offset());
-
-  std::printf("# T-mano plan, Van der Pol (mu = %g), %d parameters, seed %llu (untrained)\n",
-              plant.mu, model.num_params(), opt.seed);
-  std::printf("# observed x_o = (%g, %g), reference x_r = %g, horizon %g\n", opt.x0, opt.v0,
-              opt.ref, opt.horizon);
-  std::printf("%8s %12s %12s %12s %12s %12s %12s %10s\n", "t_hat", "x", "x'", "x''", "u",
-              "lambda0", "lambda1", "ode_resid");
-  const std::array<double, 2> x_o{opt.x0, opt.v0};
-  const std::array<double, 1> x_r{opt.ref};
-  for (int s = 0; s <= opt.steps; ++s) {
-    const double t = opt.horizon * s / opt.steps;
-    const auto p = model.Evaluate<2>(params.data(), t, x_o, x_r);
-    const auto x = p.State();
-    const auto u = p.Control();
-    const auto lambda = p.Costate();
-    const double acceleration = p.primitive[0].derivative(2);
-    // The plant's own dynamics along the plan: x'' - f_1(x, u) is zero by construction.
-    const double residual = acceleration - plant.Dynamics(t, x, u)[1];
-    std::printf("%8.3f %12.6f %12.6f %12.6f %12.6f %12.6f %12.6f %10.2e\n", t, x[0], x[1],
-                acceleration, u[0], lambda[0], lambda[1], residual);
+  hion::train::WeightsFile w;
+  std::string error;
+  if (!hion::train::LoadWeightsFile(opt.weights, &w, &error)) {
+    std::fprintf(stderr, "hion-plan: error: %s\n", error.c_str());
+    return 1;
   }
-  return 0;
+  if (w.problem.sampling.observed.size() != 2) {
+    std::fprintf(stderr, "hion-plan: error: only second-order systems with two states are printed\n");
+    return 1;
+  }
+  int status = 1;
+  const bool ok = hion::train::WithSetup(w.problem, w.state_network, w.costate_network, &error,
+                                         [&](const auto& setup) {
+                                           status = PrintPlan(setup, w, opt);
+                                           return true;
+                                         });
+  if (!ok) {
+    std::fprintf(stderr, "hion-plan: error: %s\n", error.c_str());
+    return 1;
+  }
+  return status;
 }

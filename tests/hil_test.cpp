@@ -1,0 +1,102 @@
+// Host hardware-in-the-loop: the shipped controllers in closed loop with the plant integrated
+// finely (RK4, 0.1 ms), the controller ticking at 1 kHz with a zero-order-hold command and
+// observations every Δ. Assertions are on the plant's own trajectory.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "hion/receding_controller.h"
+#include "hion/sim/closed_loop.h"
+#include "hion/train/json_io.h"
+#include "hion/train/setup.h"
+
+namespace hion {
+namespace {
+
+template <class System>
+struct LoadedModel {
+  using Setup = train::Setup<System>;
+  Setup setup;
+  std::vector<double> params;
+  double horizon = 0.0;
+};
+
+template <class System>
+LoadedModel<System> Load(const std::string& name) {
+  LoadedModel<System> m;
+  train::WeightsFile w;
+  std::string error;
+  EXPECT_TRUE(train::LoadWeightsFile(std::string(HION_WEIGHTS_DIR) + "/" + name + ".json", &w, &error))
+      << error;
+  EXPECT_EQ(w.problem.system, System::kName);
+  EXPECT_TRUE(m.setup.Build(w.problem, w.state_network, w.costate_network, &error)) << error;
+  m.params = w.state_params;
+  m.params.insert(m.params.end(), w.costate_params.begin(), w.costate_params.end());
+  m.horizon = w.problem.horizon;
+  return m;
+}
+
+/// |x_0 - x_r| at the last tick before `time`.
+template <class Result>
+double ErrorJustBefore(const Result& r, double time) {
+  const auto* last = &r.trace.front();
+  for (const auto& s : r.trace) {
+    if (s.t >= time - 1e-9) break;
+    last = &s;
+  }
+  return std::abs(last->x[0] - last->x_r[0]);
+}
+
+// Paper Fig. 5: the double integrator observed every t_f = 2 s; the reference drops to 0 at
+// t = 15, between observations, and the controller re-plans from its prediction.
+TEST(HilTest, DoubleIntegratorReferenceChangeBetweenObservations) {
+  auto m = Load<DoubleIntegrator>("double-integrator");
+  using Model = typename LoadedModel<DoubleIntegrator>::Setup::Model;
+  TManoPlanner<Model, double> planner(&*m.setup.model, m.params.data(), m.horizon);
+  RecedingController<TManoPlanner<Model, double>> controller(planner);
+  sim::LoopOptions<1> options;
+  options.duration = 20.0;
+  options.sample_ticks = 2000;  // Δ = 2 s
+  options.references = {{0.0, {2.0}}, {15.0, {0.0}}};
+  const auto r = sim::SimulateLoop(DoubleIntegrator{}, m.setup.cost, controller, {0.0, 0.0}, options);
+  ASSERT_TRUE(r.finite);
+  EXPECT_LE(ErrorJustBefore(r, 15.0), 0.02);
+  EXPECT_LE(ErrorJustBefore(r, 20.0 + 1e-3), 0.02);
+  bool replanned_at_15 = false;
+  for (const auto& s : r.trace)
+    if (std::abs(s.t - 15.0) < 1e-9) replanned_at_15 = s.replanned && !s.observed;
+  EXPECT_TRUE(replanned_at_15);
+}
+
+// The paper's comparison scenario (Table 1): Van der Pol from (1, 0), x_r 0 -> -0.5 (5 s) ->
+// 0.75 (10 s) -> 1.0 (15 s), with vdp-compare. After each step the plant must be within 0.02 of
+// the reference before the next one.
+class ComparisonScenarioTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(ComparisonScenarioTest, TracksEveryStep) {
+  auto m = Load<VanDerPol>("vdp-compare");
+  using Model = typename LoadedModel<VanDerPol>::Setup::Model;
+  TManoPlanner<Model, double> planner(&*m.setup.model, m.params.data(), m.horizon);
+  RecedingController<TManoPlanner<Model, double>> controller(planner);
+  sim::LoopOptions<1> options;
+  options.duration = 20.0;
+  options.sample_ticks = GetParam();
+  options.references = {{0.0, {0.0}}, {5.0, {-0.5}}, {10.0, {0.75}}, {15.0, {1.0}}};
+  const auto r = sim::SimulateLoop(VanDerPol{}, m.setup.cost, controller, {1.0, 0.0}, options);
+  ASSERT_TRUE(r.finite);
+  for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3})
+    EXPECT_LE(ErrorJustBefore(r, next), 0.02) << "before t = " << next;
+  RecordProperty("J", std::to_string(r.cost));
+  RecordProperty("tracking", std::to_string(r.tracking));
+  std::printf("Δ = %g s: J = %.4f, ∫(x0 - x_r)² = %.4f, max|u| = %.3g\n",
+              GetParam() * options.tick, r.cost, r.tracking, r.max_abs_u);
+}
+
+INSTANTIATE_TEST_SUITE_P(SamplingPeriods, ComparisonScenarioTest,
+                         ::testing::Values(500 /* 0.5 s */, 2500 /* t_f */),
+                         [](const auto& info) { return "ticks" + std::to_string(info.param); });
+
+}  // namespace
+}  // namespace hion
