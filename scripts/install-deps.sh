@@ -8,7 +8,7 @@
 # needed) or through sudo when it is available.
 set -euo pipefail
 
-core=(g++ cmake ninja-build pkg-config libeigen3-dev libceres-dev nlohmann-json3-dev
+core=(g++ clang cmake ninja-build pkg-config libeigen3-dev libceres-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev)
 cross=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm)
 

@@ -1,0 +1,43 @@
+# Hion — configures and builds a cross sub-build (cmake -P; used by hion_add_cross_build()).
+#   -DSOURCE_DIR=<project> -DBINARY_DIR=<dir> -DTOOLCHAIN_FILE=<file>
+#   [-DGENERATOR=<gen>] [-DMAKE_PROGRAM=<exe>] [-DBUILD_TYPE=Release] [-DJOBS=2]
+#   [-DCMAKE_ARGS=<arg>|<arg>|...]   further -D options of the sub-build, '|'-separated
+cmake_minimum_required(VERSION 3.20)
+foreach(v SOURCE_DIR BINARY_DIR TOOLCHAIN_FILE)
+  if(NOT ${v})
+    message(FATAL_ERROR "HionCrossBuild.cmake: -D${v}= is required")
+  endif()
+endforeach()
+if(NOT BUILD_TYPE)
+  set(BUILD_TYPE Release)
+endif()
+if(NOT JOBS)
+  set(JOBS 2)
+endif()
+set(args -S "${SOURCE_DIR}" -B "${BINARY_DIR}" "-DCMAKE_TOOLCHAIN_FILE=${TOOLCHAIN_FILE}"
+         "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}")
+if(NOT EXISTS "${BINARY_DIR}/CMakeCache.txt")
+  if(GENERATOR)
+    list(APPEND args -G "${GENERATOR}")
+  endif()
+  if(MAKE_PROGRAM)
+    list(APPEND args "-DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM}")
+  endif()
+endif()
+string(REPLACE "|" ";" extra "${CMAKE_ARGS}")
+foreach(a IN LISTS extra)
+  if(NOT a STREQUAL "")
+    list(APPEND args "${a}")
+  endif()
+endforeach()
+
+message(STATUS "cross build: cmake ${args}")
+execute_process(COMMAND "${CMAKE_COMMAND}" ${args} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "configuring the cross build of ${SOURCE_DIR} in ${BINARY_DIR} failed (${rc})")
+endif()
+execute_process(COMMAND "${CMAKE_COMMAND}" --build "${BINARY_DIR}" --parallel ${JOBS}
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "building the cross build in ${BINARY_DIR} failed (${rc})")
+endif()

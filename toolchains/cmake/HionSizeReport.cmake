@@ -1,0 +1,30 @@
+# Hion — flash and RAM of a firmware image from arm-none-eabi-size (cmake -P; POST_BUILD step of
+# hion_add_firmware()).   -DSIZE=<arm-none-eabi-size> -DIMAGE=<elf> -DOUTPUT=<txt>
+#
+# flash = .text (+ .rodata, vectors, exidx, init arrays) + .data's initial values;
+# RAM   = .data + .bss, where .bss includes the reserved .heap and .stack sections.
+cmake_minimum_required(VERSION 3.20)
+execute_process(COMMAND "${SIZE}" -A -d "${IMAGE}" OUTPUT_VARIABLE sysv RESULT_VARIABLE rc)
+execute_process(COMMAND "${SIZE}" -B -d "${IMAGE}" OUTPUT_VARIABLE berkeley RESULT_VARIABLE rc2)
+if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0)
+  message(FATAL_ERROR "${SIZE} ${IMAGE} failed")
+endif()
+string(REGEX MATCH "\n[ \t]*([0-9]+)[ \t]+([0-9]+)[ \t]+([0-9]+)" _ "${berkeley}")
+set(text ${CMAKE_MATCH_1})
+set(data ${CMAKE_MATCH_2})
+set(bss ${CMAKE_MATCH_3})
+set(stack 0)
+set(heap 0)
+if(sysv MATCHES "\n\\.stack[ \t]+([0-9]+)")
+  set(stack ${CMAKE_MATCH_1})
+endif()
+if(sysv MATCHES "\n\\.heap[ \t]+([0-9]+)")
+  set(heap ${CMAKE_MATCH_1})
+endif()
+math(EXPR flash "${text} + ${data}")
+math(EXPR ram "${data} + ${bss}")
+math(EXPR static_ram "${ram} - ${stack} - ${heap}")
+get_filename_component(name "${IMAGE}" NAME)
+set(summary "${name}: flash ${flash} bytes (text ${text} + data ${data}); RAM ${ram} bytes (data ${data} + bss ${bss}, of which stack ${stack} incl. 256-byte guard, heap ${heap}; static data ${static_ram})")
+file(WRITE "${OUTPUT}" "${summary}\n\n${berkeley}\n${sysv}")
+message(STATUS "${summary}")
