@@ -55,7 +55,9 @@ TEST(HilTest, DoubleIntegratorReferenceChangeBetweenObservations) {
   auto m = Load<DoubleIntegrator>("double-integrator");
   using Model = typename LoadedModel<DoubleIntegrator>::Setup::Model;
   TManoPlanner<Model, double> planner(&*m.setup.model, m.params.data(), m.horizon);
-  RecedingController<TManoPlanner<Model, double>> controller(planner);
+  ControllerOptions<double, 2, 1> controller_options;
+  controller_options.hold = 1e-3;  // the tick
+  RecedingController<TManoPlanner<Model, double>> controller(planner, controller_options);
   sim::LoopOptions<1> options;
   options.duration = 20.0;
   options.sample_ticks = 2000;  // Δ = 2 s
@@ -79,7 +81,9 @@ TEST_P(ComparisonScenarioTest, TracksEveryStep) {
   auto m = Load<VanDerPol>("vdp-compare");
   using Model = typename LoadedModel<VanDerPol>::Setup::Model;
   TManoPlanner<Model, double> planner(&*m.setup.model, m.params.data(), m.horizon);
-  RecedingController<TManoPlanner<Model, double>> controller(planner);
+  ControllerOptions<double, 2, 1> controller_options;
+  controller_options.hold = 1e-3;  // the tick
+  RecedingController<TManoPlanner<Model, double>> controller(planner, controller_options);
   sim::LoopOptions<1> options;
   options.duration = 20.0;
   options.sample_ticks = GetParam();
@@ -92,6 +96,26 @@ TEST_P(ComparisonScenarioTest, TracksEveryStep) {
   RecordProperty("tracking", std::to_string(r.tracking));
   std::printf("Δ = %g s: J = %.4f, ∫(x0 - x_r)² = %.4f, max|u| = %.3g\n",
               GetParam() * options.tick, r.cost, r.tracking, r.max_abs_u);
+}
+
+// Observed every tick ("real time"): the paper's tracker did not reach the reference this way.
+// Only finiteness is asserted; the figures are printed for the record.
+TEST(ComparisonScenarioRealTimeTest, ObservedEveryTick) {
+  auto m = Load<VanDerPol>("vdp-compare");
+  using Model = typename LoadedModel<VanDerPol>::Setup::Model;
+  TManoPlanner<Model, double> planner(&*m.setup.model, m.params.data(), m.horizon);
+  ControllerOptions<double, 2, 1> controller_options;
+  controller_options.hold = 1e-3;
+  RecedingController<TManoPlanner<Model, double>> controller(planner, controller_options);
+  sim::LoopOptions<1> options;
+  options.sample_ticks = 1;
+  options.references = {{0.0, {0.0}}, {5.0, {-0.5}}, {10.0, {0.75}}, {15.0, {1.0}}};
+  const auto r = sim::SimulateLoop(VanDerPol{}, m.setup.cost, controller, {1.0, 0.0}, options);
+  ASSERT_TRUE(r.finite);
+  std::printf("Δ = 1 tick: J = %.4f, ∫(x0 - x_r)² = %.4f, max|u| = %.3g; error before steps:",
+              r.cost, r.tracking, r.max_abs_u);
+  for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3}) std::printf(" %.4f", ErrorJustBefore(r, next));
+  std::printf("\n");
 }
 
 INSTANTIATE_TEST_SUITE_P(SamplingPeriods, ComparisonScenarioTest,

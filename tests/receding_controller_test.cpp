@@ -120,6 +120,20 @@ TEST_F(RecedingControllerTest, BeyondTheHorizonPolicies) {
   EXPECT_EQ(u[0], u_expected[0]);
 }
 
+TEST_F(RecedingControllerTest, HoldEvaluatesThePlanAtTheMiddleOfTheHold) {
+  ControllerOptions<double, 2, 1> options;
+  options.hold = 1e-3;
+  RecedingController<TManoPlanner<Model, double>> c(planner_, options);
+  c.SetReference({0.5}, 0.0);
+  c.Observe({1.0, -0.2}, 0.0);
+  std::array<double, 1> u;
+  c.Command(0.1, &u);
+  std::array<double, 2> x;
+  std::array<double, 1> u_mid;
+  planner_.Plan(0.1 + 0.5e-3, {1.0, -0.2}, {0.5}, &x, &u_mid);
+  EXPECT_EQ(u[0], u_mid[0]);
+}
+
 // A planner whose plan is not finite: the actuator must get the fallback.
 struct BrokenPlanner {
   using Scalar = float;

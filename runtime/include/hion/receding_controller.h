@@ -63,6 +63,11 @@ struct ControllerOptions {
   std::array<Scalar, M> u_max;
   std::array<Scalar, N> x_min;       ///< training box, for kStatusOutOfDistribution
   std::array<Scalar, N> x_max;
+  /// How long the actuator holds each command (the firmware tick), or 0. With a hold h, the
+  /// command at t is the plan at t + h/2: the midpoint rule, so that the held command moves the
+  /// plant as the plan's own varying u_h would to O(h^3) per tick instead of O(h^2) — which
+  /// matters right after an observation, where the optimal u_h changes fast.
+  Scalar hold = Scalar(0);
   ControllerOptions() {
     u_min.fill(-std::numeric_limits<Scalar>::infinity());
     u_max.fill(std::numeric_limits<Scalar>::infinity());
@@ -118,10 +123,11 @@ class RecedingController {
     return status;
   }
 
-  /// The command at time t (the plan's u_h at t̂ = t - t_o), guarded and limited.
+  /// The command at time t (the plan's u_h at t̂ = t - t_o, or at its middle t̂ + hold/2 when
+  /// the options set a hold), guarded and limited.
   std::uint32_t Command(Scalar t, Control* u) {
     State x;
-    std::uint32_t status = Predict(t, &x, u);
+    std::uint32_t status = Predict(t + options_.hold / Scalar(2), &x, u);
     if (status & (kStatusNoPlan | kStatusFallback)) return status;
     for (int c = 0; c < kControls; ++c) {
       if ((*u)[c] < options_.u_min[c]) {

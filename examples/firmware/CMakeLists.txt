@@ -1,0 +1,64 @@
+# Hion firmware example: the comparison scenario as a firmware loop (main.cpp), with the
+# generated float controller for weights/vdp-compare.json.
+#
+# Two roles, like examples/firmware-smoke:
+#  - cross build (a project of its own), given the generated header's folder:
+#      cmake -S examples/firmware -B /tmp/fw-m4f -G Ninja \
+#            -DCMAKE_TOOLCHAIN_FILE=$PWD/toolchains/arm-cortex-m4f.cmake \
+#            -DHION_CONTROLLER_INCLUDE_DIR=<host build>/examples/firmware/hion_generated/vdp_compare_controller
+#      cmake --build /tmp/fw-m4f && toolchains/qemu-run.sh /tmp/fw-m4f/hion_firmware.elf
+#  - inside the host build: generates the header (hion_add_controller), builds the host program
+#    hion-firmware-host, and registers CTest fixtures that cross-build this folder for m4f and m7,
+#    run it under QEMU and compare its trajectory with the host's (1e-4 relative).
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  cmake_minimum_required(VERSION 3.20)
+  project(hion_firmware C CXX)
+  if(NOT CMAKE_CROSSCOMPILING)
+    message(FATAL_ERROR "this is the cross build of the firmware example: configure with "
+      "-DCMAKE_TOOLCHAIN_FILE=<hion>/toolchains/arm-cortex-m4f.cmake (or arm-cortex-m7.cmake)")
+  endif()
+  if(NOT HION_CONTROLLER_INCLUDE_DIR OR NOT EXISTS "${HION_CONTROLLER_INCLUDE_DIR}/vdp_compare_controller.hpp")
+    message(FATAL_ERROR "HION_CONTROLLER_INCLUDE_DIR must name the folder of the generated "
+      "vdp_compare_controller.hpp (hion-codegen weights/vdp-compare.json --scalar float "
+      "--namespace vdp_compare -o DIR/vdp_compare_controller.hpp)")
+  endif()
+  if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  enable_testing()
+  include(../../toolchains/HionFirmware.cmake)
+  hion_firmware_import_runtime()
+  foreach(period 500 2500)
+    hion_add_firmware(hion_firmware_${period} SOURCES main.cpp LINK_LIBRARIES hion::runtime
+                      INCLUDE_DIRECTORIES ${HION_CONTROLLER_INCLUDE_DIR}
+                      COMPILE_DEFINITIONS HION_SAMPLE_TICKS=${period}
+                      COMPILE_OPTIONS -Wall -Wextra -Werror PRINTF_FLOAT TIMEOUT 300)
+  endforeach()
+else()
+  include(${PROJECT_SOURCE_DIR}/toolchains/HionFirmware.cmake)
+  hion_add_controller(vdp_compare_controller WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json
+                      SCALAR float NAMESPACE vdp_compare)
+  foreach(period 500 2500)
+    add_executable(hion-firmware-host-${period} main.cpp)
+    target_link_libraries(hion-firmware-host-${period} PRIVATE hion::runtime hion::target_headers
+                          vdp_compare_controller)
+    target_compile_definitions(hion-firmware-host-${period} PRIVATE HION_SAMPLE_TICKS=${period})
+    target_compile_options(hion-firmware-host-${period} PRIVATE -Wall -Wextra -Werror)
+  endforeach()
+  if(HION_BUILD_TESTS AND HION_BUILD_FIRMWARE_TESTS)
+    foreach(period 500 2500)
+      add_test(NAME firmware_loop_host_${period} COMMAND hion-firmware-host-${period})
+    endforeach()
+    hion_add_cross_build(control_loop SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
+      CMAKE_ARGS -DHION_CONTROLLER_INCLUDE_DIR=${CMAKE_CURRENT_BINARY_DIR}/hion_generated/vdp_compare_controller)
+    foreach(period 500 2500)
+      hion_add_firmware_test(firmware_loop_${period} BUILD control_loop
+                             FIRMWARE hion_firmware_${period}
+                             HOST_COMMAND hion-firmware-host-${period} RTOL 1e-4 ATOL 1e-5
+                             TIMEOUT 300)
+    endforeach()
+  endif()
+endif()

@@ -1,0 +1,72 @@
+// Hion firmware example: the paper's comparison scenario (Table 1) as a firmware loop.
+//
+// Van der Pol from x = (1, 0), 20 s at a 1 kHz tick, a sensor sample every Δ (HION_SAMPLE_TICKS,
+// default 500 = 0.5 s), references 0 -> -0.5 (5 s) -> 0.75 (10 s) -> 1.0 (15 s), with the
+// generated float controller for vdp-compare. The same source builds for the host and for
+// Cortex-M4F/M7 (under QEMU the plant is simulated on the target in the same loop). It prints
+// the trajectory and exits 0 when every step was tracked to 0.02, 2 when the plant diverged,
+// 3 when a step was not reached.
+#include <cmath>
+#include <cstdio>
+
+#include "control_loop.h"
+#include "hion/receding_controller.h"
+#include "hion_target.h"
+#include "simulated_board.h"
+#include "vdp_compare_controller.hpp"
+
+#ifndef HION_SAMPLE_TICKS
+#define HION_SAMPLE_TICKS 500
+#endif
+
+namespace {
+
+#if HION_ON_TARGET
+volatile unsigned g_ticks = 0;
+extern "C" void SysTick_Handler(void) { g_ticks = g_ticks + 1; }
+
+/// The 1 kHz hardware tick: SysTick interrupt, WFI until it fires.
+struct HardwareTick {
+  unsigned seen = 0;
+  HardwareTick() {
+    HION_SYST_CSR = 0;
+    HION_SYST_RVR = HION_CPU_HZ / 1000u - 1u;
+    HION_SYST_CVR = 0;
+    HION_SYST_CSR = (1u << 2) | (1u << 1) | 1u;  // processor clock, interrupt, enable
+  }
+  void Wait() {
+    while (g_ticks == seen) __asm__ volatile("wfi");
+    seen = g_ticks;
+  }
+};
+#else
+struct HardwareTick {  // the host simulates time: no waiting
+  void Wait() {}
+};
+#endif
+
+constexpr firmware::ReferenceStep kSchedule[] = {{0, 0.0f}, {5000, -0.5f}, {10000, 0.75f},
+                                                 {15000, 1.0f}};
+
+}  // namespace
+
+int main() {
+  const double x0[2] = {1.0, 0.0};
+  firmware::SimulatedBoard<HardwareTick> board(x0, kSchedule, 4);
+  hion::ControllerOptions<float, 2, 1> options;
+  options.hold = 1e-3f;  // the actuator holds each command for one tick
+  hion::RecedingController<vdp_compare::Model> controller(vdp_compare::Model{}, options);
+  firmware::LoopConfig config;
+  config.sample_ticks = HION_SAMPLE_TICKS;
+  std::printf("# t x0 x1 xh0 xh1 u x_r   (a sample every %d ticks of 1 ms)\n", HION_SAMPLE_TICKS);
+  const firmware::LoopReport report = firmware::RunControlLoop(board, controller, config);
+  std::printf("J %.6f tracking %.6f worst_step_error %.6f\n", board.cost(), board.tracking(),
+              board.worst_step_error());
+  std::printf("observations %ld replans %ld fallbacks %ld\n", report.observations,
+              report.replans, report.fallbacks);
+  if (report.faulted) {
+    std::printf("# DIVERGED\n");
+    return 2;
+  }
+  return board.worst_step_error() <= 0.02 ? 0 : 3;
+}
