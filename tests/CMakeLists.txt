@@ -23,9 +23,16 @@ hion_add_test(direct_transcription_test hion::trainer)
 hion_add_test(json_io_test hion::trainer GTest::gmock)
 hion_add_test(trainer_test hion::trainer)
 hion_add_test(evaluation_test hion::trainer)
+add_test(NAME hion_train_cli_same_bytes
+         COMMAND ${CMAKE_COMMAND} -DTRAIN=$<TARGET_FILE:hion-train>
+                 -DEVALUATE=$<TARGET_FILE:hion-evaluate>
+                 -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-double-integrator.config.json
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_train_twice
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_train_twice.cmake)
+hion_add_test(shipped_weights_test hion::trainer)
 hion_add_test(hil_test hion::trainer)
 target_include_directories(hil_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/include)
-foreach(t hil_test)
+foreach(t hil_test shipped_weights_test)
   target_compile_definitions(${t} PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
 endforeach()
 hion_add_test(no_heap_test Ceres::ceres)
@@ -63,4 +70,10 @@ if(HION_CLANGXX)
            COMMAND ${HION_CLANGXX} ${_clang_args} ${CMAKE_CURRENT_SOURCE_DIR}/runtime_headers_strict.cpp)
 else()
   message(STATUS "clang++ not found: runtime_headers_strict_clang is not registered")
+endif()
+
+# Firmware: cross sub-builds for Cortex-M4F/M7 run under QEMU (toolchains/README.md).
+if(HION_BUILD_FIRMWARE_TESTS)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/toolchains/tests ${CMAKE_CURRENT_BINARY_DIR}/toolchain-tests)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/examples/firmware-smoke ${CMAKE_CURRENT_BINARY_DIR}/firmware-smoke)
 endif()
