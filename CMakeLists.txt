@@ -15,6 +15,7 @@ option(HION_BUILD_TESTS "Build the GoogleTest suite (needs GoogleTest and Ceres 
 option(HION_BUILD_EXAMPLES "Build the host examples" ${PROJECT_IS_TOP_LEVEL})
 option(HION_WITH_CERES "Build the parts that need Ceres Solver (trainer, Jet-based tests)" ON)
 option(HION_BUILD_BENCHMARKS "Build the benchmarks in bench/ (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(HION_BUILD_FIRMWARE_TESTS "With the tests: cross-build firmware for Cortex-M4F/M7 and run it under QEMU (skipped when arm-none-eabi-g++ is missing)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
