@@ -77,3 +77,6 @@ if(HION_BUILD_FIRMWARE_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/toolchains/tests ${CMAKE_CURRENT_BINARY_DIR}/toolchain-tests)
   add_subdirectory(${PROJECT_SOURCE_DIR}/examples/firmware-smoke ${CMAKE_CURRENT_BINARY_DIR}/firmware-smoke)
 endif()
+
+# Code generator (codegen/, docs/codegen.md): generated headers against the template model.
+add_subdirectory(codegen)

@@ -54,10 +54,12 @@ else()
     endforeach()
     hion_add_cross_build(control_loop SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
       CMAKE_ARGS -DHION_CONTROLLER_INCLUDE_DIR=${CMAKE_CURRENT_BINARY_DIR}/hion_generated/vdp_compare_controller)
+    # Host and target differ in expf's last bits; over 2.5 s of open-loop playback that grows
+    # to ~6e-5 in the state (measured), hence an absolute 1e-4 besides the relative one.
     foreach(period 500 2500)
       hion_add_firmware_test(firmware_loop_${period} BUILD control_loop
                              FIRMWARE hion_firmware_${period}
-                             HOST_COMMAND hion-firmware-host-${period} RTOL 1e-4 ATOL 1e-5
+                             HOST_COMMAND hion-firmware-host-${period} RTOL 1e-4 ATOL 1e-4
                              TIMEOUT 300)
     endforeach()
   endif()

@@ -1,0 +1,93 @@
+# hion_add_controller(): generate a controller header from a weights file at build time.
+#
+#   hion_add_controller(<target> WEIGHTS <file.json>
+#                       [SCALAR float|double] [NAMESPACE <ns>] [DERIVATIVES <K>] [COSTATE]
+#                       [HEADER <name.hpp>])
+#
+# Runs hion-codegen when the build needs the header and again whenever the weights file (or
+# the generator) changes, and defines <target>, an INTERFACE library: link it and
+# `#include "<name.hpp>"` (default <target>.hpp). The header lives in
+# ${CMAKE_CURRENT_BINARY_DIR}/hion_generated/<target>/, which is on <target>'s include path.
+#
+#   SCALAR       float or double (default double)
+#   NAMESPACE    C++ namespace of the generated code (default: <target> with every character
+#                that cannot appear in an identifier replaced by _)
+#   DERIVATIVES  degree K of the state series (default: the system's order k)
+#   COSTATE      also generate the co-state lambda_h
+#
+# The generator is, in this order: the HION_CODEGEN_EXECUTABLE variable (a path; set it when
+# cross-compiling firmware, where a generator built by the cross toolchain could not run on
+# the build machine), else the hion::codegen target (built in the same tree, or imported by
+# find_package(hion)). See docs/codegen.md.
+include_guard(GLOBAL)
+
+function(hion_add_controller target)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "COSTATE" "WEIGHTS;SCALAR;NAMESPACE;DERIVATIVES;HEADER" "")
+  if(arg_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "hion_add_controller(${target}): unknown arguments: ${arg_UNPARSED_ARGUMENTS}")
+  endif()
+  if(NOT arg_WEIGHTS)
+    message(FATAL_ERROR "hion_add_controller(${target}): WEIGHTS <file.json> is required")
+  endif()
+  if(arg_SCALAR AND NOT arg_SCALAR MATCHES "^(float|double)$")
+    message(FATAL_ERROR "hion_add_controller(${target}): SCALAR must be float or double, not '${arg_SCALAR}'")
+  endif()
+  if(DEFINED arg_DERIVATIVES AND NOT arg_DERIVATIVES MATCHES "^[0-9]+$")
+    message(FATAL_ERROR "hion_add_controller(${target}): DERIVATIVES must be an integer, not '${arg_DERIVATIVES}'")
+  endif()
+
+  if(DEFINED HION_CODEGEN_EXECUTABLE AND NOT HION_CODEGEN_EXECUTABLE STREQUAL "")
+    set(generator "${HION_CODEGEN_EXECUTABLE}")
+    set(generator_depends "${HION_CODEGEN_EXECUTABLE}")
+  elseif(TARGET hion::codegen)
+    set(generator "$<TARGET_FILE:hion::codegen>")
+    set(generator_depends hion::codegen)
+  else()
+    message(FATAL_ERROR "hion_add_controller(${target}): no generator: build Hion with "
+                        "HION_WITH_CERES=ON, use find_package(hion), or set HION_CODEGEN_EXECUTABLE")
+  endif()
+
+  get_filename_component(weights "${arg_WEIGHTS}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+  if(arg_HEADER)
+    if(arg_HEADER MATCHES "[/\\]")
+      message(FATAL_ERROR "hion_add_controller(${target}): HEADER must be a file name, not a path: '${arg_HEADER}'")
+    endif()
+    set(header_name "${arg_HEADER}")
+  else()
+    set(header_name "${target}.hpp")
+  endif()
+  if(arg_NAMESPACE)
+    set(namespace "${arg_NAMESPACE}")
+  else()
+    string(MAKE_C_IDENTIFIER "${target}" namespace)
+  endif()
+  set(dir "${CMAKE_CURRENT_BINARY_DIR}/hion_generated/${target}")
+  set(header "${dir}/${header_name}")
+
+  set(flags --namespace "${namespace}")
+  if(arg_SCALAR)
+    list(APPEND flags --scalar "${arg_SCALAR}")
+  endif()
+  if(DEFINED arg_DERIVATIVES)
+    list(APPEND flags --derivatives "${arg_DERIVATIVES}")
+  endif()
+  if(arg_COSTATE)
+    list(APPEND flags --costate)
+  endif()
+
+  add_custom_command(
+    OUTPUT "${header}"
+    COMMAND "${CMAKE_COMMAND}" -E make_directory "${dir}"
+    COMMAND "${generator}" "${weights}" -o "${header}" ${flags}
+    DEPENDS "${weights}" ${generator_depends}
+    COMMENT "hion-codegen: ${header_name} from ${arg_WEIGHTS}"
+    VERBATIM)
+  add_custom_target(${target}_generate DEPENDS "${header}")
+  add_library(${target} INTERFACE)
+  target_include_directories(${target} INTERFACE "$<BUILD_INTERFACE:${dir}>")
+  target_compile_features(${target} INTERFACE cxx_std_17)
+  # Dependencies of an INTERFACE library are followed by every target that links it, so the
+  # header exists before anything that includes it compiles.
+  add_dependencies(${target} ${target}_generate)
+  set_target_properties(${target} PROPERTIES HION_CONTROLLER_HEADER "${header}")
+endfunction()
