@@ -11,6 +11,7 @@
 #include "hion/sim/closed_loop.h"
 #include "hion/train/json_io.h"
 #include "hion/train/setup.h"
+#include "vdp_compare_controller.hpp"  // generated (float) from weights/vdp-compare.json
 
 namespace hion {
 namespace {
@@ -116,6 +117,35 @@ TEST(ComparisonScenarioRealTimeTest, ObservedEveryTick) {
               r.cost, r.tracking, r.max_abs_u);
   for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3}) std::printf(" %.4f", ErrorJustBefore(r, next));
   std::printf("\n");
+}
+
+// The generated float header in the same closed loop as the template double model: the plant
+// trajectories agree to float precision, and both track.
+TEST(GeneratedControllerHilTest, MatchesTheTemplateModelInClosedLoop) {
+  auto m = Load<VanDerPol>("vdp-compare");
+  using Model = typename LoadedModel<VanDerPol>::Setup::Model;
+  TManoPlanner<Model, double> planner(&*m.setup.model, m.params.data(), m.horizon);
+  ControllerOptions<double, 2, 1> double_options;
+  double_options.hold = 1e-3;
+  RecedingController<TManoPlanner<Model, double>> reference_controller(planner, double_options);
+  ControllerOptions<float, 2, 1> float_options;
+  float_options.hold = 1e-3f;
+  RecedingController<vdp_compare::Model> generated_controller(vdp_compare::Model{}, float_options);
+  sim::LoopOptions<1> options;
+  options.sample_ticks = 500;
+  options.references = {{0.0, {0.0}}, {5.0, {-0.5}}, {10.0, {0.75}}, {15.0, {1.0}}};
+  const auto a = sim::SimulateLoop(VanDerPol{}, m.setup.cost, reference_controller, {1.0, 0.0}, options);
+  const auto b = sim::SimulateLoop(VanDerPol{}, m.setup.cost, generated_controller, {1.0, 0.0}, options);
+  ASSERT_TRUE(a.finite && b.finite);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.trace.size(); ++i)
+    for (int j = 0; j < 2; ++j) worst = std::max(worst, std::abs(a.trace[i].x[j] - b.trace[i].x[j]));
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_NEAR(b.cost, a.cost, 1e-4 * a.cost);
+  for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3}) EXPECT_LE(ErrorJustBefore(b, next), 0.02);
+  std::printf("generated float vs template double: max |Δx| = %.2e, J %.6f vs %.6f\n", worst,
+              b.cost, a.cost);
 }
 
 INSTANTIATE_TEST_SUITE_P(SamplingPeriods, ComparisonScenarioTest,
