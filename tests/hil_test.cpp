@@ -39,6 +39,29 @@ LoadedModel<System> Load(const std::string& name) {
   return m;
 }
 
+/// A shipped controller as firmware runs it: template double model, command held for a tick.
+template <class System>
+struct ShippedController {
+  using Model = typename LoadedModel<System>::Setup::Model;
+  using Planner = TManoPlanner<Model, double>;
+  LoadedModel<System> m;
+  Planner planner;
+  RecedingController<Planner> controller;
+  explicit ShippedController(const std::string& name)
+      : m(Load<System>(name)),
+        planner(&*m.setup.model, m.params.data(), m.horizon),
+        controller(planner, TickHold()) {}
+  static ControllerOptions<double, System::kStates, System::kControls> TickHold() {
+    ControllerOptions<double, System::kStates, System::kControls> o;
+    o.hold = 1e-3;
+    return o;
+  }
+};
+
+/// The comparison scenario's references (paper Table 1).
+const std::vector<sim::ReferenceStep<1>> kComparisonSteps = {
+    {0.0, {0.0}}, {5.0, {-0.5}}, {10.0, {0.75}}, {15.0, {1.0}}};
+
 /// |x_0 - x_r| at the last tick before `time`.
 template <class Result>
 double ErrorJustBefore(const Result& r, double time) {
@@ -53,17 +76,13 @@ double ErrorJustBefore(const Result& r, double time) {
 // Paper Fig. 5: the double integrator observed every t_f = 2 s; the reference drops to 0 at
 // t = 15, between observations, and the controller re-plans from its prediction.
 TEST(HilTest, DoubleIntegratorReferenceChangeBetweenObservations) {
-  auto m = Load<DoubleIntegrator>("double-integrator");
-  using Model = typename LoadedModel<DoubleIntegrator>::Setup::Model;
-  TManoPlanner<Model, double> planner(&*m.setup.model, m.params.data(), m.horizon);
-  ControllerOptions<double, 2, 1> controller_options;
-  controller_options.hold = 1e-3;  // the tick
-  RecedingController<TManoPlanner<Model, double>> controller(planner, controller_options);
+  ShippedController<DoubleIntegrator> shipped("double-integrator");
   sim::LoopOptions<1> options;
   options.duration = 20.0;
   options.sample_ticks = 2000;  // Δ = 2 s
   options.references = {{0.0, {2.0}}, {15.0, {0.0}}};
-  const auto r = sim::SimulateLoop(DoubleIntegrator{}, m.setup.cost, controller, {0.0, 0.0}, options);
+  const auto r = sim::SimulateLoop(DoubleIntegrator{}, shipped.m.setup.cost, shipped.controller,
+                                   {0.0, 0.0}, options);
   ASSERT_TRUE(r.finite);
   EXPECT_LE(ErrorJustBefore(r, 15.0), 0.02);
   EXPECT_LE(ErrorJustBefore(r, 20.0 + 1e-3), 0.02);
@@ -79,17 +98,13 @@ TEST(HilTest, DoubleIntegratorReferenceChangeBetweenObservations) {
 class ComparisonScenarioTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(ComparisonScenarioTest, TracksEveryStep) {
-  auto m = Load<VanDerPol>("vdp-compare");
-  using Model = typename LoadedModel<VanDerPol>::Setup::Model;
-  TManoPlanner<Model, double> planner(&*m.setup.model, m.params.data(), m.horizon);
-  ControllerOptions<double, 2, 1> controller_options;
-  controller_options.hold = 1e-3;  // the tick
-  RecedingController<TManoPlanner<Model, double>> controller(planner, controller_options);
+  ShippedController<VanDerPol> shipped("vdp-compare");
   sim::LoopOptions<1> options;
   options.duration = 20.0;
   options.sample_ticks = GetParam();
-  options.references = {{0.0, {0.0}}, {5.0, {-0.5}}, {10.0, {0.75}}, {15.0, {1.0}}};
-  const auto r = sim::SimulateLoop(VanDerPol{}, m.setup.cost, controller, {1.0, 0.0}, options);
+  options.references = kComparisonSteps;
+  const auto r = sim::SimulateLoop(VanDerPol{}, shipped.m.setup.cost, shipped.controller,
+                                   {1.0, 0.0}, options);
   ASSERT_TRUE(r.finite);
   for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3})
     EXPECT_LE(ErrorJustBefore(r, next), 0.02) << "before t = " << next;
@@ -102,16 +117,12 @@ TEST_P(ComparisonScenarioTest, TracksEveryStep) {
 // Observed every tick ("real time"): the paper's tracker did not reach the reference this way.
 // Only finiteness is asserted; the figures are printed for the record.
 TEST(ComparisonScenarioRealTimeTest, ObservedEveryTick) {
-  auto m = Load<VanDerPol>("vdp-compare");
-  using Model = typename LoadedModel<VanDerPol>::Setup::Model;
-  TManoPlanner<Model, double> planner(&*m.setup.model, m.params.data(), m.horizon);
-  ControllerOptions<double, 2, 1> controller_options;
-  controller_options.hold = 1e-3;
-  RecedingController<TManoPlanner<Model, double>> controller(planner, controller_options);
+  ShippedController<VanDerPol> shipped("vdp-compare");
   sim::LoopOptions<1> options;
   options.sample_ticks = 1;
-  options.references = {{0.0, {0.0}}, {5.0, {-0.5}}, {10.0, {0.75}}, {15.0, {1.0}}};
-  const auto r = sim::SimulateLoop(VanDerPol{}, m.setup.cost, controller, {1.0, 0.0}, options);
+  options.references = kComparisonSteps;
+  const auto r = sim::SimulateLoop(VanDerPol{}, shipped.m.setup.cost, shipped.controller,
+                                   {1.0, 0.0}, options);
   ASSERT_TRUE(r.finite);
   std::printf("Δ = 1 tick: J = %.4f, ∫(x0 - x_r)² = %.4f, max|u| = %.3g; error before steps:",
               r.cost, r.tracking, r.max_abs_u);
@@ -122,20 +133,16 @@ TEST(ComparisonScenarioRealTimeTest, ObservedEveryTick) {
 // The generated float header in the same closed loop as the template double model: the plant
 // trajectories agree to float precision, and both track.
 TEST(GeneratedControllerHilTest, MatchesTheTemplateModelInClosedLoop) {
-  auto m = Load<VanDerPol>("vdp-compare");
-  using Model = typename LoadedModel<VanDerPol>::Setup::Model;
-  TManoPlanner<Model, double> planner(&*m.setup.model, m.params.data(), m.horizon);
-  ControllerOptions<double, 2, 1> double_options;
-  double_options.hold = 1e-3;
-  RecedingController<TManoPlanner<Model, double>> reference_controller(planner, double_options);
+  ShippedController<VanDerPol> shipped("vdp-compare");
   ControllerOptions<float, 2, 1> float_options;
   float_options.hold = 1e-3f;
   RecedingController<vdp_compare::Model> generated_controller(vdp_compare::Model{}, float_options);
   sim::LoopOptions<1> options;
   options.sample_ticks = 500;
-  options.references = {{0.0, {0.0}}, {5.0, {-0.5}}, {10.0, {0.75}}, {15.0, {1.0}}};
-  const auto a = sim::SimulateLoop(VanDerPol{}, m.setup.cost, reference_controller, {1.0, 0.0}, options);
-  const auto b = sim::SimulateLoop(VanDerPol{}, m.setup.cost, generated_controller, {1.0, 0.0}, options);
+  options.references = kComparisonSteps;
+  const auto& cost = shipped.m.setup.cost;
+  const auto a = sim::SimulateLoop(VanDerPol{}, cost, shipped.controller, {1.0, 0.0}, options);
+  const auto b = sim::SimulateLoop(VanDerPol{}, cost, generated_controller, {1.0, 0.0}, options);
   ASSERT_TRUE(a.finite && b.finite);
   ASSERT_EQ(a.trace.size(), b.trace.size());
   double worst = 0.0;

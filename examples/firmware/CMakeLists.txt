@@ -3,10 +3,10 @@
 #
 # Two roles, like examples/firmware-smoke:
 #  - cross build (a project of its own), given the generated header's folder:
-#      cmake -S examples/firmware -B /tmp/fw-m4f -G Ninja \
+#      cmake -S examples/firmware -B <dir> -G Ninja \
 #            -DCMAKE_TOOLCHAIN_FILE=$PWD/toolchains/arm-cortex-m4f.cmake \
 #            -DHION_CONTROLLER_INCLUDE_DIR=<host build>/examples/firmware/hion_generated/vdp_compare_controller
-#      cmake --build /tmp/fw-m4f && toolchains/qemu-run.sh /tmp/fw-m4f/hion_firmware.elf
+#      cmake --build <dir> && toolchains/qemu-run.sh <dir>/hion_firmware_500.elf
 #  - inside the host build: generates the header (hion_add_controller), builds the host program
 #    hion-firmware-host, and registers CTest fixtures that cross-build this folder for m4f and m7,
 #    run it under QEMU and compare its trajectory with the host's (1e-4 relative).
