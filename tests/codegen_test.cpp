@@ -157,8 +157,7 @@ struct Oracle {
                                                    w.costate_network.depth,
                                                    w.costate_network.blocks),
                   invariant);
-    params = w.state_params;
-    params.insert(params.end(), w.costate_params.begin(), w.costate_params.end());
+    params = hion::train::FlatParams(w);
     params_float.assign(params.begin(), params.end());
     params_long.assign(params.begin(), params.end());
   }

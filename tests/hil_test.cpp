@@ -33,8 +33,7 @@ LoadedModel<System> Load(const std::string& name) {
       << error;
   EXPECT_EQ(w.problem.system, System::kName);
   EXPECT_TRUE(m.setup.Build(w.problem, w.state_network, w.costate_network, &error)) << error;
-  m.params = w.state_params;
-  m.params.insert(m.params.end(), w.costate_params.begin(), w.costate_params.end());
+  m.params = train::FlatParams(w);
   m.horizon = w.problem.horizon;
   return m;
 }

@@ -42,8 +42,7 @@ int Usage(const char* message) {
 template <class Setup>
 int PrintPlan(const Setup& setup, const hion::train::WeightsFile& w, const Options& opt) {
   const auto& model = *setup.model;
-  std::vector<double> params = w.state_params;
-  params.insert(params.end(), w.costate_params.begin(), w.costate_params.end());
+  const std::vector<double> params = hion::train::FlatParams(w);
   const double horizon = w.problem.horizon;
   std::printf("# %s: T-mano plan for %s, horizon %g, %d parameters\n", opt.weights.c_str(),
               w.problem.system.c_str(), horizon, model.num_params());

@@ -54,8 +54,7 @@ bool EvaluateWeights(const WeightsFile& weights, const EvaluationOptions& option
         using Model = typename S::Model;
         using System = std::decay_t<decltype(setup.model->system())>;
         const Model& model = *setup.model;
-        std::vector<double> params = weights.state_params;
-        params.insert(params.end(), weights.costate_params.begin(), weights.costate_params.end());
+        const std::vector<double> params = FlatParams(weights);
         if (static_cast<int>(params.size()) != model.num_params()) {
           *error = "weights: parameter count does not match the architecture";
           return false;

@@ -289,9 +289,7 @@ bool EvaluateResiduals(const WeightsFile& weights, const ResidualWeights& /*resi
   return WithSetup(weights.problem, weights.state_network, weights.costate_network, error,
                    [&](const auto& setup) {
                      using S = std::decay_t<decltype(setup)>;
-                     std::vector<double> params = weights.state_params;
-                     params.insert(params.end(), weights.costate_params.begin(),
-                                   weights.costate_params.end());
+                     const std::vector<double> params = FlatParams(weights);
                      if (static_cast<int>(params.size()) != setup.model->num_params()) {
                        *error = "weights: parameter count does not match the architecture";
                        return false;

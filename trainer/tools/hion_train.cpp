@@ -105,8 +105,7 @@ int main(int argc, char** argv) {
     if (!same(init.state_network, config.state_network) ||
         !same(init.costate_network, config.costate_network))
       return Fail("--init: the weights' network architecture differs from the config's");
-    state.params = init.state_params;
-    state.params.insert(state.params.end(), init.costate_params.begin(), init.costate_params.end());
+    state.params = FlatParams(init);
     parent = init_path;
   } else if (!InitialParams(config, &state.params, &error)) {
     return Fail(error);

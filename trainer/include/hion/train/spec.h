@@ -113,6 +113,13 @@ struct WeightsFile {
   Provenance provenance;
 };
 
+/// Both generators' parameters in the flat order T-mano reads them: state generator first.
+inline std::vector<double> FlatParams(const WeightsFile& w) {
+  std::vector<double> params = w.state_params;
+  params.insert(params.end(), w.costate_params.begin(), w.costate_params.end());
+  return params;
+}
+
 }  // namespace hion::train
 
 #endif  // HION_TRAIN_SPEC_H_
