@@ -31,7 +31,7 @@ add_test(NAME hion_train_cli_same_bytes
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_train_twice.cmake)
 hion_add_test(shipped_weights_test hion::trainer)
 hion_add_test(hil_test hion::trainer)
-target_include_directories(hil_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/include)
+target_link_libraries(hil_test PRIVATE hion::sim)
 hion_add_controller(hil_vdp_compare_controller WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json
                     SCALAR float NAMESPACE vdp_compare HEADER vdp_compare_controller.hpp)
 target_link_libraries(hil_test PRIVATE hil_vdp_compare_controller)
