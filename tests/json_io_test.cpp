@@ -61,7 +61,7 @@ const char* const kConfigText = R"({
   "residual_weights": {"terminal_state": 1, "costate": 1, "terminal_costate": 1,
                        "stationarity": 1},
   "schedule": [{"solver": "lbfgs", "rounds": 1, "iterations": 200, "points": 1000},
-               {"solver": "lm", "rounds": 4, "iterations": 50, "points": 2000}],
+               {"solver": "lm", "rounds": 4, "iterations": 50, "points": 2000, "time_power": 2}],
   "seed": 7,
   "threads": 2,
   "checkpoint_seconds": 60
@@ -236,6 +236,7 @@ void ExpectSameConfig(const TrainingConfig& a, const TrainingConfig& b) {
     EXPECT_EQ(a.schedule[i].rounds, b.schedule[i].rounds) << i;
     EXPECT_EQ(a.schedule[i].iterations, b.schedule[i].iterations) << i;
     EXPECT_EQ(a.schedule[i].points, b.schedule[i].points) << i;
+    EXPECT_EQ(Bits(a.schedule[i].time_power), Bits(b.schedule[i].time_power)) << i;
   }
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.threads, b.threads);
@@ -426,6 +427,7 @@ TEST(JsonIoDefaults, MinimalConfigGetsTheDocumentedDefaults) {
   EXPECT_EQ(c.schedule[0].rounds, 1);
   EXPECT_EQ(c.schedule[0].iterations, 50);
   EXPECT_EQ(c.schedule[0].points, 1000);
+  EXPECT_EQ(c.schedule[0].time_power, 1.0);
   EXPECT_EQ(c.seed, 1u);
   EXPECT_EQ(c.threads, 2);
   EXPECT_EQ(c.checkpoint_seconds, 60.0);
@@ -855,6 +857,13 @@ TEST(JsonIoRejectsConfig, ScheduleCountsBelowOne) {
             "schedule[1].points: expected an integer in [1, 10000000]; found -3");
   EXPECT_EQ(ConfigError(With(ConfigJson(), "/schedule/1/points", 20000000)),
             "schedule[1].points: expected an integer in [1, 10000000]; found 20000000");
+}
+
+TEST(JsonIoRejectsConfig, TimePowerOutOfRange) {
+  EXPECT_EQ(ConfigError(With(ConfigJson(), "/schedule/1/time_power", 0.5)),
+            "schedule[1].time_power: expected a number in [1, 10]; found 0.5");
+  EXPECT_EQ(ConfigError(With(ConfigJson(), "/schedule/1/time_power", "2")),
+            "schedule[1].time_power: expected a number; found \"2\"");
 }
 
 TEST(JsonIoRejectsConfig, BadSchedule) {

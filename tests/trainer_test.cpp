@@ -3,9 +3,12 @@
 // bytes as one that was never interrupted.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
+#include "hion/train/collocation.h"
 #include "hion/train/json_io.h"
 #include "hion/train/trainer.h"
 
@@ -56,6 +59,22 @@ TrainingRun RunTraining(const TrainingConfig& config, TrainingState state) {
   std::string error;
   EXPECT_TRUE(hion::train::Train(config, state, "", observer, &run.weights, &error)) << error;
   return run;
+}
+
+// time_power p draws t̂ = t_f U^p: its CDF is (t / t_f)^(1/p), checked empirically (the
+// Kolmogorov–Smirnov 99.9 % bound at n = 20000 is 0.014); p = 1 is the uniform draw itself.
+TEST(CollocationTest, TimePowerConcentratesPointsNearZero) {
+  const ProblemSpec problem = TinyConfig().problem;
+  const int n = 20000;
+  const auto points = DrawCollocationPoints<2, 1>(problem, n, 11, 2.0);
+  for (const double t : {0.01, 0.1, 0.5, 1.0, 1.5}) {
+    const double below = std::count_if(points.begin(), points.end(),
+                                       [&](const auto& p) { return p.t_hat <= t; });
+    EXPECT_NEAR(below / n, std::sqrt(t / problem.horizon), 0.014) << t;
+  }
+  Sampler sampler(11);
+  const auto uniform = DrawCollocationPoints<2, 1>(problem, 1, 11, 1.0);
+  EXPECT_EQ(uniform[0].t_hat, sampler.Uniform(0.0, problem.horizon));
 }
 
 TEST(TrainerTest, TinyConfigReducesTheLossAndIsDeterministic) {

@@ -628,7 +628,7 @@ void ReadNamedNonNegatives(const Json& j, const std::string& path,
 }
 
 StageSpec ReadStage(const Json& j, const std::string& path) {
-  const ObjectReader fields(j, path, {"solver", "rounds", "iterations", "points"});
+  const ObjectReader fields(j, path, {"solver", "rounds", "iterations", "points", "time_power"});
   fields.RejectUnknownFields();
   StageSpec stage;
   const std::string solver = ReadString(fields.Required("solver", "; expected \"lbfgs\" or \"lm\""),
@@ -647,6 +647,11 @@ StageSpec ReadStage(const Json& j, const std::string& path) {
   read("rounds", kMaxRounds, &stage.rounds);
   read("iterations", kMaxIterations, &stage.iterations);
   read("points", kMaxPoints, &stage.points);
+  if (const Json* v = fields.Find("time_power")) {
+    stage.time_power = ReadNumber(*v, fields.PathOf("time_power"));
+    if (!(stage.time_power >= 1.0 && stage.time_power <= 10.0))
+      Fail(fields.PathOf("time_power"), "expected a number in [1, 10]; found " + Describe(*v));
+  }
   return stage;
 }
 
@@ -737,10 +742,13 @@ Json ArchitectureToJson(const NetworkSpec& network) {
 }
 
 Json StageToJson(const StageSpec& stage) {
-  return {{"solver", stage.solver == StageSpec::Solver::kLbfgs ? "lbfgs" : "lm"},
-          {"rounds", stage.rounds},
-          {"iterations", stage.iterations},
-          {"points", stage.points}};
+  Json j = {{"solver", stage.solver == StageSpec::Solver::kLbfgs ? "lbfgs" : "lm"},
+            {"rounds", stage.rounds},
+            {"iterations", stage.iterations},
+            {"points", stage.points}};
+  // Written only when set, so files from configs without it keep their bytes.
+  if (stage.time_power != 1.0) j["time_power"] = stage.time_power;
+  return j;
 }
 
 // ---------------------------------------------------------------------------------------------

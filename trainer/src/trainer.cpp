@@ -119,7 +119,8 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
     const StageSpec& spec = config.schedule[stage];
     for (int round = stage == state->stage ? state->round : 0; round < spec.rounds; ++round) {
       points = DrawCollocationPoints<S::N, 1>(config.problem, spec.points,
-                                              RoundSeed(config.seed, stage, round));
+                                              RoundSeed(config.seed, stage, round),
+                                              spec.time_power);
       const PmpScales scales = PmpScales::For<Model>(config.weights, spec.points);
       const std::size_t half = points.size() / 2;
       ceres::Problem problem;
@@ -215,8 +216,10 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
   }
   if (points.empty()) {  // resumed after the last round: report on the last round's points
     const int stage = static_cast<int>(config.schedule.size()) - 1;
-    points = DrawCollocationPoints<S::N, 1>(config.problem, config.schedule[stage].points,
-                                            RoundSeed(config.seed, stage, config.schedule[stage].rounds - 1));
+    const StageSpec& last = config.schedule[stage];
+    points = DrawCollocationPoints<S::N, 1>(config.problem, last.points,
+                                            RoundSeed(config.seed, stage, last.rounds - 1),
+                                            last.time_power);
   }
   *final_report = GroupReport(setup, horizon, points, state->params.data());
   return true;

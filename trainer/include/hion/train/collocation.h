@@ -43,14 +43,17 @@ class Sampler {
   std::mt19937_64 engine_;
 };
 
-/// `count` points: t̂ ~ U(0, t_f), x_o ~ sampling.observed, x_r = x_o[referenced] + noise.
+/// `count` points: t̂ = t_f U^time_power with U ~ U(0, 1) (uniform for time_power = 1),
+/// x_o ~ sampling.observed, x_r = x_o[referenced] + noise.
 template <int N, int R>
 std::vector<CollocationPoint<N, R>> DrawCollocationPoints(const ProblemSpec& problem, int count,
-                                                          std::uint64_t seed) {
+                                                          std::uint64_t seed,
+                                                          double time_power = 1.0) {
   Sampler sampler(seed);
   std::vector<CollocationPoint<N, R>> points(static_cast<std::size_t>(count));
   for (auto& p : points) {
-    p.t_hat = sampler.Uniform(0.0, problem.horizon);
+    p.t_hat = time_power == 1.0 ? sampler.Uniform(0.0, problem.horizon)
+                                : problem.horizon * std::pow(sampler.Unit(), time_power);
     for (int i = 0; i < N; ++i) p.x_o[i] = sampler.Draw(problem.sampling.observed[i]);
     for (int j = 0; j < R; ++j)
       p.x_r[j] = p.x_o[problem.cost.referenced[j]] +

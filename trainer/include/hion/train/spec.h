@@ -72,6 +72,10 @@ struct StageSpec {
   int rounds = 1;
   int iterations = 50;
   int points = 1000;
+  /// Elapsed times are drawn as t̂ = t_f U^time_power, U ~ U(0, 1): 1 is uniform; larger values
+  /// put more points near t̂ = 0, where the optimal control of a singular problem changes fastest
+  /// (density ∝ t̂^(1/time_power − 1)).
+  double time_power = 1.0;
 };
 
 /// A training run (`hion-train CONFIG.json`).
