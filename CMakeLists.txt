@@ -30,12 +30,12 @@ if(HION_BUILD_TESTS)
 endif()
 
 add_subdirectory(runtime)
-add_subdirectory(sim)
 if(HION_WITH_CERES)
   add_subdirectory(trainer)
   add_subdirectory(codegen)
   add_subdirectory(baselines)
 endif()
+add_subdirectory(sim)  # after trainer/: hion-sim needs hion::trainer
 if(HION_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -83,3 +83,32 @@ endif()
 
 # Code generator (codegen/, docs/codegen.md): generated headers against the template model.
 add_subdirectory(codegen)
+
+# PINC baseline (baselines/pinc.cmake): network, trainer and MPC against Jet, RK4 and
+# closed-loop oracles; reads weights/pinc-vdp.json.
+hion_add_test(pinc_test hion::pinc hion::sim)
+target_compile_definitions(pinc_test PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
+
+# Baselines of the paper's Table 1 (baselines/): ideal NMPC and SLMPC against their oracles.
+hion_add_test(baselines_test hion::baselines)
+target_compile_definitions(baselines_test PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
+
+# hion-sim (sim/, docs/experiments.md): the scenario reader's rejections, the tool's outputs
+# against independent checks (trapezoid J from the CSV, the double integrator's closed form).
+if(TARGET hion-sim)
+  hion_add_test(hion_sim_test hion::sim_scenarios)
+  add_dependencies(hion_sim_test hion-sim)
+  target_compile_definitions(hion_sim_test PRIVATE
+    HION_SIM_EXE="$<TARGET_FILE:hion-sim>"
+    HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HION_SCENARIO_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/scenarios"
+    HION_SIM_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/hion_sim_test_out")
+endif()
+
+# The comparison of Table 1, shortened (tests/data/scenarios/comparison-short.json).
+if(TARGET hion::sim_scenarios)
+  hion_add_test(comparison_test hion::sim_scenarios)
+  target_compile_definitions(comparison_test PRIVATE
+    HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HION_SCENARIO_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/scenarios")
+endif()

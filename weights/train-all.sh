@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Retrains the shipped controllers from their configs (about an hour on 2 cores; see
-# weights/README.md for the measured times). vdp-tracker is fine-tuned from vdp-velocity.
+# weights/README.md for the measured times). vdp-tracker and the vdp-velocity-k* variants are
+# fine-tuned from vdp-velocity.
 set -euo pipefail
 cd "$(dirname "$0")"
 train=${HION_TRAIN:-../build/trainer/hion-train}
+train_pinc=${HION_TRAIN_PINC:-../build/baselines/hion-train-pinc}
 run() {  # name [--init parent.json]
   local name=$1; shift
   local start=$SECONDS
@@ -15,3 +17,9 @@ run double-integrator
 run vdp-velocity
 run vdp-compare
 run vdp-tracker --init vdp-velocity.json
+# Fig. 10 (paper §4.5): vdp-velocity fine-tuned to other transient weights κ in L = κ q'².
+for kappa in 0.1 0.5 2; do run vdp-velocity-k$kappa --init vdp-velocity.json; done
+# The PINC baseline of the comparison (paper Table 1).
+start=$SECONDS
+"$train_pinc" pinc-vdp.config.json -o pinc-vdp.json
+echo "pinc-vdp: $((SECONDS - start)) s" | tee -a training-times.txt

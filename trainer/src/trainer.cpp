@@ -28,16 +28,6 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-/// SplitMix64: decorrelated seeds for each round from one config seed.
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-std::uint64_t RoundSeed(std::uint64_t seed, int stage, int round) {
-  return Mix(Mix(seed) ^ Mix((static_cast<std::uint64_t>(stage) << 32) | static_cast<unsigned>(round)));
-}
 
 /// RMS of each residual group (unscaled) of `params` on `points`.
 template <class S>
@@ -242,8 +232,8 @@ bool InitialParams(const TrainingConfig& config, std::vector<double>* params, st
                    [&](const auto& setup) {
                      const auto& model = *setup.model;
                      params->assign(static_cast<std::size_t>(model.num_params()), 0.0);
-                     InitializeUniform(model.state_generator(), Mix(config.seed), params->data());
-                     InitializeUniform(model.costate_generator(), Mix(config.seed + 1),
+                     InitializeUniform(model.state_generator(), SplitMix64(config.seed), params->data());
+                     InitializeUniform(model.costate_generator(), SplitMix64(config.seed + 1),
                                        params->data() + model.costate_offset());
                      return true;
                    });

@@ -5,13 +5,23 @@
 // a reference update and an observation, then it is asked for the command. The cost
 // J = ∫ L(t, x, x_r, u) dt is integrated along with the plant (the same RK4 on an extra state),
 // so it is measured on the plant's own trajectory, not on the controller's prediction.
+//
+// The wall time of the controller calls of each tick (SetReference, Observe, Command — not the
+// Predict and PredictCostate calls that only feed the record) is measured with a steady clock
+// and kept per tick, so that the compute cost per observation, per re-plan and per second of
+// operation can be reported.
 #ifndef HION_SIM_CLOSED_LOOP_H_
 #define HION_SIM_CLOSED_LOOP_H_
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "hion/system.h"
@@ -46,6 +56,18 @@ struct LoopSample {
   bool observed = false;            ///< an observation was given at this tick
   bool replanned = false;           ///< the controller re-planned (reference change, horizon)
   std::uint32_t status = 0;
+  /// The controller's co-state estimate λ(t), where it has one (see HasPredictCostate); NaN
+  /// otherwise.
+  std::array<double, N> costate = NaNArray<N>();
+  /// Wall time of this tick's controller calls (SetReference, Observe, Command), in seconds.
+  double compute_seconds = 0.0;
+
+  template <int K>
+  static std::array<double, K> NaNArray() {
+    std::array<double, K> a;
+    a.fill(std::numeric_limits<double>::quiet_NaN());
+    return a;
+  }
 };
 
 template <int N, int M, int R>
@@ -56,12 +78,25 @@ struct LoopResult {
   double max_abs_u = 0.0;
   double max_replan_jump = 0.0;     ///< largest |Δu| between consecutive ticks at a re-plan
   bool finite = true;               ///< every command and state stayed finite
+  double compute_seconds = 0.0;     ///< Σ of LoopSample::compute_seconds over the trace
 };
+
+/// True when `Controller` has `PredictCostate(Scalar t, std::array<Scalar, kStates>* costate)`:
+/// SimulateLoop then records the co-state estimate at every tick.
+template <class Controller, class = void>
+struct HasPredictCostate : std::false_type {};
+template <class Controller>
+struct HasPredictCostate<
+    Controller, std::void_t<decltype(std::declval<Controller&>().PredictCostate(
+                    std::declval<typename Controller::Scalar>(),
+                    static_cast<std::array<typename Controller::Scalar, Controller::kStates>*>(
+                        nullptr)))>> : std::true_type {};
 
 /// Runs `controller` (a RecedingController or anything with the same Observe, SetReference,
 /// Command and Predict) on `plant` from x0. `cost` is the Lagrangian L(t, x, x_r, u) whose
 /// integral is reported; `observe` may alter what the controller sees (noise, dropouts) and
-/// returns false to drop an observation.
+/// returns false to drop an observation. Controllers that also have PredictCostate (see
+/// HasPredictCostate) get their co-state recorded.
 template <class System, class Cost, class Controller>
 LoopResult<System::kStates, System::kControls, Cost::kReferenced> SimulateLoop(
     const System& plant, const Cost& cost, Controller& controller,
@@ -90,25 +125,35 @@ LoopResult<System::kStates, System::kControls, Cost::kReferenced> SimulateLoop(
     LoopSample<N, M, R> s;
     s.t = t;
     s.x = x;
+    // The observation is measured before the clock starts: `observe` stands for the sensor.
+    std::array<double, N> measured = x;
+    const bool sample_due = k % options.sample_ticks == 0;
+    const bool deliver = sample_due && (!observe || observe(t, &measured));
+    const auto started = std::chrono::steady_clock::now();
     while (next_reference < options.references.size() &&
            options.references[next_reference].time <= t + 1e-12) {
       x_r = options.references[next_reference++].value;
       s.status |= controller.SetReference(to_scalar(x_r), static_cast<Scalar>(t));
     }
-    if (k % options.sample_ticks == 0) {
-      std::array<double, N> measured = x;
-      if (!observe || observe(t, &measured)) {
-        s.status |= controller.Observe(to_scalar(measured), static_cast<Scalar>(t));
-        s.observed = true;
-      }
+    if (deliver) {
+      s.status |= controller.Observe(to_scalar(measured), static_cast<Scalar>(t));
+      s.observed = true;
     }
     std::array<Scalar, M> u_s;
     s.status |= controller.Command(static_cast<Scalar>(t), &u_s);
+    s.compute_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    out.compute_seconds += s.compute_seconds;
     std::array<Scalar, N> xh_s;
     std::array<Scalar, M> unused;
     controller.Predict(static_cast<Scalar>(t), &xh_s, &unused);
     for (int i = 0; i < N; ++i) s.x_h[i] = static_cast<double>(xh_s[i]);
     for (int c = 0; c < M; ++c) s.u[c] = static_cast<double>(u_s[c]);
+    if constexpr (HasPredictCostate<Controller>::value) {
+      std::array<Scalar, N> costate;
+      controller.PredictCostate(static_cast<Scalar>(t), &costate);
+      for (int i = 0; i < N; ++i) s.costate[i] = static_cast<double>(costate[i]);
+    }
     s.x_r = x_r;
     s.replanned = (s.status & (1u << 8)) != 0;  // kStatusReplanned
     for (int c = 0; c < M; ++c) {

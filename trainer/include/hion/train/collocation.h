@@ -43,6 +43,21 @@ class Sampler {
   std::mt19937_64 engine_;
 };
 
+/// SplitMix64's output function: decorrelated seeds from one config seed.
+inline std::uint64_t SplitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// The seed of the collocation points of one round of a training schedule.
+inline std::uint64_t RoundSeed(std::uint64_t seed, int stage, int round) {
+  return SplitMix64(SplitMix64(seed) ^
+                    SplitMix64((static_cast<std::uint64_t>(stage) << 32) |
+                               static_cast<unsigned>(round)));
+}
+
 /// `count` points: t̂ = t_f U^time_power with U ~ U(0, 1) (uniform for time_power = 1),
 /// x_o ~ sampling.observed, x_r = x_o[referenced] + noise.
 template <int N, int R>

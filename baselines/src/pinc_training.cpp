@@ -1,0 +1,376 @@
+// Hion baselines — PINC training (the schedule of Ceres solves) and held-out evaluation.
+//
+// The schedule is trainer/src/trainer.cpp's: stages of rounds, fresh collocation points each
+// round from a seed derived from (config seed, stage, round), L-BFGS or Levenberg–Marquardt
+// (dense normal Cholesky) with zero tolerances, the LM radius carried across rounds, the points
+// split into exactly two residual blocks so that the cost Ceres sums does not depend on its
+// thread schedule (docs/training.md, "Determinism").
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <utility>
+
+#include <ceres/ceres.h>
+
+#include "hion/baselines/pinc.h"
+#include "hion/initialization.h"
+#include "hion/train/collocation.h"
+#include "hion/train/systems.h"
+
+namespace hion::baselines {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+
+/// The held-out samples' seed: not a seed any training round uses (those are mixed), < 2^63.
+std::uint64_t HeldOutSeed(std::uint64_t seed) { return (seed ^ 0x5eed) & 0x7fffffffffffffffULL; }
+
+template <int N, int M>
+std::vector<PincSample<N, M>> DrawSamples(const PincDomain& domain, double window, int count,
+                                          std::uint64_t seed) {
+  train::Sampler sampler(seed);
+  std::vector<PincSample<N, M>> samples(static_cast<std::size_t>(count));
+  for (auto& s : samples) {
+    s.t = sampler.Uniform(0.0, window);
+    for (int i = 0; i < N; ++i) s.x[i] = sampler.Uniform(domain.state[i].lo, domain.state[i].hi);
+    for (int j = 0; j < M; ++j)
+      s.u[j] = sampler.Uniform(domain.control[j].lo, domain.control[j].hi);
+  }
+  return samples;
+}
+
+PincModel ModelOf(const PincTrainingConfig& c) {
+  PincModel m;
+  m.system = c.system;
+  m.constants = c.constants;
+  m.window = c.window;
+  m.domain = c.domain;
+  m.network = c.network;
+  return m;
+}
+
+class Callback final : public ceres::IterationCallback {
+ public:
+  explicit Callback(std::function<void(const ceres::IterationSummary&)> f) : f_(std::move(f)) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    f_(s);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  std::function<void(const ceres::IterationSummary&)> f_;
+};
+
+template <class System>
+bool TrainSystem(const System& system, const PincTrainingConfig& config,
+                 const std::function<void(const PincProgress&)>& on_progress,
+                 PincModel* model, int* total_iterations, double* residual_rms,
+                 std::string* error) {
+  constexpr int N = System::kStates, M = System::kControls;
+  const PincNetwork<N, M> network(*model);
+  model->params.assign(static_cast<std::size_t>(network.num_params()), 0.0);
+  InitializeUniform(network.net(), train::SplitMix64(config.seed), model->params.data());
+  (void)system;
+  double radius = 1e4;  // Ceres' default initial trust-region radius
+  const auto start = Clock::now();
+  std::vector<PincSample<N, M>> samples;
+  *total_iterations = 0;
+  for (int stage = 0; stage < static_cast<int>(config.schedule.size()); ++stage) {
+    const train::StageSpec& spec = config.schedule[stage];
+    for (int round = 0; round < spec.rounds; ++round) {
+      samples = DrawSamples<N, M>(config.domain, config.window, spec.points,
+                                  train::RoundSeed(config.seed, stage, round));
+      // ½ Σ r² = ½ mean over samples and states of the squared scaled residual.
+      const double scale = 1.0 / std::sqrt(static_cast<double>(spec.points) * N);
+      ceres::Problem problem;
+      const std::size_t half = samples.size() / 2;
+      for (int shard = 0; shard < 2; ++shard) {
+        std::vector<PincSample<N, M>> part(samples.begin() + (shard == 0 ? 0 : half),
+                                           shard == 0 ? samples.begin() + half : samples.end());
+        if (part.empty()) continue;
+        problem.AddResidualBlock(new PincPhysicsCost<System>(&system, &network, scale, std::move(part)),
+                                 nullptr, model->params.data());
+      }
+      ceres::Solver::Options options;
+      options.num_threads = config.threads;
+      options.max_num_iterations = spec.iterations;
+      options.function_tolerance = 0.0;
+      options.gradient_tolerance = 0.0;
+      options.parameter_tolerance = 0.0;
+      options.logging_type = ceres::SILENT;
+      options.update_state_every_iteration = true;
+      const bool lm = spec.solver == train::StageSpec::Solver::kLevenbergMarquardt;
+      if (!lm) {
+        options.minimizer_type = ceres::LINE_SEARCH;
+        options.line_search_direction_type = ceres::LBFGS;
+      } else {
+        options.minimizer_type = ceres::TRUST_REGION;
+        options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+        options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+        if (const char* lib = std::getenv("HION_DENSE_LIBRARY"); lib && std::string(lib) == "lapack")
+          options.dense_linear_algebra_library_type = ceres::LAPACK;
+        options.initial_trust_region_radius = radius;
+        options.max_trust_region_radius = 1e16;
+      }
+      double round_radius = radius;
+      auto last_report = Clock::now();
+      Callback callback([&](const ceres::IterationSummary& it) {
+        round_radius = it.trust_region_radius;
+        if (!on_progress || SecondsSince(last_report) < 10.0) return;
+        last_report = Clock::now();
+        PincProgress p;
+        p.stage = stage;
+        p.stages = static_cast<int>(config.schedule.size());
+        p.round = round;
+        p.rounds = spec.rounds;
+        p.iteration = it.iteration;
+        p.cost = it.cost;
+        p.elapsed = SecondsSince(start);
+        on_progress(p);
+      });
+      options.callbacks.push_back(&callback);
+      const std::vector<double> before = model->params;
+      ceres::Solver::Summary summary;
+      ceres::Solve(options, &problem, &summary);
+      if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost) ||
+          !std::all_of(model->params.begin(), model->params.end(),
+                       [](double v) { return std::isfinite(v); })) {
+        model->params = before;
+        *error = "training diverged at stage " + std::to_string(stage) + ", round " +
+                 std::to_string(round) + ": " + summary.message;
+        return false;
+      }
+      *total_iterations += std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+      if (lm) radius = round_radius;
+      if (on_progress) {
+        PincProgress p;
+        p.stage = stage;
+        p.stages = static_cast<int>(config.schedule.size());
+        p.round = round;
+        p.rounds = spec.rounds;
+        p.iteration = static_cast<int>(summary.iterations.size()) - 1;
+        p.cost = summary.final_cost;
+        p.elapsed = SecondsSince(start);
+        p.round_done = true;
+        on_progress(p);
+      }
+    }
+  }
+  // RMS of the scaled residual on the last round's points.
+  const PincPhysicsCost<System> last(&system, &network, 1.0, samples);
+  std::vector<double> r(static_cast<std::size_t>(last.num_residuals()));
+  const double* blocks[1] = {model->params.data()};
+  if (!last.Evaluate(blocks, r.data(), nullptr)) {
+    *error = "non-finite residual after training";
+    return false;
+  }
+  double sum = 0.0;
+  for (double v : r) sum += v * v;
+  *residual_rms = r.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(r.size()));
+  return true;
+}
+
+/// RK4 of the system's ODE over one window with a held move.
+template <class System>
+StateVector<double, System::kStates> IntegrateWindow(const System& system,
+                                                     StateVector<double, System::kStates> x,
+                                                     const ControlVector<double, System::kControls>& u,
+                                                     double window, int steps) {
+  constexpr int N = System::kStates;
+  const double h = window / steps;
+  for (int s = 0; s < steps; ++s) {
+    const double t = s * h;
+    const auto k1 = system.Dynamics(t, x, u);
+    StateVector<double, N> y;
+    for (int i = 0; i < N; ++i) y[i] = x[i] + 0.5 * h * k1[i];
+    const auto k2 = system.Dynamics(t + 0.5 * h, y, u);
+    for (int i = 0; i < N; ++i) y[i] = x[i] + 0.5 * h * k2[i];
+    const auto k3 = system.Dynamics(t + 0.5 * h, y, u);
+    for (int i = 0; i < N; ++i) y[i] = x[i] + h * k3[i];
+    const auto k4 = system.Dynamics(t + h, y, u);
+    for (int i = 0; i < N; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  }
+  return x;
+}
+
+template <class System>
+void EvaluateSystem(const System& system, const PincModel& model, int samples, std::uint64_t seed,
+                    int windows, PincAccuracy* a) {
+  constexpr int N = System::kStates, M = System::kControls;
+  const PincNetwork<N, M> network(model);
+  train::Sampler sampler(seed);
+  std::vector<double> sq1(N, 0.0), sq5(N, 0.0);
+  a->samples = samples;
+  a->seed = seed;
+  a->windows = windows;
+  a->window_max.assign(N, 0.0);
+  a->rollout_max.assign(N, 0.0);
+  auto draw_state = [&] {
+    std::array<double, N> x;
+    for (int i = 0; i < N; ++i)
+      x[i] = sampler.Uniform(model.domain.state[i].lo, model.domain.state[i].hi);
+    return x;
+  };
+  auto draw_move = [&] {
+    std::array<double, M> u;
+    for (int j = 0; j < M; ++j)
+      u[j] = sampler.Uniform(model.domain.control[j].lo, model.domain.control[j].hi);
+    return u;
+  };
+  auto in_box = [&](const std::array<double, N>& x) {
+    for (int i = 0; i < N; ++i)
+      if (!(x[i] >= model.domain.state[i].lo && x[i] <= model.domain.state[i].hi)) return false;
+    return true;
+  };
+  for (int s = 0; s < samples; ++s) {  // one window
+    const std::array<double, N> x = draw_state();
+    const std::array<double, M> u = draw_move();
+    const auto x_net = network.State(model.params.data(), model.window, x, u);
+    const auto x_ode = IntegrateWindow(system, x, u, model.window, 200);
+    for (int i = 0; i < N; ++i) {
+      const double e = std::abs(x_net[i] - x_ode[i]);
+      sq1[i] += e * e;
+      a->window_max[i] = std::max(a->window_max[i], e);
+    }
+  }
+  for (int s = 0; s < samples; ++s) {  // chained rollouts that stay in the box
+    std::array<double, N> x_net, x_ode;
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+      x_net = x_ode = draw_state();
+      bool stayed = true;
+      for (int w = 0; w < windows && stayed; ++w) {
+        const std::array<double, M> u = draw_move();
+        x_net = network.State(model.params.data(), model.window, x_net, u);
+        x_ode = IntegrateWindow(system, x_ode, u, model.window, 200);
+        stayed = w + 1 == windows || in_box(x_ode);
+      }
+      if (stayed) break;
+    }
+    for (int i = 0; i < N; ++i) {
+      const double e = std::abs(x_net[i] - x_ode[i]);
+      sq5[i] += std::isfinite(e) ? e * e : std::numeric_limits<double>::infinity();
+      a->rollout_max[i] = std::max(a->rollout_max[i], std::isfinite(e) ? e : 1e300);
+    }
+  }
+  a->window_rms.resize(N);
+  a->rollout_rms.resize(N);
+  for (int i = 0; i < N; ++i) {
+    a->window_rms[i] = std::sqrt(sq1[i] / std::max(1, samples));
+    a->rollout_rms[i] = std::min(1e300, std::sqrt(sq5[i] / std::max(1, samples)));
+  }
+}
+
+}  // namespace
+
+bool CheckPincModel(const PincModel& model, int states, int controls, std::string* error) {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = "PINC model: " + m;
+    return false;
+  };
+  if (static_cast<int>(model.domain.state.size()) != states ||
+      static_cast<int>(model.domain.control.size()) != controls)
+    return fail("the box has " + std::to_string(model.domain.state.size()) + " states and " +
+                std::to_string(model.domain.control.size()) + " controls; the system has " +
+                std::to_string(states) + " and " + std::to_string(controls));
+  bool system_matches = false;
+  const bool known = train::DispatchSystem(model.system, [&](auto system) {
+    system_matches = decltype(system)::kStates == states && decltype(system)::kControls == controls;
+  });
+  if (!known) return fail("unknown system '" + model.system + "'");
+  if (!system_matches) return fail("system '" + model.system + "' has other sizes");
+  if (!(model.window > 0) || !std::isfinite(model.window)) return fail("window must be > 0");
+  for (const auto* v : {&model.domain.state, &model.domain.control})
+    for (const auto& r : *v)
+      if (!(r.lo < r.hi) || !std::isfinite(r.lo) || !std::isfinite(r.hi))
+        return fail("every box interval needs finite lo < hi");
+  const auto& n = model.network;
+  if (n.width < 2 || n.depth < 1 || n.blocks < 0) return fail("bad network architecture");
+  const long long w = n.width, e = w / 2, in = 1 + states + controls;
+  const long long count = (in * w + w) + static_cast<long long>(n.blocks) * n.depth * (w * w + w) +
+                          (w * e + e) + (e * states + states);
+  if (static_cast<long long>(model.params.size()) != count)
+    return fail("expected " + std::to_string(count) + " parameters, found " +
+                std::to_string(model.params.size()));
+  for (double p : model.params)
+    if (!std::isfinite(p)) return fail("non-finite parameter");
+  return true;
+}
+
+bool TrainPinc(const PincTrainingConfig& config,
+               const std::function<void(const PincProgress&)>& on_progress, int held_out_samples,
+               PincWeightsFile* out, std::string* error) {
+  std::string why;
+  if (config.schedule.empty()) {
+    if (error) *error = "schedule: no stages to run";
+    return false;
+  }
+  PincWeightsFile w;
+  w.model = ModelOf(config);
+  bool ok = false;
+  const bool known = train::DispatchSystem(config.system, [&](auto system) {
+    using System = decltype(system);
+    train::ApplyConstants(config.constants, &system);
+    if (static_cast<int>(config.domain.state.size()) != System::kStates ||
+        static_cast<int>(config.domain.control.size()) != System::kControls) {
+      why = "domain: sizes do not match system '" + config.system + "'";
+      return;
+    }
+    if (!TrainSystem(system, config, on_progress, &w.model, &w.provenance.iterations,
+                     &w.provenance.residual_rms, &why))
+      return;
+    EvaluateSystem(system, w.model, held_out_samples, HeldOutSeed(config.seed), 5,
+                   &w.provenance.held_out);
+    ok = true;
+  });
+  if (!known) why = "system: unknown system '" + config.system + "'";
+  if (!ok) {
+    if (error) *error = why;
+    return false;
+  }
+  w.provenance.config = config;
+  *out = std::move(w);
+  return true;
+}
+
+bool InitialPincParams(const PincTrainingConfig& config, std::vector<double>* params,
+                       std::string* error) {
+  PincModel model = ModelOf(config);
+  const bool known = train::DispatchSystem(config.system, [&](auto system) {
+    using System = decltype(system);
+    constexpr int N = System::kStates, M = System::kControls;
+    if (static_cast<int>(model.domain.state.size()) != N ||
+        static_cast<int>(model.domain.control.size()) != M)
+      return;
+    const PincNetwork<N, M> network(model);
+    params->assign(static_cast<std::size_t>(network.num_params()), 0.0);
+    InitializeUniform(network.net(), train::SplitMix64(config.seed), params->data());
+  });
+  if (!known || params->empty()) {
+    if (error) *error = "config does not describe a known system with matching sizes";
+    return false;
+  }
+  return true;
+}
+
+bool EvaluatePinc(const PincModel& model, int samples, std::uint64_t seed, int windows,
+                  PincAccuracy* accuracy, std::string* error) {
+  bool ok = false;
+  const bool known = train::DispatchSystem(model.system, [&](auto system) {
+    using System = decltype(system);
+    if (!CheckPincModel(model, System::kStates, System::kControls, error)) return;
+    train::ApplyConstants(model.constants, &system);
+    EvaluateSystem(system, model, samples, seed, windows, accuracy);
+    ok = true;
+  });
+  if (!known && error) *error = "unknown system '" + model.system + "'";
+  return ok;
+}
+
+}  // namespace hion::baselines

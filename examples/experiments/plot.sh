@@ -1,0 +1,217 @@
+#!/usr/bin/env bash
+# Plots hion-sim outputs as PNG with gnuplot (pngcairo), in the style of the paper's figures.
+#
+#   examples/experiments/plot.sh DIR...      DIR: an output directory of hion-sim
+#
+# For every DIR/trajectory*.csv it writes DIR/<same name>.png:
+#   closed loop: states (plant solid, controller's prediction x_h dashed, reference x_r black),
+#                the control u, the co-states λ (where the controller has them); light vertical
+#                lines mark the observations (left out when there are more than 200);
+#   open loop:   the Hion plan x_h, u_h, λ_h (solid) against the direct-transcription optimum
+#                (dashed).
+# With several closed-loop runs in DIR it also writes DIR/overview.png: x_0, u and λ_0 of every run
+# on shared axes. Needs gnuplot with the pngcairo terminal (Debian: gnuplot-nox;
+# scripts/install-deps.sh installs it).
+set -euo pipefail
+
+if ! command -v gnuplot >/dev/null 2>&1; then
+  echo "plot.sh: gnuplot is not installed; install it (Debian: apt-get install --no-install-recommends gnuplot-nox, or scripts/install-deps.sh) and rerun" >&2
+  exit 1
+fi
+if ! gnuplot -e 'set terminal' 2>&1 | grep -q pngcairo; then
+  echo "plot.sh: this gnuplot has no pngcairo terminal; install gnuplot-nox (Debian) and rerun" >&2
+  exit 1
+fi
+[ $# -ge 1 ] || { echo "usage: plot.sh DIR..." >&2; exit 2; }
+
+# Column number of `name` in the header of CSV `file` (0 if absent).
+column_of() { head -n 1 "$1" | tr ',' '\n' | grep -nx "$2" | cut -d: -f1 || echo 0; }
+# Names of the header columns of `file` matching the regex `pattern`, in order.
+columns_like() { head -n 1 "$1" | tr ',' '\n' | grep -E "^$2\$" || true; }
+
+# A column name as gnuplot enhanced text: x_h_0 -> x_{h,0}, x_dt_0 -> x^*_0, lambda_1 -> λ_1.
+pretty() {
+  local name=$1 base index kind=""
+  index=${name##*_}
+  base=${name%_*}
+  case "$base" in
+    *_h) kind=h; base=${base%_h} ;;
+    *_dt) kind=dt; base=${base%_dt} ;;
+    *_r) kind=r; base=${base%_r} ;;
+  esac
+  [ "$base" = lambda ] && base="λ"
+  case "$kind" in
+    h|r) echo "${base}_{${kind},${index}}" ;;
+    dt) echo "${base}^*_{${index}}" ;;
+    *) echo "${base}_{${index}}" ;;
+  esac
+}
+
+palette=("#1f77b4" "#d62728" "#2ca02c" "#9467bd" "#ff7f0e" "#8c564b" "#e377c2" "#17becf")
+
+common_header() {
+  cat <<GP
+set terminal pngcairo size 1200,1000 enhanced font "Sans,11" linewidth 1.5
+set datafile separator comma
+set datafile columnheaders
+set grid lc rgb "#e6e6e6"
+set key outside right top
+set lmargin 10
+set rmargin 22
+GP
+}
+
+# gnuplot commands drawing a light vertical line at every observation of `file` (none when more
+# than 200).
+observation_lines() {
+  local file=$1 col count
+  col=$(column_of "$file" observed)
+  [ "$col" -gt 0 ] || return 0
+  count=$(awk -F, -v c="$col" 'NR > 1 && $c == 1' "$file" | wc -l)
+  if [ "$count" -le 200 ]; then
+    awk -F, -v c="$col" 'NR > 1 && $c == 1 { printf "set arrow from %s, graph 0 to %s, graph 1 nohead lc rgb \"#bbbbbb\" lw 0.7 back\n", $1, $1 }' "$file"
+  fi
+}
+
+observation_note() {
+  local file=$1 col count
+  col=$(column_of "$file" observed)
+  [ "$col" -gt 0 ] || return 0
+  count=$(awk -F, -v c="$col" 'NR > 1 && $c == 1' "$file" | wc -l)
+  if [ "$count" -le 200 ]; then echo "vertical lines: observations"; else echo "observed every tick"; fi
+}
+
+plot_closed_loop() {
+  local file=$1 png=$2 title=$3
+  local states costates
+  states=$(columns_like "$file" 'x_[0-9]+')
+  costates=$(columns_like "$file" 'lambda_[0-9]+')
+  local has_costate=0
+  if [ -n "$costates" ] && awk -F, -v c="$(column_of "$file" "$(echo "$costates" | head -n 1)")" \
+       'NR > 1 && $c != "nan" { found = 1; exit } END { exit !found }' "$file"; then
+    has_costate=1
+  fi
+  local panels=$((2 + has_costate))
+  {
+    common_header
+    observation_lines "$file"
+    echo "set multiplot layout $panels,1 title \"$title ($(observation_note "$file"))\" font \",13\" noenhanced"
+    local plot="" i=0
+    for s in $states; do
+      plot+="${plot:+, }'$file' using 1:(column(\"$s\")) with lines lc rgb \"${palette[$i]}\" title \"$(pretty "$s")\""
+      plot+=", '$file' using 1:(column(\"${s/x_/x_h_}\")) with lines dt 2 lc rgb \"${palette[$i]}\" title \"$(pretty "${s/x_/x_h_}") (prediction)\""
+      i=$((i + 1))
+    done
+    for r in $(columns_like "$file" 'x_r_[0-9]+'); do
+      plot+=", '$file' using 1:(column(\"$r\")) with steps lc rgb \"black\" dt 3 title \"$(pretty "$r") (reference)\""
+    done
+    echo "set ylabel \"state\""
+    echo "plot $plot"
+    plot="" i=0
+    for u in $(columns_like "$file" 'u_[0-9]+'); do
+      plot+="${plot:+, }'$file' using 1:(column(\"$u\")) with steps lc rgb \"${palette[$i]}\" title \"$(pretty "$u")\""
+      i=$((i + 1))
+    done
+    echo "set ylabel \"control\""
+    [ "$has_costate" -eq 1 ] || echo "set xlabel \"t [s]\""
+    echo "plot $plot"
+    if [ "$has_costate" -eq 1 ]; then
+      plot="" i=0
+      for l in $costates; do
+        plot+="${plot:+, }'$file' using 1:(column(\"$l\")) with lines lc rgb \"${palette[$i]}\" title \"$(pretty "$l")\""
+        i=$((i + 1))
+      done
+      echo "set ylabel \"co-state\""
+      echo "set xlabel \"t [s]\""
+      echo "plot $plot"
+    fi
+    echo "unset multiplot"
+  } > "$png.gp"
+  gnuplot "$png.gp" > "$png"
+  rm -f "$png.gp"
+}
+
+plot_open_loop() {
+  local file=$1 png=$2 title=$3
+  {
+    common_header
+    echo "set multiplot layout 3,1 title \"$title (solid: Hion plan, dashed: direct-transcription optimum)\" font \",13\" noenhanced"
+    local group
+    for group in "x:state" "u:control" "lambda:co-state"; do
+      local prefix=${group%%:*} label=${group#*:} plot="" i=0
+      for c in $(columns_like "$file" "${prefix}_h_[0-9]+"); do
+        local k=${c##*_}
+        local style="lines"
+        [ "$prefix" = "u" ] && style="steps"
+        plot+="${plot:+, }'$file' using 1:(column(\"$c\")) with lines lc rgb \"${palette[$i]}\" title \"$(pretty "$c") (Hion)\""
+        plot+=", '$file' using 1:(column(\"${prefix}_dt_$k\")) with $style dt 2 lw 2 lc rgb \"${palette[$i]}\" title \"$(pretty "${prefix}_dt_$k") (optimum)\""
+        i=$((i + 1))
+      done
+      if [ "$prefix" = "x" ]; then
+        plot+=", '$file' using 1:(column(\"x_r_0\")) with lines lc rgb \"black\" dt 3 title \"x_{r,0}\""
+      fi
+      echo "set ylabel \"$label\""
+      [ "$prefix" = "lambda" ] && echo "set xlabel \"t̂ [s]\""
+      echo "plot $plot"
+    done
+    echo "unset multiplot"
+  } > "$png.gp"
+  gnuplot "$png.gp" > "$png"
+  rm -f "$png.gp"
+}
+
+plot_overview() {
+  local dir=$1 title=$2
+  shift 2
+  local files=("$@") png="$dir/overview.png"
+  {
+    common_header
+    echo "set multiplot layout 3,1 title \"$title: all runs\" font \",13\" noenhanced"
+    local group
+    for group in "x_0:x_0 (plant)" "u_0:control u_0" "lambda_0:co-state λ_0"; do
+      local col=${group%%:*} label=${group#*:} plot="" i=0
+      for f in "${files[@]}"; do
+        local run
+        run=$(basename "$f" .csv)
+        run=${run#trajectory-}
+        local style="lines"
+        [ "$col" = "u_0" ] && style="steps"
+        plot+="${plot:+, }'$f' using 1:(column(\"$col\")) with $style lc rgb \"${palette[$((i % 8))]}\" noenhanced title \"$run\""
+        i=$((i + 1))
+      done
+      if [ "$col" = "x_0" ]; then
+        plot+=", '${files[0]}' using 1:(column(\"x_r_0\")) with steps lc rgb \"black\" dt 3 title \"x_r\""
+      fi
+      echo "set ylabel \"$label\""
+      [ "$col" = "lambda_0" ] && echo "set xlabel \"t [s]\""
+      echo "plot $plot"
+    done
+    echo "unset multiplot"
+  } > "$png.gp"
+  gnuplot "$png.gp" > "$png"
+  rm -f "$png.gp"
+}
+
+for dir in "$@"; do
+  [ -d "$dir" ] || { echo "plot.sh: $dir: not a directory" >&2; exit 1; }
+  name=$(basename "$dir")
+  closed=()
+  shopt -s nullglob
+  for csv in "$dir"/trajectory*.csv; do
+    run=$(basename "$csv" .csv)
+    run=${run#trajectory}
+    run=${run#-}
+    title="$name${run:+: $run}"
+    if [ "$(column_of "$csv" u_h_0)" -gt 0 ]; then
+      plot_open_loop "$csv" "${csv%.csv}.png" "$title"
+    else
+      plot_closed_loop "$csv" "${csv%.csv}.png" "$title"
+      closed+=("$csv")
+    fi
+    echo "plot.sh: ${csv%.csv}.png"
+  done
+  if [ ${#closed[@]} -gt 1 ]; then
+    plot_overview "$dir" "$name" "${closed[@]}"
+    echo "plot.sh: $dir/overview.png"
+  fi
+done

@@ -1,0 +1,331 @@
+// Hion — the controller kinds a scenario may name, and how each is built from its settings.
+//
+// A scenario's "controller" object has a "kind" and that kind's own fields. Each kind is ONE
+// function template here,
+//
+//   template <class System>
+//   ControllerBuild<System> MakeXxx(const ControllerContext<System>& context);
+//
+// which reads its fields strictly (ObjectFields: a typo is an error naming the field), loads what
+// it needs, and returns the controller behind the AnyController interface plus the cost it
+// optimises; and ONE line in ControllerKinds() below that names it. Nothing else in hion-sim
+// changes: the runner, the metrics, the CSV and the plots work on AnyController.
+//
+// For the baselines (ideal NMPC, SLMPC, PINC) the helpers ModelOf() (the controller's internal
+// model: the plant unless "model_constants" says otherwise) and CostOf() (the cost and horizon:
+// a "cost" block, a "cost_from" weights file, or the scenario's "cost") do the common reading;
+// docs/experiments.md lists the fields.
+//
+// Host only; needs hion::trainer.
+#ifndef HION_SIM_CONTROLLER_KINDS_H_
+#define HION_SIM_CONTROLLER_KINDS_H_
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hion/baselines/ideal_nmpc.h"
+#include "hion/baselines/pinc.h"
+#include "hion/baselines/slmpc.h"
+#include "hion/sim/any_controller.h"
+#include "hion/sim/hion_controller.h"
+#include "hion/sim/json_reader.h"
+#include "hion/sim/scenario.h"
+#include "hion/train/json_io.h"
+#include "hion/train/setup.h"
+#include "hion/train/systems.h"
+
+namespace hion::sim {
+
+/// A file a run needs does not exist. With "skip_if_missing" the run is skipped, else it fails.
+struct MissingInput {
+  std::string message;
+};
+
+/// What a controller kind's factory gets.
+template <class System>
+struct ControllerContext {
+  const RunSpec& run;                 ///< the whole run: timing, plant, cost, controller object
+  System plant;                       ///< the plant as simulated (plant.constants applied)
+  std::string scenario_directory;     ///< relative paths are tried from here first,
+  std::string repo_directory;         ///< then from here (the Hion source tree)
+};
+
+/// What a controller kind's factory returns.
+template <class System>
+struct ControllerBuild {
+  using Cost = typename train::Setup<System>::Cost;
+  std::unique_ptr<AnyController<System::kStates, System::kControls, 1>> controller;
+  /// The Lagrangian the controller optimises: J is measured with it when the scenario has no
+  /// "cost" block. Empty if the controller has none (then the scenario must give one).
+  std::optional<Cost> cost;
+  /// What ran, for metrics.json (kind, files, settings after defaults).
+  nlohmann::json description;
+};
+
+/// The file a scenario field names: absolute, else relative to the scenario's directory, else to
+/// the repository. Throws MissingInput (naming the field and the places tried) if none exists.
+template <class System>
+std::string ResolveInputPath(const ControllerContext<System>& context, const std::string& field,
+                             const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(name);
+  std::vector<fs::path> tried;
+  if (p.is_absolute()) {
+    tried.push_back(p);
+  } else {
+    tried.push_back(fs::path(context.scenario_directory) / p);
+    if (!context.repo_directory.empty()) tried.push_back(fs::path(context.repo_directory) / p);
+  }
+  for (const fs::path& t : tried)
+    if (fs::is_regular_file(t, ec)) return t.lexically_normal().string();
+  std::string where;
+  for (const fs::path& t : tried) where += (where.empty() ? "" : ", ") + t.lexically_normal().string();
+  throw MissingInput{field + ": file not found: \"" + name + "\" (tried " + where + ")"};
+}
+
+/// A Hion weights file, loaded and built for System.
+template <class System>
+struct LoadedWeights {
+  train::Setup<System> setup;
+  std::vector<double> params;
+  double horizon = 0.0;
+  std::string path;  ///< as resolved
+};
+
+/// Loads the weights file `name` (field `field`) for the plant's system. Throws MissingInput if it
+/// does not exist, ScenarioError if it is invalid or trained for another system.
+template <class System>
+LoadedWeights<System> LoadWeightsFor(const ControllerContext<System>& context, const std::string& field,
+                                     const std::string& name) {
+  LoadedWeights<System> out;
+  out.path = ResolveInputPath(context, field, name);
+  train::WeightsFile w;
+  std::string error;
+  if (!train::LoadWeightsFile(out.path, &w, &error)) FailAt(field, error);
+  if (w.problem.system != System::kName)
+    FailAt(field, out.path + " is a controller for " + w.problem.system + "; the plant is " + System::kName);
+  if (!out.setup.Build(w.problem, w.state_network, w.costate_network, &error)) FailAt(field, error);
+  out.params = train::FlatParams(w);
+  out.horizon = w.problem.horizon;
+  return out;
+}
+
+/// The QuadraticCost of a validated cost block (one referenced state).
+template <class System>
+typename train::Setup<System>::Cost CostFromSpec(const train::CostSpec& spec) {
+  typename train::Setup<System>::Cost cost;
+  cost.referenced[0] = spec.referenced.at(0);
+  for (int i = 0; i < System::kStates; ++i) cost.state_weight[i] = spec.state_weight.at(i);
+  cost.error_weight[0] = spec.error_weight.at(0);
+  for (int c = 0; c < System::kControls; ++c) cost.control_weight[c] = spec.control_weight.at(c);
+  return cost;
+}
+
+/// The plant's system with the controller's "model_constants" (optional; default: the plant's
+/// own constants, a perfect model) applied. For controllers that carry a model (baselines).
+template <class System>
+System ModelOf(const ControllerContext<System>& context, ObjectFields* fields) {
+  System model = context.plant;
+  if (const nlohmann::json* c = fields->Take("model_constants")) {
+    const std::string path = fields->PathOf("model_constants");
+    if (!c->is_object()) FailAt(path, "expected an object; found " + DescribeJson(*c));
+    const auto known = train::DefaultConstants(System{});
+    std::map<std::string, double> values;
+    for (auto it = c->begin(); it != c->end(); ++it) {
+      if (known.count(it.key()) == 0) FailAt(FieldPath(path, it.key()), std::string("unknown constant of ") + System::kName);
+      values[it.key()] = ReadNumber(*it, FieldPath(path, it.key()));
+    }
+    train::ApplyConstants(values, &model);
+  }
+  return model;
+}
+
+/// The cost and horizon a controller optimises, from its optional fields: "cost" (a cost block,
+/// docs/formats.md) or "cost_from" (a weights file whose problem's cost is taken), else the
+/// scenario's "cost"; "horizon" (s) overrides the horizon of "cost_from". For baselines.
+template <class System>
+std::pair<typename train::Setup<System>::Cost, std::optional<double>> CostOf(
+    const ControllerContext<System>& context, ObjectFields* fields) {
+  using Cost = typename train::Setup<System>::Cost;
+  std::optional<Cost> cost;
+  std::optional<double> horizon;
+  const nlohmann::json* block = fields->Take("cost");
+  const nlohmann::json* from = fields->Take("cost_from");
+  if (block != nullptr && from != nullptr)
+    FailAt(fields->PathOf("cost_from"), "give either \"cost\" or \"cost_from\", not both");
+  if (block != nullptr) {
+    cost = CostFromSpec<System>(ReadCostBlock(*block, fields->PathOf("cost"), System::kName));
+  } else if (from != nullptr) {
+    const std::string path = fields->PathOf("cost_from");
+    const auto loaded = LoadWeightsFor(context, path, ReadString(*from, path));
+    cost = loaded.setup.cost;
+    horizon = loaded.horizon;
+  } else if (context.run.cost) {
+    cost = CostFromSpec<System>(*context.run.cost);
+  } else {
+    FailAt(fields->PathOf("cost"), "required: this controller needs a cost (\"cost\" or \"cost_from\" here, "
+                                   "or the scenario's \"cost\")");
+  }
+  if (const nlohmann::json* h = fields->Take("horizon")) horizon = ReadPositive(*h, fields->PathOf("horizon"));
+  return {*cost, horizon};
+}
+
+/// kind "hion": a shipped (or any) Hion weights file run as firmware runs it.
+///   "weights": path (required); "hold": "midpoint" (default: the command at t + tick/2, as the
+///   firmware's ControllerOptions::hold) or "none"; "beyond_horizon": "replan-from-prediction"
+///   (default), "hold-end" or "extrapolate" (hion::BeyondHorizon).
+template <class System>
+ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
+  using Model = typename train::Setup<System>::Model;
+  ObjectFields f(context.run.controller, "controller");
+  f.Known("kind");
+  const std::string weights = ReadString(f.Require("weights", "a hion-weights file"), "controller.weights");
+  std::string hold = "midpoint", beyond = "replan-from-prediction";
+  if (const auto* v = f.Take("hold")) hold = ReadChoice(*v, "controller.hold", {"midpoint", "none"});
+  if (const auto* v = f.Take("beyond_horizon"))
+    beyond = ReadChoice(*v, "controller.beyond_horizon", {"replan-from-prediction", "hold-end", "extrapolate"});
+  f.Finish();
+  auto loaded = LoadWeightsFor(context, "controller.weights", weights);
+  typename HionController<Model>::Options options;
+  options.hold = hold == "midpoint" ? context.run.tick : 0.0;
+  options.beyond_horizon = beyond == "hold-end"      ? BeyondHorizon::kHoldEnd
+                           : beyond == "extrapolate" ? BeyondHorizon::kExtrapolate
+                                                     : BeyondHorizon::kReplanFromPrediction;
+  ControllerBuild<System> out;
+  out.cost = loaded.setup.cost;
+  out.description = {{"kind", "hion"}, {"weights", loaded.path}, {"horizon", loaded.horizon},
+                     {"hold", hold}, {"beyond_horizon", beyond}};
+  out.controller = std::make_unique<ControllerAdapter<HionController<Model>>>(
+      *loaded.setup.model, std::move(loaded.params), loaded.horizon, options);
+  return out;
+}
+
+// The baselines (baselines/include/hion/baselines/): they have RecedingController's interface,
+// so ControllerAdapter wraps them as they are. Their common fields: "model_constants" (ModelOf),
+// "cost" | "cost_from", "horizon" (CostOf).
+
+/// kind "ideal-nmpc": baselines::IdealNmpc, the exact model solved to convergence at every
+/// observation. "intervals" (default: one per tick over the horizon, so that the control grid is
+/// the firmware tick), "substeps" (RK4 steps per interval, default 2), "warm_start" (default true).
+template <class System>
+ControllerBuild<System> MakeIdealNmpc(const ControllerContext<System>& context) {
+  using Cost = typename train::Setup<System>::Cost;
+  ObjectFields f(context.run.controller, "controller");
+  f.Known("kind");
+  const System model = ModelOf(context, &f);
+  const auto [cost, horizon] = CostOf(context, &f);
+  baselines::IdealNmpcOptions options;
+  options.horizon = horizon.value_or(options.horizon);
+  options.intervals = static_cast<int>(std::lround(options.horizon / context.run.tick));
+  if (const auto* v = f.Take("intervals"))
+    options.intervals = static_cast<int>(ReadInteger(*v, "controller.intervals", 1, 1000000));
+  if (const auto* v = f.Take("substeps"))
+    options.substeps = static_cast<int>(ReadInteger(*v, "controller.substeps", 1, 1000));
+  if (const auto* v = f.Take("warm_start")) options.warm_start = ReadBool(*v, "controller.warm_start");
+  f.Finish();
+  if (options.intervals < 1) FailAt("controller.horizon", "shorter than one tick");
+  ControllerBuild<System> out;
+  out.cost = cost;
+  out.description = {{"kind", "ideal-nmpc"}, {"horizon", options.horizon},
+                     {"intervals", options.intervals}, {"substeps", options.substeps},
+                     {"warm_start", options.warm_start}};
+  out.controller = std::make_unique<ControllerAdapter<baselines::IdealNmpc<System, Cost>>>(
+      model, cost, options);
+  return out;
+}
+
+/// kind "slmpc": baselines::Slmpc, successive linearisation with zero-order-hold moves of the
+/// scenario's sampling period Δ. "iterations" (linearisations per sample, default 8),
+/// "linearisation_point": "move-start" (default, Zhakatayev et al.) or "move-middle".
+template <class System>
+ControllerBuild<System> MakeSlmpc(const ControllerContext<System>& context) {
+  using Cost = typename train::Setup<System>::Cost;
+  ObjectFields f(context.run.controller, "controller");
+  f.Known("kind");
+  const System model = ModelOf(context, &f);
+  const auto [cost, horizon] = CostOf(context, &f);
+  baselines::SlmpcOptions options;
+  options.horizon = horizon.value_or(options.horizon);
+  options.sample_period = context.run.sample_ticks * context.run.tick;
+  std::string point = "move-start";
+  if (const auto* v = f.Take("iterations"))
+    options.iterations = static_cast<int>(ReadInteger(*v, "controller.iterations", 1, 1000));
+  if (const auto* v = f.Take("linearisation_point"))
+    point = ReadChoice(*v, "controller.linearisation_point", {"move-start", "move-middle"});
+  f.Finish();
+  options.linearisation_point = point == "move-middle"
+                                    ? baselines::LinearisationPoint::kIntervalMidpoint
+                                    : baselines::LinearisationPoint::kIntervalStart;
+  ControllerBuild<System> out;
+  out.cost = cost;
+  out.description = {{"kind", "slmpc"}, {"horizon", options.horizon},
+                     {"move_seconds", options.sample_period}, {"iterations", options.iterations},
+                     {"linearisation_point", point}};
+  out.controller = std::make_unique<ControllerAdapter<baselines::Slmpc<System, Cost>>>(
+      model, cost, options);
+  return out;
+}
+
+/// kind "pinc": baselines::PincMpc, 5 zero-order-hold moves of the PINC network's window over
+/// its chained rollout. "model": a hion-pinc-weights file (required; trained for the plant's
+/// system), "terminal_weight" (ρ of the terminal penalty, default 1e4). The horizon is 5 windows.
+template <class System>
+ControllerBuild<System> MakePinc(const ControllerContext<System>& context) {
+  using Cost = typename train::Setup<System>::Cost;
+  using Mpc = baselines::PincMpc<System, Cost>;
+  ObjectFields f(context.run.controller, "controller");
+  f.Known("kind");
+  const std::string name = ReadString(f.Require("model", "a hion-pinc-weights file"), "controller.model");
+  const auto [cost, horizon] = CostOf(context, &f);
+  baselines::PincMpcOptions options;
+  if (const auto* v = f.Take("terminal_weight"))
+    options.terminal_weight = ReadPositive(*v, "controller.terminal_weight");
+  f.Finish();
+  baselines::PincModel model;
+  std::string error;
+  const std::string path = ResolveInputPath(context, "controller.model", name);
+  if (!baselines::LoadPincModel(path, &model, &error)) FailAt("controller.model", error);
+  if (model.system != System::kName)
+    FailAt("controller.model", path + " is a PINC model of " + model.system + "; the plant is " + System::kName);
+  const double pinc_horizon = Mpc::kMoves * model.window;
+  if (horizon && std::abs(*horizon - pinc_horizon) > 1e-9)
+    FailAt("controller.horizon", "PINC's horizon is its " + std::to_string(Mpc::kMoves) +
+                                     " windows of " + std::to_string(model.window) + " s");
+  ControllerBuild<System> out;
+  out.cost = cost;
+  out.description = {{"kind", "pinc"}, {"model", path}, {"horizon", pinc_horizon},
+                     {"window", model.window}, {"moves", Mpc::kMoves},
+                     {"terminal_weight", options.terminal_weight}};
+  auto controller = std::make_unique<ControllerAdapter<Mpc>>(model, cost, options);
+  if (!controller->controller().valid()) FailAt("controller.model", controller->controller().error());
+  out.controller = std::move(controller);
+  return out;
+}
+
+/// A factory: builds the controller of `context.run` or throws ScenarioError / MissingInput.
+template <class System>
+using ControllerFactory = ControllerBuild<System> (*)(const ControllerContext<System>&);
+
+/// Every controller kind, by the name a scenario gives it.
+template <class System>
+std::vector<std::pair<std::string, ControllerFactory<System>>> ControllerKinds() {
+  return {
+      {"hion", &MakeHion<System>},
+      {"ideal-nmpc", &MakeIdealNmpc<System>},
+      {"slmpc", &MakeSlmpc<System>},
+      {"pinc", &MakePinc<System>},
+  };
+}
+
+}  // namespace hion::sim
+
+#endif  // HION_SIM_CONTROLLER_KINDS_H_

@@ -1,0 +1,296 @@
+// Hion — reading scenario files. See hion/sim/scenario.h and docs/experiments.md.
+#include "hion/sim/scenario.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "hion/sim/json_reader.h"
+#include "hion/train/json_io.h"
+#include "hion/train/systems.h"
+
+namespace hion::sim {
+namespace {
+
+using Json = nlohmann::json;
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+int StatesOf(const std::string& system) {
+  int n = -1;
+  train::DispatchSystem(system, [&](auto s) { n = decltype(s)::kStates; });
+  return n;
+}
+
+}  // namespace
+
+// The "cost" block, checked by the trainer's own reader of a problem's cost (so the rules and
+// messages are those of docs/formats.md), with the paths moved to where the block is.
+train::CostSpec ReadCostBlock(const Json& block, const std::string& path, const std::string& system) {
+  const Json config = {{"format", train::kConfigFormat},
+                       {"version", train::kFormatVersion},
+                       {"problem", {{"system", system}, {"cost", block}}}};
+  train::TrainingConfig parsed;
+  std::string why;
+  if (!train::ParseTrainingConfig(config, &parsed, &why)) {
+    const std::string prefix = "problem.cost";
+    if (why.compare(0, prefix.size(), prefix) == 0) throw ScenarioError{path + why.substr(prefix.size())};
+    FailAt(path, why);
+  }
+  return parsed.problem.cost;
+}
+
+namespace {
+
+bool ValidLabel(const std::string& label) {
+  if (label.empty() || label.size() > 64) return false;
+  for (char c : label)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) return false;
+  return label != "." && label != "..";
+}
+
+/// One run's document (the scenario with the run's changes merged in), without the fields only
+/// the top level has.
+RunSpec ReadRun(const Json& doc) {
+  RunSpec run;
+  ObjectFields f(doc, "");
+  if (const Json* v = f.Take("label")) {
+    run.label = ReadString(*v, "label");
+    if (!ValidLabel(run.label))
+      FailAt("label", "expected 1 to 64 characters from A-Z a-z 0-9 . _ -; found " + DescribeJson(*v));
+  }
+  if (const Json* v = f.Take("skip_if_missing")) run.skip_if_missing = ReadBool(*v, "skip_if_missing");
+  const std::string mode =
+      ReadChoice(f.Require("mode", "\"closed-loop\" or \"open-loop\""), "mode", {"closed-loop", "open-loop"});
+  run.mode = mode == "open-loop" ? Mode::kOpenLoop : Mode::kClosedLoop;
+
+  {
+    ObjectFields plant(f.Require("plant", "it names the system simulated"), "plant");
+    run.system = ReadString(plant.Require("system", "known: " + Join(train::SystemNames())), "plant.system");
+    std::map<std::string, double> defaults;
+    if (!train::DispatchSystem(run.system, [&](auto s) { defaults = train::DefaultConstants(s); }))
+      FailAt("plant.system", "unknown system \"" + run.system + "\" (known: " + Join(train::SystemNames()) + ")");
+    if (const Json* c = plant.Take("constants")) {
+      if (!c->is_object()) FailAt("plant.constants", "expected an object; found " + DescribeJson(*c));
+      for (auto it = c->begin(); it != c->end(); ++it) {
+        const std::string path = "plant.constants." + it.key();
+        if (defaults.count(it.key()) == 0) {
+          std::vector<std::string> names;
+          for (const auto& d : defaults) names.push_back(d.first);
+          FailAt(path, "unknown constant of " + run.system + " (known: " +
+                           (names.empty() ? std::string("none") : Join(names)) + ")");
+        }
+        run.plant_constants[it.key()] = ReadNumber(*it, path);
+      }
+    }
+    plant.Finish();
+  }
+  const int n = StatesOf(run.system);
+  run.initial_state = ReadNumbers(f.Require("initial_state"), "initial_state", static_cast<std::size_t>(n),
+                                  "one per state of " + run.system);
+
+  {
+    const Json& refs = f.Require("references", "a list of [time, value] steps");
+    if (!refs.is_array() || refs.empty())
+      FailAt("references", "expected a non-empty array of [time, value]; found " + DescribeJson(refs));
+    for (std::size_t i = 0; i < refs.size(); ++i) {
+      const std::string path = ElementPath("references", i);
+      const auto step = ReadNumbers(refs[i], path, 2, "[time, value]: this build has one referenced state");
+      if (step[0] < 0.0) FailAt(ElementPath(path, 0), "expected a time >= 0; found " + DescribeJson(refs[i][0]));
+      if (i == 0 && step[0] != 0.0)
+        FailAt(ElementPath(path, 0), "the first reference must apply from t = 0; found " + DescribeJson(refs[i][0]));
+      if (i > 0 && !(step[0] > run.references.back().first))
+        FailAt(ElementPath(path, 0), "times must increase strictly; found " + DescribeJson(refs[i][0]) +
+                                         " after " + DescribeJson(refs[i - 1][0]));
+      run.references.emplace_back(step[0], step[1]);
+    }
+    if (run.mode == Mode::kOpenLoop && run.references.size() != 1)
+      FailAt("references", "open-loop mode takes exactly one reference (the plan's x_r); found " +
+                               std::to_string(run.references.size()));
+  }
+
+  if (const Json* c = f.Take("cost")) run.cost = ReadCostBlock(*c, "cost", run.system);
+
+  {
+    const Json& c = f.Require("controller", "it says which controller runs");
+    ObjectFields controller(c, "controller");
+    const std::vector<std::string> kinds = ControllerKindNames();
+    run.controller_kind = ReadChoice(controller.Require("kind", "known: " + Join(kinds)), "controller.kind", kinds);
+    run.controller = c;  // the kind's factory reads the rest, strictly, before anything runs
+  }
+
+  const Json* duration = f.Take("duration");
+  const Json* timing = f.Take("timing");
+  const Json* open_loop = f.Take("open_loop");
+  if (run.mode == Mode::kClosedLoop) {
+    if (open_loop != nullptr) FailAt("open_loop", "only allowed with \"mode\": \"open-loop\"");
+    if (duration == nullptr) FailAt("duration", "required field is missing; seconds of closed loop");
+    run.duration = ReadPositive(*duration, "duration");
+    if (timing == nullptr) FailAt("timing", "required field is missing; it gives tick and sampling_period");
+    ObjectFields t(*timing, "timing");
+    if (const Json* v = t.Take("tick")) run.tick = ReadPositive(*v, "timing.tick");
+    if (run.tick > run.duration) FailAt("timing.tick", "the tick is longer than the duration");
+    const double ticks = run.duration / run.tick;
+    if (ticks > 1e8) FailAt("timing.tick", "more than 1e8 ticks in the duration");
+    if (std::abs(ticks - std::round(ticks)) > 1e-6 * std::max(1.0, ticks))
+      FailAt("duration", "expected a whole number of ticks (" + DescribeJson(Json(run.tick)) + " s)");
+    if (const Json* v = t.Take("plant_substeps"))
+      run.plant_substeps = static_cast<int>(ReadInteger(*v, "timing.plant_substeps", 1, 100000));
+    const Json& period = t.Require("sampling_period", "seconds between observations, or \"every tick\"");
+    if (period.is_string()) {
+      ReadChoice(period, "timing.sampling_period", {"every tick"});
+      run.every_tick = true;
+      run.sample_ticks = 1;
+    } else {
+      const double delta = ReadPositive(period, "timing.sampling_period");
+      const double k = delta / run.tick;
+      if (std::abs(k - std::round(k)) > 1e-6 * std::max(1.0, k) || std::round(k) < 1)
+        FailAt("timing.sampling_period", "expected a whole number of ticks (" + DescribeJson(Json(run.tick)) +
+                                             " s); found " + DescribeJson(period));
+      run.sample_ticks = static_cast<int>(std::lround(k));
+    }
+    t.Finish();
+  } else {
+    if (duration != nullptr) FailAt("duration", "not used in open-loop mode: the plan spans the controller's t_f");
+    if (timing != nullptr) FailAt("timing", "not used in open-loop mode");
+    if (run.controller_kind != "hion")
+      FailAt("controller.kind", "open-loop mode evaluates a Hion plan: expected \"hion\"; found \"" +
+                                    run.controller_kind + "\"");
+    if (open_loop != nullptr) {
+      ObjectFields o(*open_loop, "open_loop");
+      if (const Json* v = o.Take("grid_intervals"))
+        run.grid_intervals = static_cast<int>(ReadInteger(*v, "open_loop.grid_intervals", 2, 1000000));
+      if (const Json* v = o.Take("oracle_intervals"))
+        run.oracle_intervals = static_cast<int>(ReadInteger(*v, "open_loop.oracle_intervals", 1, 100000));
+      o.Finish();
+    }
+  }
+  f.Finish();
+  return run;
+}
+
+/// The fields a scenario has once, not per run.
+const std::set<std::string> kTopLevelOnly = {"format", "version", "name", "description", "runs"};
+
+void ReadScenario(const Json& j, const std::string& default_name, Scenario* out) {
+  if (!j.is_object()) FailAt("", "expected an object; found " + DescribeJson(j));
+  const auto format = j.find("format");
+  if (format == j.end()) FailAt("format", "required field is missing; expected \"hion-scenario\"");
+  if (ReadString(*format, "format") != kScenarioFormat) {
+    std::string hint;
+    if (*format == train::kWeightsFormat) hint = " (this is a weights file, not a scenario)";
+    if (*format == train::kConfigFormat) hint = " (this is a training config, not a scenario)";
+    FailAt("format", "expected \"hion-scenario\"; found " + DescribeJson(*format) + hint);
+  }
+  const auto version = j.find("version");
+  if (version == j.end()) FailAt("version", "required field is missing; expected 1");
+  const std::int64_t v = ReadInteger(*version, "version", 0, 1 << 30);
+  if (v != kScenarioVersion)
+    FailAt("version", "unsupported version " + std::to_string(v) + " (this build reads version 1)");
+  Scenario s;
+  s.name = default_name;
+  if (j.contains("name")) s.name = ReadString(j["name"], "name");
+  if (j.contains("description")) s.description = ReadString(j["description"], "description");
+
+  Json base = j;
+  for (const std::string& k : kTopLevelOnly) base.erase(k);
+  if (!j.contains("runs")) {
+    s.runs.push_back(ReadRun(base));
+    *out = std::move(s);
+    return;
+  }
+  const Json& runs = j["runs"];
+  if (!runs.is_array() || runs.empty())
+    FailAt("runs", "expected a non-empty array of run objects; found " + DescribeJson(runs));
+  s.multiple_runs = true;
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string path = ElementPath("runs", i);
+    const Json& patch = runs[i];
+    if (!patch.is_object()) FailAt(path, "expected an object; found " + DescribeJson(patch));
+    if (!patch.contains("label")) FailAt(FieldPath(path, "label"), "required field is missing; it names the run's files");
+    const std::string label = ReadString(patch["label"], FieldPath(path, "label"));
+    if (!ValidLabel(label))
+      FailAt(FieldPath(path, "label"), "expected 1 to 64 characters from A-Z a-z 0-9 . _ -; found " +
+                                           DescribeJson(patch["label"]));
+    if (!labels.insert(label).second) FailAt(FieldPath(path, "label"), "label \"" + label + "\" is used twice");
+    Json merged = base;
+    for (auto it = patch.begin(); it != patch.end(); ++it) {
+      if (kTopLevelOnly.count(it.key()))
+        FailAt(FieldPath(path, it.key()), "belongs to the whole scenario; a run cannot change it");
+      // A controller with a kind is a new controller; without one it changes the base's fields.
+      if (it.key() == "controller" && it->is_object() && it->contains("kind")) {
+        merged["controller"] = *it;
+      } else if (merged.contains(it.key())) {
+        merged[it.key()].merge_patch(*it);
+      } else {
+        merged[it.key()] = *it;
+      }
+    }
+    try {
+      s.runs.push_back(ReadRun(merged));
+    } catch (const ScenarioError& e) {
+      throw ScenarioError{path + " (label \"" + label + "\"), with the run's changes applied: " + e.message};
+    }
+    s.runs.back().context = path + " (label \"" + label + "\"): ";
+  }
+  *out = std::move(s);
+}
+
+}  // namespace
+
+bool ParseScenario(const nlohmann::json& document, const std::string& name, const std::string& directory,
+                   Scenario* out, std::string* error) {
+  try {
+    Scenario s;
+    ReadScenario(document, name, &s);
+    s.directory = directory;
+    *out = std::move(s);
+    return true;
+  } catch (const ScenarioError& e) {
+    if (error != nullptr) *error = e.message;
+  } catch (const std::exception& e) {
+    if (error != nullptr) *error = std::string("internal error while reading the scenario: ") + e.what();
+  }
+  return false;
+}
+
+bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {
+  std::string text;
+  {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+      if (error != nullptr) *error = path + ": is a directory";
+      return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      if (error != nullptr) *error = path + ": cannot open";
+      return false;
+    }
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    text = buffer.str();
+  }
+  nlohmann::json j;
+  std::string why;
+  if (!train::ParseJsonText(text, &j, &why)) {
+    if (error != nullptr) *error = path + ": " + why;
+    return false;
+  }
+  const std::filesystem::path p(path);
+  const std::string directory = p.has_parent_path() ? p.parent_path().string() : std::string(".");
+  if (!ParseScenario(j, p.stem().string(), directory, out, &why)) {
+    if (error != nullptr) *error = path + ": " + why;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace hion::sim

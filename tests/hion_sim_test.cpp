@@ -1,0 +1,331 @@
+// hion-sim: the scenario reader (every rejection names its field, and nothing is written), the
+// closed-loop metrics against an independent quadrature of the written trajectory, and the
+// open-loop optimum against the double integrator's closed form.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hion/sim/experiment.h"
+#include "hion/sim/scenario.h"
+
+namespace hion::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+/// A valid short closed-loop scenario to break one field at a time.
+Json GoodScenario() {
+  return Json::parse(R"({
+    "format": "hion-scenario", "version": 1, "mode": "closed-loop",
+    "plant": {"system": "double_integrator"},
+    "initial_state": [0.0, 0.0], "duration": 2.0,
+    "references": [[0.0, 1.0], [1.5, 0.0]],
+    "controller": {"kind": "hion", "weights": "weights/double-integrator.json"},
+    "timing": {"tick": 0.001, "plant_substeps": 4, "sampling_period": 0.5}
+  })");
+}
+
+/// The message of the first problem found by reading and preparing `j` ("" if none).
+std::string Problem(const Json& j) {
+  Scenario scenario;
+  std::string error;
+  if (!ParseScenario(j, "test", ".", &scenario, &error)) return error;
+  PreparedScenario prepared;
+  ExperimentOptions options;
+  options.repo_directory = HION_SOURCE_DIR;
+  if (!PrepareScenario(scenario, options, &prepared, &error)) return error;
+  return "";
+}
+
+/// Asserts that `j` is rejected with a message that starts with `field` followed by ": ".
+void ExpectRejected(const Json& j, const std::string& field, const std::string& also = "") {
+  const std::string message = Problem(j);
+  ASSERT_FALSE(message.empty()) << "accepted, expected a problem with " << field;
+  EXPECT_EQ(message.rfind(field + ": ", 0), 0u) << message;
+  if (!also.empty()) {
+    EXPECT_NE(message.find(also), std::string::npos) << message;
+  }
+}
+
+TEST(ScenarioReaderTest, AcceptsTheGoodScenario) { EXPECT_EQ(Problem(GoodScenario()), ""); }
+
+TEST(ScenarioReaderTest, RejectsBadFieldsNamingThem) {
+  Json j;
+  j = GoodScenario(); j["format"] = "hion-weights";
+  ExpectRejected(j, "format", "weights file");
+  j = GoodScenario(); j["version"] = 2;
+  ExpectRejected(j, "version", "unsupported");
+  j = GoodScenario(); j["timming"] = j["timing"];
+  ExpectRejected(j, "timming", "unknown field");
+  j = GoodScenario(); j.erase("mode");
+  ExpectRejected(j, "mode", "required");
+  j = GoodScenario(); j["mode"] = "closed";
+  ExpectRejected(j, "mode");
+  j = GoodScenario(); j["plant"]["system"] = "pendulum";
+  ExpectRejected(j, "plant.system", "unknown system");
+  j = GoodScenario(); j["plant"]["constants"] = {{"mu", 1.0}};
+  ExpectRejected(j, "plant.constants.mu", "unknown constant");
+  j = GoodScenario(); j["initial_state"] = {0.0, 0.0, 0.0};
+  ExpectRejected(j, "initial_state", "expected 2 numbers");
+  j = GoodScenario(); j["references"] = Json::parse("[[0, 1], [0, 2]]");
+  ExpectRejected(j, "references[1][0]", "increase");
+  j = GoodScenario(); j["references"] = Json::parse("[[0.5, 1]]");
+  ExpectRejected(j, "references[0][0]", "t = 0");
+  j = GoodScenario(); j["duration"] = -1;
+  ExpectRejected(j, "duration", "> 0");
+  j = GoodScenario(); j["timing"]["sampling_period"] = 0.0015;
+  ExpectRejected(j, "timing.sampling_period", "whole number of ticks");
+  j = GoodScenario(); j["timing"]["sampling_period"] = "sometimes";
+  ExpectRejected(j, "timing.sampling_period", "every tick");
+  j = GoodScenario(); j["timing"]["plant_substeps"] = 0;
+  ExpectRejected(j, "timing.plant_substeps");
+  j = GoodScenario(); j["cost"] = Json::parse(R"({"referenced": [0], "state_weight": [0, 1, 2]})");
+  ExpectRejected(j, "cost.state_weight", "expected 2 numbers");
+  j = GoodScenario(); j["controller"]["kind"] = "lqr";
+  ExpectRejected(j, "controller.kind", "expected one of");
+  // Fields of the controller kind are checked when the controller is built, still before running.
+  j = GoodScenario(); j["controller"]["hold"] = "mid";
+  ExpectRejected(j, "controller.hold", "\"midpoint\"");
+  j = GoodScenario(); j["controller"]["wieghts"] = "x.json";
+  ExpectRejected(j, "controller.wieghts", "unknown field");
+  j = GoodScenario(); j["controller"]["weights"] = "weights/no-such-file.json";
+  ExpectRejected(j, "controller.weights", "file not found");
+  j = GoodScenario(); j["controller"]["weights"] = "weights/vdp-compare.json";
+  ExpectRejected(j, "controller.weights", "is a controller for van_der_pol");
+  j = GoodScenario(); j["open_loop"] = Json::object();
+  ExpectRejected(j, "open_loop", "open-loop");
+}
+
+TEST(ScenarioReaderTest, RejectsBadRunsNamingThem) {
+  Json j = GoodScenario();
+  j["runs"] = Json::parse(R"([{"label": "a"}, {"label": "a"}])");
+  ExpectRejected(j, "runs[1].label", "used twice");
+  j["runs"] = Json::parse(R"([{"label": "a/b"}])");
+  ExpectRejected(j, "runs[0].label");
+  j["runs"] = Json::parse(R"([{"label": "a", "version": 2}])");
+  ExpectRejected(j, "runs[0].version", "whole scenario");
+  j["runs"] = Json::parse(R"([{"label": "a"}, {"label": "b", "timing": {"tick": 0}}])");
+  const std::string message = Problem(j);
+  EXPECT_EQ(message.rfind("runs[1] (label \"b\")", 0), 0u) << message;
+  EXPECT_NE(message.find("timing.tick: expected a number > 0"), std::string::npos) << message;
+}
+
+TEST(ScenarioReaderTest, OpenLoopRules) {
+  Json j = GoodScenario();
+  j["mode"] = "open-loop";
+  ExpectRejected(j, "references", "exactly one");
+  j["references"] = Json::parse("[[0, 1]]");
+  ExpectRejected(j, "duration", "open-loop");
+  j.erase("duration");
+  ExpectRejected(j, "timing", "open-loop");
+  j.erase("timing");
+  EXPECT_EQ(Problem(j), "");
+  j["controller"]["hold"] = "none";  // the open loop plays no commands
+  ExpectRejected(j, "controller.hold", "unknown field");
+}
+
+TEST(ScenarioReaderTest, SkipsAMissingWeightsFileOnlyWhenAsked) {
+  Json j = GoodScenario();
+  j["runs"] = Json::parse(R"([{"label": "there"},
+      {"label": "missing", "skip_if_missing": true, "controller": {"weights": "weights/not-yet.json"}}])");
+  Scenario scenario;
+  std::string error;
+  ASSERT_TRUE(ParseScenario(j, "test", ".", &scenario, &error)) << error;
+  PreparedScenario prepared;
+  ASSERT_TRUE(PrepareScenario(scenario, {HION_SOURCE_DIR}, &prepared, &error)) << error;
+  std::vector<RunOutput> outputs;
+  ASSERT_TRUE(RunScenario(prepared, &outputs, &error)) << error;
+  ASSERT_EQ(outputs.size(), 2u);
+  EXPECT_FALSE(outputs[0].skipped);
+  EXPECT_TRUE(outputs[1].skipped);
+  EXPECT_NE(outputs[1].metrics["skipped"].get<std::string>().find("not-yet.json"), std::string::npos);
+  j["runs"][1].erase("skip_if_missing");
+  ExpectRejected(j, "runs[1] (label \"missing\"): controller.weights", "file not found");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The tool.
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+int RunTool(const std::string& arguments) {
+  const std::string command = Quote(HION_SIM_EXE) + " " + arguments + " > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+fs::path FreshDirectory(const std::string& name) {
+  const fs::path dir = fs::path(HION_SIM_TEST_OUT) / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string Data(const std::string& name) { return std::string(HION_SCENARIO_DATA_DIR) + "/" + name; }
+
+TEST(HionSimToolTest, BadScenariosFailAndWriteNothing) {
+  for (const char* name : {"bad-sampling-period.json", "bad-controller-field.json", "no-such-scenario.json"}) {
+    const fs::path out = FreshDirectory(std::string("bad-") + name);
+    EXPECT_EQ(RunTool(Quote(Data(name)) + " -o " + Quote(out.string())), 1) << name;
+    EXPECT_FALSE(fs::exists(out)) << name << ": " << out;
+  }
+  EXPECT_EQ(RunTool("--no-such-option"), 2);
+  EXPECT_EQ(RunTool(Quote(Data("short-closed-loop.json"))), 2);  // no -o
+}
+
+TEST(HionSimToolTest, ShippedScenariosAreValid) {
+  const fs::path dir = fs::path(HION_SOURCE_DIR) / "examples/experiments/scenarios";
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".json") continue;
+    EXPECT_EQ(RunTool("--check " + Quote(entry.path().string())), 0) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 7);
+}
+
+/// A CSV with a header row, as columns by name.
+struct Csv {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  int Column(const std::string& name) const {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+Csv ReadCsv(const fs::path& path) {
+  Csv csv;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream header(line);
+  for (std::string cell; std::getline(header, cell, ',');) csv.names.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::vector<double> values;
+    for (std::string cell; std::getline(row, cell, ',');) values.push_back(std::strtod(cell.c_str(), nullptr));
+    EXPECT_EQ(values.size(), csv.names.size()) << line;
+    csv.rows.push_back(values);
+  }
+  return csv;
+}
+
+Json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  return Json::parse(in);
+}
+
+// J of metrics.json comes from RK4 along with the plant; here it is recomputed from the written
+// trajectory alone, by the trapezoid rule over each tick with that tick's (held) command and
+// reference: the two agree to the trapezoid's O(tick^2) error.
+TEST(HionSimToolTest, ClosedLoopCostAgreesWithTheTrajectory) {
+  const fs::path out = FreshDirectory("short-closed-loop");
+  ASSERT_EQ(RunTool(Quote(Data("short-closed-loop.json")) + " -o " + Quote(out.string())), 0);
+  const Json metrics = ReadJson(out / "metrics.json");
+  ASSERT_EQ(metrics["format"], "hion-metrics");
+  ASSERT_EQ(metrics["runs"].size(), 1u);
+  const Json& m = metrics["runs"][0];
+  const Csv csv = ReadCsv(out / "trajectory.csv");
+  const std::vector<std::string> expected = {"t", "x_0", "x_1", "x_h_0", "x_h_1", "u_0", "x_r_0",
+                                             "lambda_0", "lambda_1", "observed", "replanned", "status"};
+  EXPECT_EQ(csv.names, expected);
+  ASSERT_EQ(csv.rows.size(), 4001u);
+
+  const Json& cost = m["cost"];
+  const double w0 = cost["state_weight"][0], w1 = cost["state_weight"][1], we = cost["error_weight"][0],
+               wu = cost["control_weight"][0];
+  const int referenced = cost["referenced"][0];
+  const int t = csv.Column("t"), x0 = csv.Column("x_0"), x1 = csv.Column("x_1"), u = csv.Column("u_0"),
+            r = csv.Column("x_r_0"), observed = csv.Column("observed"), replanned = csv.Column("replanned"),
+            lambda = csv.Column("lambda_1");
+  auto lagrangian = [&](const std::vector<double>& at, const std::vector<double>& held) {
+    const double e = at[referenced == 0 ? x0 : x1] - held[r];
+    return w0 * at[x0] * at[x0] + w1 * at[x1] * at[x1] + we * e * e + wu * held[u] * held[u];
+  };
+  double j = 0.0, tracking = 0.0, max_u = 0.0;
+  int observations = 0;
+  for (std::size_t k = 0; k + 1 < csv.rows.size(); ++k) {
+    const auto& a = csv.rows[k];
+    const auto& b = csv.rows[k + 1];
+    const double h = b[t] - a[t];
+    j += 0.5 * h * (lagrangian(a, a) + lagrangian(b, a));
+    const double ea = a[x0] - a[r], eb = b[x0] - a[r];
+    tracking += 0.5 * h * (ea * ea + eb * eb);
+  }
+  for (const auto& row : csv.rows) {
+    max_u = std::max(max_u, std::abs(row[u]));
+    observations += row[observed] > 0.5;
+    EXPECT_TRUE(std::isfinite(row[lambda]));  // Hion has co-states
+  }
+  EXPECT_NEAR(m["J"].get<double>(), j, 1e-5 * j);
+  EXPECT_NEAR(m["tracking"].get<double>(), tracking, 1e-5 * tracking);
+  EXPECT_NEAR(m["max_abs_u"].get<double>(), max_u, 1e-9 * max_u);  // the CSV has 10 digits
+  EXPECT_EQ(observations, 5);  // t = 0, 1, 2, 3 and the last record, 4
+  EXPECT_EQ(m["observations"].get<int>(), observations);
+  // The reference changes at 2.5 s, between observations: a re-plan there, none elsewhere.
+  const auto& at_change = csv.rows[2500];
+  EXPECT_DOUBLE_EQ(at_change[t], 2.5);
+  EXPECT_EQ(at_change[replanned], 1.0);
+  EXPECT_EQ(at_change[observed], 0.0);
+  EXPECT_EQ(m["replans"].get<int>(), 1);
+  EXPECT_GT(m["compute"]["per_tick_median_s"].get<double>(), 0.0);
+  EXPECT_GT(m["compute"]["per_second_of_operation"].get<double>(), 0.0);
+}
+
+// The double integrator with L = u^2/2 + q'^2 from (q0, v0) to q(T) = r, q'(T) free: with
+// v = q', minimise ∫ v'^2/2 + v^2 subject to ∫ v = r - q0 and v(0) = v0. Euler–Lagrange with a
+// multiplier μ for the integral: v'' = 2 v + μ, natural condition v'(T) = 0, so
+// v = A cosh(a t) + B sinh(a t) - μ/2 with a = sqrt(2).
+double DoubleIntegratorOptimalCost(double q0, double v0, double r, double horizon) {
+  const double a = std::sqrt(2.0), c = std::cosh(a * horizon), s = std::sinh(a * horizon);
+  // Unknowns A, B, m = μ/2:  A - m = v0;  A s + B c = 0;  (A s + B (c - 1)) / a - m T = r - q0.
+  // With B = -A s / c:  A (s - s (c - 1) / c) / a - (A - v0) T = r - q0.
+  const double coefficient = (s - s * (c - 1.0) / c) / a - horizon;
+  const double amplitude = (r - q0 - v0 * horizon) / coefficient;
+  const double b = -amplitude * s / c, m = amplitude - v0;
+  const int n = 200000;
+  double j = 0.0;
+  for (int i = 0; i <= n; ++i) {  // Simpson
+    const double t = horizon * i / n;
+    const double v = amplitude * std::cosh(a * t) + b * std::sinh(a * t) - m;
+    const double dv = a * (amplitude * std::sinh(a * t) + b * std::cosh(a * t));
+    j += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * (0.5 * dv * dv + v * v);
+  }
+  return j * horizon / (3.0 * n);
+}
+
+TEST(HionSimToolTest, OpenLoopOptimumMatchesTheClosedForm) {
+  const fs::path out = FreshDirectory("open-loop");
+  ASSERT_EQ(RunTool(Quote(Data("open-loop-double-integrator.json")) + " -o " + Quote(out.string())), 0);
+  const Json m = ReadJson(out / "metrics.json")["runs"][0];
+  ASSERT_TRUE(m["oracle"]["converged"].get<bool>()) << m["oracle"]["message"];
+  const double exact = DoubleIntegratorOptimalCost(0.5, -0.3, 1.7, 2.0);
+  // The transcription's piecewise-constant control on 400 intervals is a regular problem's
+  // O(1/N^2) away from the continuous optimum, and never below it.
+  EXPECT_NEAR(m["J_star"].get<double>(), exact, 1e-4 * exact);
+  EXPECT_GE(m["J_star"].get<double>(), exact * (1 - 1e-9));
+  // The shipped controller is near optimal there (RESULTS.md: J_h/J* median ~1.00).
+  EXPECT_NEAR(m["J_h"].get<double>(), exact, 0.02 * exact);
+  EXPECT_LT(m["terminal_error"].get<double>(), 1e-2);
+  const Csv csv = ReadCsv(out / "trajectory.csv");
+  ASSERT_EQ(csv.rows.size(), 401u);
+  const auto& first = csv.rows.front();
+  EXPECT_DOUBLE_EQ(first[csv.Column("x_h_0")], 0.5);  // the Taylor operator: x_h(0) = x_o exactly
+  EXPECT_DOUBLE_EQ(first[csv.Column("x_dt_1")], -0.3);
+  EXPECT_TRUE(std::isfinite(first[csv.Column("lambda_h_1")]));
+  EXPECT_TRUE(std::isfinite(first[csv.Column("lambda_dt_1")]));
+}
+
+}  // namespace
+}  // namespace hion::sim
