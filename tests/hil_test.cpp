@@ -147,7 +147,10 @@ TEST(GeneratedControllerHilTest, MatchesTheTemplateModelInClosedLoop) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.trace.size(); ++i)
     for (int j = 0; j < 2; ++j) worst = std::max(worst, std::abs(a.trace[i].x[j] - b.trace[i].x[j]));
-  EXPECT_LT(worst, 1e-4);
+  // Float rounding (eps 6e-8) enters the plant through the command, so the bound scales with
+  // the largest command (the impulse-like move at each step): measured 4e-7 · max|u| with the
+  // previous vdp-compare (3.2e-5 at |u| ≤ 81) and 5.4e-7 · max|u| with the shipped one.
+  EXPECT_LT(worst, 1e-6 * a.max_abs_u);
   EXPECT_NEAR(b.cost, a.cost, 1e-4 * a.cost);
   for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3}) EXPECT_LE(ErrorJustBefore(b, next), 0.02);
   std::printf("generated float vs template double: max |Δx| = %.2e, J %.6f vs %.6f\n", worst,

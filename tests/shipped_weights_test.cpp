@@ -15,8 +15,6 @@ struct Shipped {
   const char* name;
   double cost_bar;  // on the median of J_h / J_lim where a limit exists, else J_h / J*; 0: none
 };
-// vdp-velocity misses the bar of 1.05 (measured 1.12 on 200 samples, weights/RESULTS.md);
-// until it is retrained, its entry guards the measured level against regression instead.
 
 class ShippedWeightsTest : public ::testing::TestWithParam<Shipped> {};
 
@@ -47,7 +45,7 @@ TEST_P(ShippedWeightsTest, MeetsItsBars) {
 
 INSTANTIATE_TEST_SUITE_P(
     Weights, ShippedWeightsTest,
-    ::testing::Values(Shipped{"double-integrator", 1.01}, Shipped{"vdp-velocity", 1.20},
+    ::testing::Values(Shipped{"double-integrator", 1.01}, Shipped{"vdp-velocity", 1.05},
                       Shipped{"vdp-compare", 1.10}, Shipped{"vdp-tracker", 0.0}),
     [](const auto& info) {
       std::string n = info.param.name;

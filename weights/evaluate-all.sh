@@ -5,13 +5,15 @@ set -euo pipefail
 cd "$(dirname "$0")"
 evaluate=${HION_EVALUATE:-../build/trainer/hion-evaluate}
 mkdir -p results
-for name in double-integrator vdp-velocity vdp-compare vdp-tracker; do
+for name in double-integrator vdp-velocity vdp-compare vdp-tracker vdp-velocity-k0.1 vdp-velocity-k0.5 vdp-velocity-k2; do
   "$evaluate" "$name.json" --samples 200 --json "results/$name.json" | tee "results/$name.txt"
 done
 python3 - <<'PY'
 import json, re
-names = ["double-integrator", "vdp-velocity", "vdp-compare", "vdp-tracker"]
-bars = {"double-integrator": 1.01, "vdp-velocity": 1.05, "vdp-compare": 1.10, "vdp-tracker": None}
+names = ["double-integrator", "vdp-velocity", "vdp-compare", "vdp-tracker",
+         "vdp-velocity-k0.1", "vdp-velocity-k0.5", "vdp-velocity-k2"]
+bars = {"double-integrator": 1.01, "vdp-velocity": 1.05, "vdp-compare": 1.10, "vdp-tracker": None,
+        "vdp-velocity-k0.1": None, "vdp-velocity-k0.5": None, "vdp-velocity-k2": None}
 times = {}
 try:
     for line in open("training-times.txt"):
@@ -59,6 +61,9 @@ median / 95th percentile.
 """)
     f.write("\n".join(rows) + "\n")
     f.write("""
+vdp-velocity-k* are vdp-velocity fine-tuned (`--init`) to L = κ q'² with κ = 0.1, 0.5, 2 for the
+paper's Fig. 10; no bar applies to them (their training time is from the parent).
+
 vdp-tracker's cost has infimum 0 (the state may move arbitrarily fast), so no cost ratio is
 meaningful; it is judged by terminal error and, in closed loop, by the experiments of issue #5.
 """)
