@@ -16,9 +16,20 @@ option(HION_BUILD_EXAMPLES "Build the host examples" ${PROJECT_IS_TOP_LEVEL})
 option(HION_WITH_CERES "Build the parts that need Ceres Solver (trainer, Jet-based tests)" ON)
 option(HION_BUILD_BENCHMARKS "Build the benchmarks in bench/ (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 option(HION_BUILD_FIRMWARE_TESTS "With the tests: cross-build firmware for Cortex-M4F/M7 and run it under QEMU (skipped when arm-none-eabi-g++ is missing)" ON)
+option(HION_SANITIZE "Build every host target with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test-sanitizers.sh); the cross-compiled firmware sub-builds are not affected" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
+
+# Sanitizers for the host build: every target below gets them (the firmware is built by separate
+# cross sub-builds with their own flags, so it does not). Any UB report is an error.
+if(HION_SANITIZE)
+  if(CMAKE_CROSSCOMPILING)
+    message(FATAL_ERROR "HION_SANITIZE is for host builds; the cross toolchain has no sanitizer runtime")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 if(HION_WITH_CERES)

@@ -112,3 +112,13 @@ if(TARGET hion::sim_scenarios)
     HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HION_SCENARIO_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/scenarios")
 endif()
+
+# Fault-injection HIL (issue #6; sim/include/hion/sim/faults.h): the comparison scenario under
+# sensor noise, delay, dropouts, jitter, actuator saturation and NaN bursts; the sensor model
+# against a coasting plant; the "faults" scenario block; the training box of the "hion" kind.
+if(TARGET hion::sim_scenarios)
+  hion_add_test(fault_hil_test hion::sim_scenarios)
+  target_compile_definitions(fault_hil_test PRIVATE
+    HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HION_SCENARIO_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/scenarios")
+endif()

@@ -7,7 +7,8 @@
 # Each scenario writes OUTDIR/<scenario>/ (trajectory*.csv, metrics.json, *.png); the runs'
 # one-line summaries are collected in OUTDIR/summary.txt. hion-sim is taken from $HION_SIM, else
 # from $BUILD_DIR/sim/hion-sim (BUILD_DIR default: build), which is built if missing. Without
-# gnuplot the simulations still run and the plots are skipped with a message.
+# gnuplot the simulations still run and the plots are skipped with a message. The fault scenarios
+# (faults-*.json) give OUTDIR/FAULTS.md (faults_table.py) and are plotted only with PLOT_FAULTS=1.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
@@ -44,10 +45,26 @@ mv "$summary.tmp" "$summary"
 cat "$summary"
 echo "run-all.sh: simulations took $((simulated - start)) s; outputs in $out"
 
+# The degradation table of the faults-*.json scenarios (examples/experiments/FAULTS.md is this
+# file, committed: python3 examples/experiments/faults_table.py OUTDIR > examples/experiments/FAULTS.md).
+if ls -d "$out"/faults-*/ >/dev/null 2>&1; then
+  if python3 "$here/faults_table.py" "$out" > "$out/FAULTS.md.tmp"; then
+    mv "$out/FAULTS.md.tmp" "$out/FAULTS.md"
+    echo "run-all.sh: degradation table in $out/FAULTS.md"
+  else
+    rm -f "$out/FAULTS.md.tmp"
+    echo "run-all.sh: faults_table.py failed" >&2
+    status=1
+  fi
+fi
+
 if command -v gnuplot >/dev/null 2>&1; then
   dirs=()
   for scenario in "$here"/scenarios/*.json; do
-    d=$out/$(basename "$scenario" .json)
+    name=$(basename "$scenario" .json)
+    # The fault scenarios (~90 runs) are tabulated, not plotted, unless PLOT_FAULTS=1.
+    case $name in faults-*) [ "${PLOT_FAULTS:-0}" = 1 ] || continue ;; esac
+    d=$out/$name
     [ -d "$d" ] && dirs+=("$d")
   done
   "$here/plot.sh" "${dirs[@]}" > /dev/null

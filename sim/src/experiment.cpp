@@ -11,9 +11,11 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "hion/sim/closed_loop.h"
 #include "hion/sim/controller_kinds.h"
+#include "hion/sim/faults.h"
 #include "hion/train/direct_transcription.h"
 #include "hion/train/evaluation.h"
 
@@ -91,6 +93,27 @@ Json CostJson(const Cost& cost) {
 // ---------------------------------------------------------------------------------------------
 // Closed loop.
 
+/// metrics.json's "faults": the settings (as read, after defaults) and what they did; null
+/// without a "faults" block.
+Json FaultsJson(const std::optional<FaultSpec>& spec, const FaultCounts& counts) {
+  if (!spec) return nullptr;
+  const auto time = [](double t) { return std::isfinite(t) ? Json(t) : Json(nullptr); };
+  Json settings = {{"seed", spec->seed},
+                   {"active", {spec->active_from, time(spec->active_until)}},
+                   {"noise_sigma", spec->noise_sigma},
+                   {"delay", spec->delay},
+                   {"delay_stamp", spec->delay_stamp == DelayStamp::kArrival ? "arrival" : "measurement"},
+                   {"dropout", spec->dropout},
+                   {"jitter", spec->jitter},
+                   {"saturation", time(spec->saturation)},
+                   {"nan_burst", spec->HasNanBurst() ? Json({spec->nan_from, spec->nan_until}) : Json(nullptr)}};
+  settings["counts"] = {{"scheduled", counts.scheduled}, {"delivered", counts.delivered},
+                        {"dropped", counts.dropped},     {"nan", counts.nan},
+                        {"delayed", counts.delayed},     {"jittered", counts.jittered},
+                        {"saturated_ticks", counts.saturated_ticks}};
+  return settings;
+}
+
 template <class System>
 std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const RunSpec& run,
                                              const ControllerContext<System>& context) {
@@ -126,7 +149,9 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
     std::array<double, N> x0;
     std::copy(run.initial_state.begin(), run.initial_state.end(), x0.begin());
     const auto started = std::chrono::steady_clock::now();
-    const auto r = SimulateLoop(plant, cost, *controller, x0, options);
+    const FaultSpec faults = run.faults.value_or(FaultSpec());
+    const auto faulty = SimulateWithFaults(plant, cost, *controller, x0, options, faults);
+    const auto& r = faulty.loop;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
     RunOutput out;
@@ -137,7 +162,7 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
     out.csv.reserve(r.trace.size() * 16 * (3 * N + M + 4));
     std::vector<double> per_tick, per_event;
     per_tick.reserve(r.trace.size());
-    int observations = 0, replans = 0;
+    int observations = 0, replans = 0, rejected = 0, out_of_distribution = 0;
     for (const auto& s : r.trace) {
       out.csv += Num(s.t) + Values(s.x) + Values(s.x_h) + Values(s.u) + Values(s.x_r) + Values(s.costate) +
                  (s.observed ? ",1" : ",0") + (s.replanned ? ",1," : ",0,") + std::to_string(s.status) + "\n";
@@ -145,6 +170,10 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
       if (s.observed || s.replanned) per_event.push_back(s.compute_seconds);
       observations += s.observed;
       replans += s.replanned;
+      if (s.observed) {
+        rejected += (s.status & kStatusRejectedObservation) != 0;
+        out_of_distribution += (s.status & kStatusOutOfDistribution) != 0;
+      }
     }
     const auto& last = r.trace.back();
     const double final_error = std::abs(last.x[cost.referenced[0]] - last.x_r[0]);
@@ -173,6 +202,9 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
         {"simulated_until", last.t},
         {"observations", observations},
         {"replans", replans},
+        {"rejected_observations", rejected},
+        {"out_of_distribution_observations", out_of_distribution},
+        {"faults", FaultsJson(run.faults, faulty.counts)},
         {"compute",
          {{"per_tick_median_s", Median(per_tick)},
           {"per_tick_max_s", Max(per_tick)},

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "hion/sim/json_reader.h"
 #include "hion/train/json_io.h"
@@ -53,6 +54,62 @@ bool ValidLabel(const std::string& label) {
   for (char c : label)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) return false;
   return label != "." && label != "..";
+}
+
+/// A duration in seconds >= 0 that is a whole number of ticks.
+double ReadWholeTicks(const Json& j, const std::string& path, double tick) {
+  const double v = ReadNumber(j, path);
+  if (v < 0.0) FailAt(path, "expected a number >= 0; found " + DescribeJson(j));
+  const double k = v / tick;
+  if (std::abs(k - std::round(k)) > 1e-6 * std::max(1.0, k))
+    FailAt(path, "expected a whole number of ticks (" + DescribeJson(Json(tick)) + " s); found " + DescribeJson(j));
+  return v;
+}
+
+/// [from, until) with 0 <= from < until.
+std::pair<double, double> ReadInterval(const Json& j, const std::string& path) {
+  const auto v = ReadNumbers(j, path, 2, "[from, until) in seconds");
+  if (v[0] < 0.0) FailAt(ElementPath(path, 0), "expected a time >= 0; found " + DescribeJson(j[0]));
+  if (!(v[1] > v[0])) FailAt(ElementPath(path, 1), "expected until > from; found " + DescribeJson(j[1]));
+  return {v[0], v[1]};
+}
+
+/// The "faults" block of a closed-loop run (docs/experiments.md, Faults), after its timing.
+FaultSpec ReadFaults(const Json& j, const RunSpec& run) {
+  FaultSpec spec;
+  ObjectFields f(j, "faults");
+  if (const Json* v = f.Take("seed"))
+    spec.seed = static_cast<std::uint64_t>(ReadInteger(*v, "faults.seed", 0, std::int64_t(1) << 53));
+  if (const Json* v = f.Take("active")) std::tie(spec.active_from, spec.active_until) = ReadInterval(*v, "faults.active");
+  if (const Json* v = f.Take("noise_sigma")) {
+    spec.noise_sigma = ReadNumber(*v, "faults.noise_sigma");
+    if (spec.noise_sigma < 0.0) FailAt("faults.noise_sigma", "expected a number >= 0; found " + DescribeJson(*v));
+  }
+  if (const Json* v = f.Take("delay")) {
+    spec.delay = ReadWholeTicks(*v, "faults.delay", run.tick);
+    if (spec.delay > run.duration) FailAt("faults.delay", "longer than the duration");
+    if (spec.delay / run.tick > 1e6) FailAt("faults.delay", "more than 1e6 ticks");
+  }
+  if (const Json* v = f.Take("delay_stamp")) {
+    const std::string stamp = ReadChoice(*v, "faults.delay_stamp", {"measurement", "arrival"});
+    spec.delay_stamp = stamp == "arrival" ? DelayStamp::kArrival : DelayStamp::kMeasurement;
+  }
+  if (const Json* v = f.Take("dropout")) {
+    spec.dropout = ReadNumber(*v, "faults.dropout");
+    if (spec.dropout < 0.0 || spec.dropout > 1.0)
+      FailAt("faults.dropout", "expected a probability in [0, 1]; found " + DescribeJson(*v));
+  }
+  if (const Json* v = f.Take("jitter")) {
+    spec.jitter = ReadWholeTicks(*v, "faults.jitter", run.tick);
+    if (spec.jitter > 0.0 && !(2.0 * spec.jitter < run.sample_ticks * run.tick - 0.5 * run.tick))
+      FailAt("faults.jitter", "expected 2 jitter < sampling_period (" +
+                                  DescribeJson(Json(run.sample_ticks * run.tick)) +
+                                  " s), so that observations stay in order; found " + DescribeJson(*v));
+  }
+  if (const Json* v = f.Take("saturation")) spec.saturation = ReadPositive(*v, "faults.saturation");
+  if (const Json* v = f.Take("nan_burst")) std::tie(spec.nan_from, spec.nan_until) = ReadInterval(*v, "faults.nan_burst");
+  f.Finish();
+  return spec;
 }
 
 /// One run's document (the scenario with the run's changes merged in), without the fields only
@@ -128,6 +185,7 @@ RunSpec ReadRun(const Json& doc) {
   const Json* duration = f.Take("duration");
   const Json* timing = f.Take("timing");
   const Json* open_loop = f.Take("open_loop");
+  const Json* faults = f.Take("faults");
   if (run.mode == Mode::kClosedLoop) {
     if (open_loop != nullptr) FailAt("open_loop", "only allowed with \"mode\": \"open-loop\"");
     if (duration == nullptr) FailAt("duration", "required field is missing; seconds of closed loop");
@@ -156,7 +214,10 @@ RunSpec ReadRun(const Json& doc) {
       run.sample_ticks = static_cast<int>(std::lround(k));
     }
     t.Finish();
+    // null (a run's merge patch removing the scenario's faults) means none.
+    if (faults != nullptr && !faults->is_null()) run.faults = ReadFaults(*faults, run);
   } else {
+    if (faults != nullptr) FailAt("faults", "only allowed with \"mode\": \"closed-loop\"");
     if (duration != nullptr) FailAt("duration", "not used in open-loop mode: the plan spans the controller's t_f");
     if (timing != nullptr) FailAt("timing", "not used in open-loop mode");
     if (run.controller_kind != "hion")

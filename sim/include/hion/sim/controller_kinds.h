@@ -99,6 +99,8 @@ struct LoadedWeights {
   std::vector<double> params;
   double horizon = 0.0;
   std::string path;  ///< as resolved
+  /// problem.sampling.observed: where training drew x_o from (the training box, TrainingInterval).
+  std::vector<train::Distribution> observed;
 };
 
 /// Loads the weights file `name` (field `field`) for the plant's system. Throws MissingInput if it
@@ -116,6 +118,7 @@ LoadedWeights<System> LoadWeightsFor(const ControllerContext<System>& context, c
   if (!out.setup.Build(w.problem, w.state_network, w.costate_network, &error)) FailAt(field, error);
   out.params = train::FlatParams(w);
   out.horizon = w.problem.horizon;
+  out.observed = w.problem.sampling.observed;
   return out;
 }
 
@@ -200,10 +203,20 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   options.beyond_horizon = beyond == "hold-end"      ? BeyondHorizon::kHoldEnd
                            : beyond == "extrapolate" ? BeyondHorizon::kExtrapolate
                                                      : BeyondHorizon::kReplanFromPrediction;
+  // The training box: observations outside it are flagged kStatusOutOfDistribution.
+  nlohmann::json box = nlohmann::json::array();
+  for (int i = 0; i < System::kStates; ++i) {
+    const train::Distribution& d = loaded.observed.at(static_cast<std::size_t>(i));
+    const auto [lo, hi] = TrainingInterval(d.kind == train::Distribution::Kind::kUniform, d.a, d.b);
+    options.x_min[i] = lo;
+    options.x_max[i] = hi;
+    box.push_back({lo, hi});
+  }
   ControllerBuild<System> out;
   out.cost = loaded.setup.cost;
   out.description = {{"kind", "hion"}, {"weights", loaded.path}, {"horizon", loaded.horizon},
-                     {"hold", hold}, {"beyond_horizon", beyond}};
+                     {"hold", hold}, {"beyond_horizon", beyond}, {"training_box", box},
+                     {"training_box_deviations", kTrainingBoxDeviations}};
   out.controller = std::make_unique<ControllerAdapter<HionController<Model>>>(
       *loaded.setup.model, std::move(loaded.params), loaded.horizon, options);
   return out;

@@ -23,6 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hion/sim/faults.h"
 #include "hion/train/spec.h"
 
 namespace hion::sim {
@@ -62,6 +63,9 @@ struct RunSpec {
   int plant_substeps = 10;
   int sample_ticks = 1;          ///< Δ = sample_ticks · tick
   bool every_tick = false;       ///< sampling_period was "every tick"
+  /// "faults": sensor and actuator faults applied on the plant's side (hion/sim/faults.h);
+  /// empty: none.
+  std::optional<FaultSpec> faults;
 
   // Open loop.
   int grid_intervals = 1000;     ///< the plan is written at grid_intervals + 1 times on [0, t_f]
