@@ -223,6 +223,29 @@ const FaultCase kCases[] = {
      123.8 * 1.5, 230.0 * 1.5},
 };
 
+// The remedy for a delay stamped with its measurement time: the "hion" kind with
+// late_observations = "rebase" (ControllerOptions::rebase_late_observations) moves each late
+// observation to the first command after it by the running plan, so the new plan's opening move
+// reaches the actuator. Measured over the whole run: J / J_fault-free 1.0000 at 10, 20 and 50 ms
+// (without it ×24, ×72, ×175; examples/experiments/FAULTS.md). Bound: 1 % on J.
+TEST(FaultHilTest, RebasedLateObservationsRemoveTheDelayPenalty) {
+  RunSpec run = ComparisonRun();
+  run.controller["late_observations"] = "rebase";
+  for (const double delay : {0.01, 0.05}) {
+    ControllerBuild<VanDerPol> build = BuildHion(run);
+    FaultSpec faults;
+    faults.delay = delay;
+    const auto result = SimulateWithFaults(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0},
+                                           ComparisonOptions(), faults);
+    ASSERT_TRUE(result.loop.finite) << delay;
+    EXPECT_LE(result.loop.cost, 1.01 * Baseline().loop.cost) << delay;
+    for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3}) EXPECT_LE(ErrorJustBefore(result.loop, next), 0.02);
+    int rebased = 0;
+    for (const auto& s : result.loop.trace) rebased += (s.status & kStatusLateObservation) != 0;
+    EXPECT_EQ(rebased, 40) << delay;  // 40 of 41 arrive late (the sensor has no history before t = 0)
+  }
+}
+
 class FaultCaseTest : public ::testing::TestWithParam<FaultCase> {};
 
 TEST_P(FaultCaseTest, FiniteToTheEndRecoversBoundedDegradation) {

@@ -146,6 +146,64 @@ struct BrokenPlanner {
   }
 };
 
+// With rebase_late_observations, an observation stamped t_m that reaches its first command at
+// t > t_m starts a plan at t from x_m + x_h'(t) − x_h'(t_m), x_h' the plan that was running.
+// Oracle: the planner itself. With a plant that followed the old plan exactly (x_m = x_h'(t_m))
+// the rebased origin is the old plan's own prediction at t.
+TEST_F(RecedingControllerTest, RebasesALateObservationByThePreviousPlan) {
+  ControllerOptions<double, 2, 1> options;
+  options.rebase_late_observations = true;
+  RecedingController<TManoPlanner<Model, double>> c(planner_, options);
+  c.SetReference({0.5}, 0.0);
+  c.Observe({1.0, -0.2}, 0.0);
+  std::array<double, 1> u;
+  EXPECT_EQ(c.Command(0.0, &u), kStatusOk);  // on time: nothing to rebase
+  EXPECT_EQ(c.plan_time(), 0.0);
+
+  std::array<double, 2> at_measurement, at_command, measured = {0.9, 0.1};
+  std::array<double, 1> unused;
+  planner_.Plan(0.50, {1.0, -0.2}, {0.5}, &at_measurement, &unused);
+  planner_.Plan(0.52, {1.0, -0.2}, {0.5}, &at_command, &unused);
+  EXPECT_EQ(c.Observe(measured, 0.50), kStatusOk);
+  EXPECT_EQ(c.Command(0.52, &u), kStatusLateObservation);  // 20 ms late
+  EXPECT_EQ(c.plan_time(), 0.52);
+  for (int i = 0; i < 2; ++i)
+    EXPECT_DOUBLE_EQ(c.plan_origin()[i], measured[i] + at_command[i] - at_measurement[i]) << i;
+  std::array<double, 2> x_expected;
+  std::array<double, 1> u_expected;
+  planner_.Plan(0.0, c.plan_origin(), {0.5}, &x_expected, &u_expected);
+  EXPECT_EQ(u[0], u_expected[0]);  // the new plan starts at t̂ = 0, opening move included
+  EXPECT_EQ(c.Command(0.53, &u), kStatusOk);  // later commands play it on
+  planner_.Plan(0.01, c.plan_origin(), {0.5}, &x_expected, &u_expected);
+  EXPECT_DOUBLE_EQ(u[0], u_expected[0]);
+}
+
+TEST_F(RecedingControllerTest, LateFirstObservationStartsItsPlanAtTheCommand) {
+  ControllerOptions<double, 2, 1> options;
+  options.rebase_late_observations = true;
+  RecedingController<TManoPlanner<Model, double>> c(planner_, options);
+  c.SetReference({0.5}, 0.0);
+  c.Observe({1.0, -0.2}, 3.0);
+  std::array<double, 1> u;
+  EXPECT_EQ(c.Command(3.05, &u), kStatusLateObservation);  // no previous plan: x_o as measured
+  EXPECT_EQ(c.plan_origin(), (std::array<double, 2>{1.0, -0.2}));
+  EXPECT_EQ(c.plan_time(), 3.05);
+}
+
+TEST_F(RecedingControllerTest, WithoutRebasingALateObservationIsPlayedFromItsStamp) {
+  RecedingController<TManoPlanner<Model, double>> c(planner_);  // the default
+  c.SetReference({0.5}, 0.0);
+  c.Observe({1.0, -0.2}, 0.0);
+  std::array<double, 1> u;
+  c.Command(0.0, &u);
+  c.Observe({0.9, 0.1}, 0.50);
+  EXPECT_EQ(c.Command(0.52, &u), kStatusOk);
+  std::array<double, 2> x_expected;
+  std::array<double, 1> u_expected;
+  planner_.Plan(0.02, {0.9, 0.1}, {0.5}, &x_expected, &u_expected);
+  EXPECT_EQ(u[0], u_expected[0]);
+}
+
 TEST(RecedingControllerGuardTest, NonFinitePlanGivesTheFallback) {
   ControllerOptions<float, 2, 1> options;
   options.fallback = {0.25f};

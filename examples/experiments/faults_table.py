@@ -96,7 +96,10 @@ def main():
         "starts with a velocity jump, a large |u| for a few ms — so the plant never "
         "gets it, the next plan asks for it again, and the error grows. SLMPC and PINC plan zero-order-hold "
         "moves of 0.5 s with |u| < 7 and are barely affected by either. tests/fault_hil_test.cpp shows "
-        "that Hion recovers within one observation once such a fault ends.",
+        "that Hion recovers within one observation once such a fault ends. For the delay the runtime has the "
+        "remedy: with `ControllerOptions::rebase_late_observations` (scenario `late_observations: "
+        "\"rebase\"`, rows `rebased-*`) a late observation is moved to the first command after it by the "
+        "plan that was running, and the new plan starts there with its opening move.",
         "",
     ]
     for name, title in FAMILIES:

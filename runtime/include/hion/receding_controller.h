@@ -45,6 +45,7 @@ enum ControllerStatus : std::uint32_t {
   kStatusOutOfDistribution = 1u << 6,    ///< observation outside the training box (still used)
   kStatusTimeReversed = 1u << 7,         ///< t earlier than the last observation: t̂ = 0 used
   kStatusReplanned = 1u << 8,            ///< the plan restarted from its own prediction
+  kStatusLateObservation = 1u << 9,      ///< an observation older than now re-based to now
 };
 
 /// What to do when no observation has arrived by the end of the plan (t̂ > t_f).
@@ -68,6 +69,14 @@ struct ControllerOptions {
   /// plant as the plan's own varying u_h would to O(h^3) per tick instead of O(h^2) — which
   /// matters right after an observation, where the optimal u_h changes fast.
   Scalar hold = Scalar(0);
+  /// An observation stamped earlier than the first command after it (a sensor or bus delay d)
+  /// is re-based to that command's time t: the state there is predicted as
+  /// x_o + x_h'(t) − x_h'(t_o), with x_h' the plan that drove the plant meanwhile, and the new
+  /// plan starts at t̂ = 0 at t. Without this the new plan is entered at t̂ = d and its first
+  /// d seconds never reach the actuator — for a singular problem that is the whole opening
+  /// move (measured on the comparison scenario: a 10 ms delay costs J ×24 without, see
+  /// examples/experiments/FAULTS.md). The prediction is first order in the plan's error.
+  bool rebase_late_observations = false;
   ControllerOptions() {
     u_min.fill(-std::numeric_limits<Scalar>::infinity());
     u_max.fill(std::numeric_limits<Scalar>::infinity());
@@ -98,9 +107,17 @@ class RecedingController {
     std::uint32_t status = kStatusOk;
     for (int i = 0; i < kStates; ++i)
       if (x[i] < options_.x_min[i] || x[i] > options_.x_max[i]) status |= kStatusOutOfDistribution;
+    if (has_observation_ && has_reference_) {  // the plan that drives the plant until now
+      previous_x_o_ = x_o_;
+      previous_t_o_ = t_o_;
+      has_previous_ = true;
+    } else {
+      has_previous_ = false;
+    }
     x_o_ = x;
     t_o_ = t;
     has_observation_ = true;
+    observation_pending_ = true;
     return status;
   }
 
@@ -127,7 +144,8 @@ class RecedingController {
   /// the options set a hold), guarded and limited.
   std::uint32_t Command(Scalar t, Control* u) {
     State x;
-    std::uint32_t status = Predict(t + options_.hold / Scalar(2), &x, u);
+    std::uint32_t status = RebaseLateObservation(t);
+    status |= Predict(t + options_.hold / Scalar(2), &x, u);
     if (status & (kStatusNoPlan | kStatusFallback)) return status;
     for (int c = 0; c < kControls; ++c) {
       if ((*u)[c] < options_.u_min[c]) {
@@ -143,6 +161,7 @@ class RecedingController {
 
   /// The predicted state and (unlimited) control at time t, with the same guards as Command().
   std::uint32_t Predict(Scalar t, State* x, Control* u) {
+    std::uint32_t rebased = RebaseLateObservation(t);
     if (!has_observation_ || !has_reference_ || !std::isfinite(t)) {
       *u = options_.fallback;
       x->fill(std::numeric_limits<Scalar>::quiet_NaN());
@@ -182,7 +201,7 @@ class RecedingController {
       *u = options_.fallback;
       status |= kStatusFallback;
     }
-    return status;
+    return status | rebased;
   }
 
   bool has_plan() const { return has_observation_ && has_reference_; }
@@ -191,6 +210,30 @@ class RecedingController {
   const Reference& reference() const { return x_r_; }
 
  private:
+  /// The first call at time t after an observation stamped t_o < t re-bases it to t (see
+  /// ControllerOptions::rebase_late_observations). Later calls do nothing.
+  std::uint32_t RebaseLateObservation(Scalar t) {
+    if (!observation_pending_ || !has_reference_ || !std::isfinite(t)) return kStatusOk;
+    observation_pending_ = false;
+    if (!options_.rebase_late_observations || !(t > t_o_)) return kStatusOk;
+    State x_now = x_o_;
+    if (has_previous_) {
+      const Scalar horizon = planner_.Horizon();
+      const Scalar then = t_o_ - previous_t_o_, now = t - previous_t_o_;
+      if (then >= Scalar(0) && now <= horizon) {
+        State a, b;
+        Control unused;
+        planner_.Plan(now, previous_x_o_, x_r_, &a, &unused);
+        planner_.Plan(then, previous_x_o_, x_r_, &b, &unused);
+        for (int i = 0; i < kStates; ++i) x_now[i] += a[i] - b[i];
+      }
+    }
+    if (!AllFinite(x_now)) return kStatusOk;  // keep the observation as it came
+    x_o_ = x_now;
+    t_o_ = t;
+    return kStatusLateObservation;
+  }
+
   template <class A>
   static bool AllFinite(const A& a) {
     for (const auto& v : a)
@@ -205,6 +248,10 @@ class RecedingController {
   Scalar t_o_ = Scalar(0);
   bool has_observation_ = false;
   bool has_reference_ = false;
+  bool observation_pending_ = false;  ///< no Command/Predict since the last Observe
+  State previous_x_o_{};              ///< origin of the plan before the last observation
+  Scalar previous_t_o_ = Scalar(0);
+  bool has_previous_ = false;
 };
 
 /// A Planner over the template T-mano model and a flat weights array (not owned).

@@ -185,7 +185,9 @@ std::pair<typename train::Setup<System>::Cost, std::optional<double>> CostOf(
 /// kind "hion": a shipped (or any) Hion weights file run as firmware runs it.
 ///   "weights": path (required); "hold": "midpoint" (default: the command at t + tick/2, as the
 ///   firmware's ControllerOptions::hold) or "none"; "beyond_horizon": "replan-from-prediction"
-///   (default), "hold-end" or "extrapolate" (hion::BeyondHorizon).
+///   (default), "hold-end" or "extrapolate" (hion::BeyondHorizon); "late_observations":
+///   "as-stamped" (default: a plan starts at its observation's stamp) or "rebase"
+///   (ControllerOptions::rebase_late_observations).
 template <class System>
 ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   using Model = typename train::Setup<System>::Model;
@@ -196,6 +198,9 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   if (const auto* v = f.Take("hold")) hold = ReadChoice(*v, "controller.hold", {"midpoint", "none"});
   if (const auto* v = f.Take("beyond_horizon"))
     beyond = ReadChoice(*v, "controller.beyond_horizon", {"replan-from-prediction", "hold-end", "extrapolate"});
+  std::string late = "as-stamped";
+  if (const auto* v = f.Take("late_observations"))
+    late = ReadChoice(*v, "controller.late_observations", {"as-stamped", "rebase"});
   f.Finish();
   auto loaded = LoadWeightsFor(context, "controller.weights", weights);
   typename HionController<Model>::Options options;
@@ -203,6 +208,7 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   options.beyond_horizon = beyond == "hold-end"      ? BeyondHorizon::kHoldEnd
                            : beyond == "extrapolate" ? BeyondHorizon::kExtrapolate
                                                      : BeyondHorizon::kReplanFromPrediction;
+  options.rebase_late_observations = late == "rebase";
   // The training box: observations outside it are flagged kStatusOutOfDistribution.
   nlohmann::json box = nlohmann::json::array();
   for (int i = 0; i < System::kStates; ++i) {
@@ -215,7 +221,8 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   ControllerBuild<System> out;
   out.cost = loaded.setup.cost;
   out.description = {{"kind", "hion"}, {"weights", loaded.path}, {"horizon", loaded.horizon},
-                     {"hold", hold}, {"beyond_horizon", beyond}, {"training_box", box},
+                     {"hold", hold}, {"beyond_horizon", beyond}, {"late_observations", late},
+                     {"training_box", box},
                      {"training_box_deviations", kTrainingBoxDeviations}};
   out.controller = std::make_unique<ControllerAdapter<HionController<Model>>>(
       *loaded.setup.model, std::move(loaded.params), loaded.horizon, options);
