@@ -8,7 +8,8 @@
 # one-line summaries are collected in OUTDIR/summary.txt. hion-sim is taken from $HION_SIM, else
 # from $BUILD_DIR/sim/hion-sim (BUILD_DIR default: build), which is built if missing. Without
 # gnuplot the simulations still run and the plots are skipped with a message. The fault scenarios
-# (faults-*.json) give OUTDIR/FAULTS.md (faults_table.py) and are plotted only with PLOT_FAULTS=1.
+# (faults-*.json) give OUTDIR/FAULTS.md (faults_table.py) and are plotted only with PLOT_FAULTS=1;
+# the comparison scenario gives OUTDIR/TABLE1.md (table1.py), also printed.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
@@ -44,6 +45,20 @@ simulated=$(date +%s)
 mv "$summary.tmp" "$summary"
 cat "$summary"
 echo "run-all.sh: simulations took $((simulated - start)) s; outputs in $out"
+
+# Table 1 from the comparison scenario, printed (examples/experiments/TABLE1.md is this file,
+# committed: python3 examples/experiments/table1.py OUTDIR/fig11-comparison/metrics.json).
+if [ -f "$out/fig11-comparison/metrics.json" ]; then
+  if python3 "$here/table1.py" "$out/fig11-comparison/metrics.json" > "$out/TABLE1.md.tmp"; then
+    mv "$out/TABLE1.md.tmp" "$out/TABLE1.md"
+    cat "$out/TABLE1.md"
+    echo "run-all.sh: Table 1 in $out/TABLE1.md"
+  else
+    rm -f "$out/TABLE1.md.tmp"
+    echo "run-all.sh: table1.py failed" >&2
+    status=1
+  fi
+fi
 
 # The degradation table of the faults-*.json scenarios (examples/experiments/FAULTS.md is this
 # file, committed: python3 examples/experiments/faults_table.py OUTDIR > examples/experiments/FAULTS.md).
