@@ -246,6 +246,57 @@ TEST(FaultHilTest, RebasedLateObservationsRemoveTheDelayPenalty) {
   }
 }
 
+// The remedy for actuator limits: the "hion" kind told the limits (actuator_limits) with
+// saturated_commands = "replan-from-model" (ControllerOptions::replan_when_saturated, the weights'
+// own system as the plant model) re-plans from the model's prediction after every clamped
+// command. Measured over the whole run (J / J_fault-free, ∫e² ratio): |u| ≤ 40 ×1.056 / ×1.156,
+// |u| ≤ 10 ×1.242 / ×1.616, |u| ≤ 5 ×1.466 / ×1.974 (without it ×147, ×186, ×143; SLMPC at
+// |u| ≤ 5: J 1.69, above Hion's 1.37). All faults at their issue level (σ 0.05, 50 ms stamped
+// with the measurement time, 20 %, ±50 ms, |u| ≤ 20, NaN [5.2, 6.2)) with both remedies:
+// J ×1.981, ∫e² ×2.236, error before the last step 0.027 (without them ×239). Bounds: ×1.25.
+TEST(FaultHilTest, SaturationAwareReplanningBoundsTheActuatorLimitPenalty) {
+  struct Case {
+    double limit;
+    FaultSpec faults;
+    double cost_ratio, tracking_ratio, recovery_bound;
+  };
+  const Case cases[] = {
+      {40, Spec(0, 0, 0, 0, 40), 1.056, 1.156, 0.02},
+      {10, Spec(0, 0, 0, 0, 10), 1.242, 1.616, 0.02},
+      {5, Spec(0, 0, 0, 0, 5), 1.466, 1.974, 0.02},
+      {20, Spec(0.05, 0.05, 0.2, 0.05, 20, 5.2, 6.2), 1.981, 2.236, 0.02 + 3 * 0.05},
+  };
+  const auto& base = Baseline().loop;
+  for (const Case& c : cases) {
+    RunSpec run = ComparisonRun();
+    run.controller["actuator_limits"] = {{"u_min", {-c.limit}}, {"u_max", {c.limit}}};
+    run.controller["saturated_commands"] = "replan-from-model";
+    run.controller["late_observations"] = "rebase";
+    ControllerBuild<VanDerPol> build = BuildHion(run);
+    const auto result = SimulateWithFaults(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0},
+                                           ComparisonOptions(), c.faults);
+    const auto& r = result.loop;
+    for (const auto& s : r.trace) ASSERT_TRUE(std::isfinite(s.u[0])) << "t = " << s.t;
+    ASSERT_TRUE(r.finite) << c.limit;
+    ASSERT_EQ(r.trace.size(), base.trace.size());
+    EXPECT_LE(r.max_abs_u, c.limit);
+    for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3})
+      EXPECT_LE(ErrorJustBefore(r, next), c.recovery_bound) << c.limit << " before t = " << next;
+    long replans = 0, clamped = 0;
+    for (const auto& s : r.trace) {
+      clamped += (s.status & kStatusSaturated) != 0;
+      replans += (s.status & kStatusSaturated) && (s.status & kStatusReplanned);
+    }
+    EXPECT_GT(clamped, 0) << c.limit;
+    EXPECT_EQ(replans, clamped) << c.limit;  // every clamped command re-plans
+    const double cost_ratio = r.cost / base.cost, tracking_ratio = r.tracking / base.tracking;
+    std::printf("told |u| <= %-4g J = %.5g (x%.4g), ∫e² = %.5g (x%.4g), clamped ticks %ld\n", c.limit,
+                r.cost, cost_ratio, r.tracking, tracking_ratio, clamped);
+    EXPECT_LE(cost_ratio, 1.25 * c.cost_ratio) << c.limit;
+    EXPECT_LE(tracking_ratio, 1.25 * c.tracking_ratio) << c.limit;
+  }
+}
+
 class FaultCaseTest : public ::testing::TestWithParam<FaultCase> {};
 
 TEST_P(FaultCaseTest, FiniteToTheEndRecoversBoundedDegradation) {

@@ -103,6 +103,14 @@ TEST(ScenarioReaderTest, RejectsBadFieldsNamingThem) {
   ExpectRejected(j, "controller.weights", "is a controller for van_der_pol");
   j = GoodScenario(); j["open_loop"] = Json::object();
   ExpectRejected(j, "open_loop", "open-loop");
+  j = GoodScenario(); j["controller"]["actuator_limits"] = {{"u_min", {-1.0}}};
+  ExpectRejected(j, "controller.actuator_limits.u_max", "required");
+  j = GoodScenario(); j["controller"]["actuator_limits"] = {{"u_min", {1.0}}, {"u_max", {1.0}}};
+  ExpectRejected(j, "controller.actuator_limits.u_max", "above u_min");
+  j = GoodScenario(); j["controller"]["actuator_limits"] = {{"u_min", {-1.0, 0.0}}, {"u_max", {1.0}}};
+  ExpectRejected(j, "controller.actuator_limits.u_min", "expected 1 numbers");
+  j = GoodScenario(); j["controller"]["saturated_commands"] = "replan";
+  ExpectRejected(j, "controller.saturated_commands", "\"replan-from-model\"");
 }
 
 TEST(ScenarioReaderTest, RejectsBadRunsNamingThem) {

@@ -2,6 +2,7 @@
 // and every guard, against the planner itself as the oracle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -202,6 +203,81 @@ TEST_F(RecedingControllerTest, WithoutRebasingALateObservationIsPlayedFromItsSta
   std::array<double, 1> u_expected;
   planner_.Plan(0.02, {0.9, 0.1}, {0.5}, &x_expected, &u_expected);
   EXPECT_EQ(u[0], u_expected[0]);
+}
+
+// The plant model's state after one hold of the clamped command, integrated independently
+// (RK4 with 200 substeps) from the plan's state at t.
+std::array<double, 2> PlantAfterHold(const std::array<double, 2>& x0, double u, double h) {
+  std::array<double, 2> x = x0;
+  const int n = 200;
+  const double dt = h / n;
+  const auto f = [u](const std::array<double, 2>& s) {
+    return std::array<double, 2>{s[1], (1.0 - s[0] * s[0]) * s[1] - s[0] + u};
+  };
+  for (int i = 0; i < n; ++i) {
+    const auto k1 = f(x);
+    const auto k2 = f({x[0] + dt / 2 * k1[0], x[1] + dt / 2 * k1[1]});
+    const auto k3 = f({x[0] + dt / 2 * k2[0], x[1] + dt / 2 * k2[1]});
+    const auto k4 = f({x[0] + dt * k3[0], x[1] + dt * k3[1]});
+    for (int j = 0; j < 2; ++j) x[j] += dt / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+  }
+  return x;
+}
+
+TEST_F(RecedingControllerTest, ClampedCommandReplansFromThePlantModel) {
+  ControllerOptions<double, 2, 1> options;
+  options.hold = 1e-3;
+  options.u_min = {-0.05};
+  options.u_max = {0.05};
+  options.replan_when_saturated = true;
+  RecedingController<TManoPlanner<Model, double>, VanDerPol> c(planner_, VanDerPol{}, options);
+  c.SetReference({0.5}, 0.0);
+  c.Observe({1.0, -0.2}, 0.0);
+  int saturated = 0;
+  for (int k = 0; k < 50; ++k) {
+    const double t = k * 1e-3;
+    std::array<double, 2> x_at_t;
+    std::array<double, 1> unused;
+    planner_.Plan(std::max(0.0, t - c.plan_time()), c.plan_origin(), {0.5}, &x_at_t, &unused);
+    std::array<double, 1> u;
+    const std::uint32_t status = c.Command(t, &u);
+    EXPECT_EQ(status & kStatusTimeReversed, 0u) << t;  // a re-plan at t + h is not "time reversed"
+    if (!(status & kStatusSaturated)) {
+      EXPECT_EQ(status & kStatusReplanned, 0u) << t;
+      continue;
+    }
+    ++saturated;
+    ASSERT_TRUE(status & kStatusReplanned) << t;
+    EXPECT_DOUBLE_EQ(c.plan_time(), t + 1e-3);
+    const auto expected = PlantAfterHold(x_at_t, u[0], 1e-3);
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(c.plan_origin()[i], expected[i], 1e-12) << t;
+  }
+  EXPECT_GT(saturated, 10);  // the random model asks for more than the limits allow
+  // An observation takes over from the model's prediction.
+  c.Observe({0.3, 0.1}, 0.06);
+  EXPECT_EQ(c.plan_origin(), (std::array<double, 2>{0.3, 0.1}));
+  EXPECT_EQ(c.plan_time(), 0.06);
+}
+
+TEST_F(RecedingControllerTest, WithoutAPlantModelAClampedCommandIsOnlyClamped) {
+  ControllerOptions<double, 2, 1> options;
+  options.hold = 1e-3;
+  options.u_min = {-0.05};
+  options.u_max = {0.05};
+  options.replan_when_saturated = true;  // no model: nothing to re-plan with
+  RecedingController<TManoPlanner<Model, double>> c(planner_, options);
+  c.SetReference({0.5}, 0.0);
+  c.Observe({1.0, -0.2}, 0.0);
+  std::array<double, 1> u;
+  EXPECT_EQ(c.Command(0.0, &u), kStatusSaturated);
+  EXPECT_EQ(c.plan_time(), 0.0);
+  // With the model but the option off, likewise.
+  options.replan_when_saturated = false;
+  RecedingController<TManoPlanner<Model, double>, VanDerPol> off(planner_, VanDerPol{}, options);
+  off.SetReference({0.5}, 0.0);
+  off.Observe({1.0, -0.2}, 0.0);
+  EXPECT_EQ(off.Command(0.0, &u), kStatusSaturated);
+  EXPECT_EQ(off.plan_time(), 0.0);
 }
 
 TEST(RecedingControllerGuardTest, NonFinitePlanGivesTheFallback) {

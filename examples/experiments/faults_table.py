@@ -20,7 +20,7 @@ FAMILIES = [
     ("faults-delay", "Observation delay (stamped with the measurement time t − d; `arrival`: stamped t)"),
     ("faults-dropout", "Dropped observations"),
     ("faults-jitter", "Jittered sampling (observation times ± j, stamped truly)"),
-    ("faults-saturation", "Actuator saturation on the plant side (the controller is not told)"),
+    ("faults-saturation", "Actuator saturation on the plant side (not told to the controller; `told-*`: Hion knows the limits and re-plans from its model)"),
     ("faults-nan", "Burst of NaN readings from 5.2 s"),
     ("faults-combined", "All faults at once"),
 ]
@@ -99,7 +99,14 @@ def main():
         "that Hion recovers within one observation once such a fault ends. For the delay the runtime has the "
         "remedy: with `ControllerOptions::rebase_late_observations` (scenario `late_observations: "
         "\"rebase\"`, rows `rebased-*`) a late observation is moved to the first command after it by the "
-        "plan that was running, and the new plan starts there with its opening move.",
+        "plan that was running, and the new plan starts there with its opening move. For actuator limits "
+        "the remedy is `ControllerOptions::replan_when_saturated` with a plant model (scenario "
+        "`actuator_limits` and `saturated_commands: \"replan-from-model\"`, rows `told-sat-*`): after each "
+        "clamped command the controller integrates its model of the plant over the tick under the clamped "
+        "command and re-plans from there, so while the actuator saturates Hion re-plans every tick from its "
+        "own prediction, and plays the plan once it fits the limits. With both remedies (rows "
+        "`*-remedied` of the combined table) Hion stays within ×2 of its fault-free J at the issue's "
+        "fault levels.",
         "",
     ]
     for name, title in FAMILIES:

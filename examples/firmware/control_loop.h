@@ -37,8 +37,8 @@ struct LoopReport {
   std::uint32_t status_union = 0;
 };
 
-template <class Board, class Planner>
-LoopReport RunControlLoop(Board& board, hion::RecedingController<Planner>& controller,
+template <class Board, class Planner, class PlantModel>
+LoopReport RunControlLoop(Board& board, hion::RecedingController<Planner, PlantModel>& controller,
                           const LoopConfig& config) {
   constexpr int N = Planner::kStates, M = Planner::kControls;
   LoopReport report;

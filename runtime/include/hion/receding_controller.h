@@ -20,6 +20,13 @@
 // fallback command does, flagged); t̂ beyond t_f is handled by a chosen policy (flagged);
 // optional actuator limits; observations outside the training box are flagged.
 //
+// Actuator limits and a plant model: a clamped command does not move the plant along the plan,
+// and the plan's later commands assume it did. Given a model of the plant (any system header,
+// the second template argument) and ControllerOptions::replan_when_saturated, each clamped
+// command is followed by a re-plan from where the model says the clamped command takes the
+// plant over one hold (one RK4 step), so while the actuator saturates the controller re-plans
+// every tick from its own prediction, and the plan is played as usual once it fits the limits.
+//
 // Header-only, no heap, no exceptions, no RTTI.
 #ifndef HION_RECEDING_CONTROLLER_H_
 #define HION_RECEDING_CONTROLLER_H_
@@ -28,6 +35,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "hion/tmano.h"
 
@@ -77,6 +85,12 @@ struct ControllerOptions {
   /// move (measured on the comparison scenario: a 10 ms delay costs J ×24 without, see
   /// examples/experiments/FAULTS.md). The prediction is first order in the plan's error.
   bool rebase_late_observations = false;
+  /// With a plant model (RecedingController's second template argument) and a hold > 0: after
+  /// a command clamped to u_min/u_max, restart the plan at t + hold from the model's prediction
+  /// of the state the clamped command reaches (kStatusReplanned). Without it a plan whose
+  /// opening move exceeds the limits is played on as if the plant had followed it (measured on
+  /// the comparison scenario with |u| <= 40: J x147, examples/experiments/FAULTS.md).
+  bool replan_when_saturated = false;
   ControllerOptions() {
     u_min.fill(-std::numeric_limits<Scalar>::infinity());
     u_max.fill(std::numeric_limits<Scalar>::infinity());
@@ -85,8 +99,12 @@ struct ControllerOptions {
   }
 };
 
-/// Receding-horizon control with a Hion planner (see file comment).
-template <class Planner>
+/// The default plant model of a RecedingController: none (clamped commands are only clamped).
+struct NoPlantModel {};
+
+/// Receding-horizon control with a Hion planner (see file comment). PlantModel: a system (see
+/// hion/system.h) used to predict the plant under clamped commands, or NoPlantModel.
+template <class Planner, class PlantModel = NoPlantModel>
 class RecedingController {
  public:
   using Scalar = typename Planner::Scalar;
@@ -100,6 +118,9 @@ class RecedingController {
 
   explicit RecedingController(const Planner& planner, const Options& options = Options())
       : planner_(planner), options_(options) {}
+  /// With a plant model for ControllerOptions::replan_when_saturated.
+  RecedingController(const Planner& planner, const PlantModel& plant, const Options& options)
+      : planner_(planner), plant_(plant), options_(options) {}
 
   /// A measured state at time t: the plan restarts from it.
   std::uint32_t Observe(const State& x, Scalar t) {
@@ -118,6 +139,7 @@ class RecedingController {
     t_o_ = t;
     has_observation_ = true;
     observation_pending_ = true;
+    saturation_replan_ = false;
     return status;
   }
 
@@ -156,6 +178,7 @@ class RecedingController {
         status |= kStatusSaturated;
       }
     }
+    if (status & kStatusSaturated) status |= ReplanAfterClampedCommand(t, *u);
     return status;
   }
 
@@ -170,8 +193,9 @@ class RecedingController {
     std::uint32_t status = kStatusOk;
     Scalar t_hat = t - t_o_;
     if (t_hat < Scalar(0)) {
+      // A saturation re-plan starts at t + hold; the next tick's t may round to just below it.
+      if (!(saturation_replan_ && t_hat > -options_.hold / Scalar(2))) status |= kStatusTimeReversed;
       t_hat = Scalar(0);
-      status |= kStatusTimeReversed;
     }
     const Scalar horizon = planner_.Horizon();
     if (t_hat > horizon) {
@@ -210,6 +234,37 @@ class RecedingController {
   const Reference& reference() const { return x_r_; }
 
  private:
+  /// ControllerOptions::replan_when_saturated: the plant model's state after holding the clamped
+  /// command u from t for one hold becomes the origin of a new plan at t + hold.
+  std::uint32_t ReplanAfterClampedCommand(Scalar t, const Control& u) {
+    if constexpr (std::is_same<PlantModel, NoPlantModel>::value) {
+      return kStatusOk;
+    } else {
+      const Scalar h = options_.hold;
+      if (!options_.replan_when_saturated || !(h > Scalar(0))) return kStatusOk;
+      State x;
+      Control unused;
+      planner_.Plan(t - t_o_ > Scalar(0) ? t - t_o_ : Scalar(0), x_o_, x_r_, &x, &unused);
+      const auto f = [&](const State& s) { return plant_.Dynamics(t, s, u); };
+      const State k1 = f(x);
+      const State k2 = f(Axpy(x, h / Scalar(2), k1));
+      const State k3 = f(Axpy(x, h / Scalar(2), k2));
+      const State k4 = f(Axpy(x, h, k3));
+      for (int i = 0; i < kStates; ++i) x[i] += h / Scalar(6) * (k1[i] + Scalar(2) * (k2[i] + k3[i]) + k4[i]);
+      if (!AllFinite(x)) return kStatusOk;
+      x_o_ = x;
+      t_o_ = t + h;
+      saturation_replan_ = true;
+      return kStatusReplanned;
+    }
+  }
+
+  static State Axpy(const State& x, Scalar a, const State& k) {
+    State y;
+    for (int i = 0; i < kStates; ++i) y[i] = x[i] + a * k[i];
+    return y;
+  }
+
   /// The first call at time t after an observation stamped t_o < t re-bases it to t (see
   /// ControllerOptions::rebase_late_observations). Later calls do nothing.
   std::uint32_t RebaseLateObservation(Scalar t) {
@@ -242,6 +297,7 @@ class RecedingController {
   }
 
   Planner planner_;
+  PlantModel plant_{};
   Options options_;
   State x_o_{};
   Reference x_r_{};
@@ -252,6 +308,7 @@ class RecedingController {
   State previous_x_o_{};              ///< origin of the plan before the last observation
   Scalar previous_t_o_ = Scalar(0);
   bool has_previous_ = false;
+  bool saturation_replan_ = false;  ///< the plan under way was started by a clamped command
 };
 
 /// A Planner over the template T-mano model and a flat weights array (not owned).

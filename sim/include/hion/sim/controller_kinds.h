@@ -187,7 +187,10 @@ std::pair<typename train::Setup<System>::Cost, std::optional<double>> CostOf(
 ///   firmware's ControllerOptions::hold) or "none"; "beyond_horizon": "replan-from-prediction"
 ///   (default), "hold-end" or "extrapolate" (hion::BeyondHorizon); "late_observations":
 ///   "as-stamped" (default: a plan starts at its observation's stamp) or "rebase"
-///   (ControllerOptions::rebase_late_observations).
+///   (ControllerOptions::rebase_late_observations); "actuator_limits": {"u_min": [..],
+///   "u_max": [..]} (default none: the controller's own clamp, ControllerOptions::u_min/u_max);
+///   "saturated_commands": "clamp" (default) or "replan-from-model"
+///   (ControllerOptions::replan_when_saturated with the weights' own system as plant model).
 template <class System>
 ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   using Model = typename train::Setup<System>::Model;
@@ -201,6 +204,23 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   std::string late = "as-stamped";
   if (const auto* v = f.Take("late_observations"))
     late = ReadChoice(*v, "controller.late_observations", {"as-stamped", "rebase"});
+  std::array<double, System::kControls> u_min, u_max;
+  u_min.fill(-std::numeric_limits<double>::infinity());
+  u_max.fill(std::numeric_limits<double>::infinity());
+  if (const nlohmann::json* limits = f.Take("actuator_limits")) {
+    ObjectFields lf(*limits, "controller.actuator_limits");
+    const std::vector<double> lo = ReadNumbers(lf.Require("u_min"), lf.PathOf("u_min"), System::kControls, "one lower limit per control");
+    const std::vector<double> hi = ReadNumbers(lf.Require("u_max"), lf.PathOf("u_max"), System::kControls, "one upper limit per control");
+    lf.Finish();
+    for (int c = 0; c < System::kControls; ++c) {
+      if (!(lo[c] < hi[c])) FailAt(lf.PathOf("u_max"), "must be above u_min for every control");
+      u_min[c] = lo[c];
+      u_max[c] = hi[c];
+    }
+  }
+  std::string saturated = "clamp";
+  if (const auto* v = f.Take("saturated_commands"))
+    saturated = ReadChoice(*v, "controller.saturated_commands", {"clamp", "replan-from-model"});
   f.Finish();
   auto loaded = LoadWeightsFor(context, "controller.weights", weights);
   typename HionController<Model>::Options options;
@@ -209,6 +229,9 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
                            : beyond == "extrapolate" ? BeyondHorizon::kExtrapolate
                                                      : BeyondHorizon::kReplanFromPrediction;
   options.rebase_late_observations = late == "rebase";
+  options.u_min = u_min;
+  options.u_max = u_max;
+  options.replan_when_saturated = saturated == "replan-from-model";
   // The training box: observations outside it are flagged kStatusOutOfDistribution.
   nlohmann::json box = nlohmann::json::array();
   for (int i = 0; i < System::kStates; ++i) {
@@ -222,6 +245,7 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   out.cost = loaded.setup.cost;
   out.description = {{"kind", "hion"}, {"weights", loaded.path}, {"horizon", loaded.horizon},
                      {"hold", hold}, {"beyond_horizon", beyond}, {"late_observations", late},
+                     {"saturated_commands", saturated},
                      {"training_box", box},
                      {"training_box_deviations", kTrainingBoxDeviations}};
   out.controller = std::make_unique<ControllerAdapter<HionController<Model>>>(

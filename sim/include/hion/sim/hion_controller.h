@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -43,7 +44,9 @@ class HionController {
  public:
   using Scalar = double;
   using Planner = TManoPlanner<Model, double>;
-  using Receding = RecedingController<Planner>;
+  using System = std::decay_t<decltype(std::declval<const Model&>().system())>;
+  /// The model's own system is the plant model for ControllerOptions::replan_when_saturated.
+  using Receding = RecedingController<Planner, System>;
   static constexpr int kStates = Model::kStates;
   static constexpr int kControls = Model::kControls;
   static constexpr int kReferenced = Model::kReferenced;
@@ -59,7 +62,7 @@ class HionController {
         params_(std::move(params)),
         horizon_(horizon),
         options_(options),
-        controller_(Planner(&model_, params_.data(), horizon_), options_) {}
+        controller_(Planner(&model_, params_.data(), horizon_), model_.system(), options_) {}
   HionController(const HionController&) = delete;
   HionController& operator=(const HionController&) = delete;
 
