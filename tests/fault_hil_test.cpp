@@ -10,10 +10,12 @@
 // times a margin, written next to each case: 1.25 for the cases where the controller copes (the
 // realisation is seeded, the margin absorbs libm and compiler differences in the noise and the
 // plant), 1.5 for the cases that knock the loop far off the reference (there the excursion is
-// large and sensitive to small differences). Two fault families break the loop while they last —
-// an observation delay stamped with its measurement time and actuator limits below ~40 (the plans
-// start with a velocity jump, |u| up to 80 for a few ms, that the plant then never gets); those
-// cases apply the fault in a window [0, 7.5 s) and assert recovery after it.
+// large and sensitive to small differences). Two fault families break the loop while they last
+// unless the runtime's remedies are used — an observation delay stamped with its measurement time
+// and actuator limits the controller is not told (the plans start with a velocity jump, |u| up to
+// ~185 for a few ms, that the plant then never gets); those cases apply the fault in a window
+// [0, 7.5 s) and assert recovery after it. The remedies (rebasing late observations, re-planning
+// from the plant model after a clamped command) have their own tests below, over the whole run.
 //
 // The sensor model itself is checked against an oracle plant (double integrator coasting at unit
 // speed, so that the position is the time): delay and stamps, jitter, dropout rate, noise

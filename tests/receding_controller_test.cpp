@@ -192,7 +192,10 @@ TEST_F(RecedingControllerTest, LateFirstObservationStartsItsPlanAtTheCommand) {
 }
 
 TEST_F(RecedingControllerTest, WithoutRebasingALateObservationIsPlayedFromItsStamp) {
-  RecedingController<TManoPlanner<Model, double>> c(planner_);  // the default
+  ControllerOptions<double, 2, 1> options;
+  EXPECT_FALSE(options.rebase_late_observations);  // the default
+  options.rebase_late_observations = false;
+  RecedingController<TManoPlanner<Model, double>> c(planner_, options);
   c.SetReference({0.5}, 0.0);
   c.Observe({1.0, -0.2}, 0.0);
   std::array<double, 1> u;
@@ -229,7 +232,7 @@ TEST_F(RecedingControllerTest, ClampedCommandReplansFromThePlantModel) {
   options.hold = 1e-3;
   options.u_min = {-0.05};
   options.u_max = {0.05};
-  options.replan_when_saturated = true;
+  EXPECT_TRUE(options.replan_when_saturated);  // the default
   RecedingController<TManoPlanner<Model, double>, VanDerPol> c(planner_, VanDerPol{}, options);
   c.SetReference({0.5}, 0.0);
   c.Observe({1.0, -0.2}, 0.0);

@@ -83,14 +83,17 @@ struct ControllerOptions {
   /// plan starts at t̂ = 0 at t. Without this the new plan is entered at t̂ = d and its first
   /// d seconds never reach the actuator — for a singular problem that is the whole opening
   /// move (measured on the comparison scenario: a 10 ms delay costs J ×24 without, see
-  /// examples/experiments/FAULTS.md). The prediction is first order in the plan's error.
+  /// examples/experiments/FAULTS.md). The prediction is first order in the plan's error. Off by
+  /// default: the controller cannot tell a late observation from one followed by a command only
+  /// later (a firmware that calls Command sparsely), and re-basing the latter would be wrong.
   bool rebase_late_observations = false;
   /// With a plant model (RecedingController's second template argument) and a hold > 0: after
   /// a command clamped to u_min/u_max, restart the plan at t + hold from the model's prediction
   /// of the state the clamped command reaches (kStatusReplanned). Without it a plan whose
   /// opening move exceeds the limits is played on as if the plant had followed it (measured on
-  /// the comparison scenario with |u| <= 40: J x147, examples/experiments/FAULTS.md).
-  bool replan_when_saturated = false;
+  /// the comparison scenario with |u| <= 40: J x147, examples/experiments/FAULTS.md). On by
+  /// default; without a plant model or finite limits it does nothing.
+  bool replan_when_saturated = true;
   ControllerOptions() {
     u_min.fill(-std::numeric_limits<Scalar>::infinity());
     u_max.fill(std::numeric_limits<Scalar>::infinity());

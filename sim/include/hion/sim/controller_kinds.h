@@ -189,8 +189,8 @@ std::pair<typename train::Setup<System>::Cost, std::optional<double>> CostOf(
 ///   "as-stamped" (default: a plan starts at its observation's stamp) or "rebase"
 ///   (ControllerOptions::rebase_late_observations); "actuator_limits": {"u_min": [..],
 ///   "u_max": [..]} (default none: the controller's own clamp, ControllerOptions::u_min/u_max);
-///   "saturated_commands": "clamp" (default) or "replan-from-model"
-///   (ControllerOptions::replan_when_saturated with the weights' own system as plant model).
+///   "saturated_commands": "replan-from-model" (default: ControllerOptions::replan_when_saturated
+///   with the weights' own system as plant model) or "clamp".
 template <class System>
 ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   using Model = typename train::Setup<System>::Model;
@@ -218,7 +218,7 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
       u_max[c] = hi[c];
     }
   }
-  std::string saturated = "clamp";
+  std::string saturated = "replan-from-model";
   if (const auto* v = f.Take("saturated_commands"))
     saturated = ReadChoice(*v, "controller.saturated_commands", {"clamp", "replan-from-model"});
   f.Finish();
