@@ -1,18 +1,21 @@
 #!/usr/bin/env bash
 # Measures the shipped controllers on 200 held-out samples each and writes RESULTS.md
 # (a few minutes: the direct-transcription oracle solves 200 problems per controller).
+#
+#   weights/evaluate-all.sh [NAME...]   # only these (the others' results/NAME.json are reused)
 set -euo pipefail
 cd "$(dirname "$0")"
 evaluate=${HION_EVALUATE:-../build/trainer/hion-evaluate}
 mkdir -p results
-for name in double-integrator vdp-velocity vdp-compare vdp-tracker vdp-velocity-k0.1 vdp-velocity-k0.5 vdp-velocity-k2; do
+all="double-integrator vdp-velocity vdp-compare-base vdp-compare vdp-tracker vdp-velocity-k0.1 vdp-velocity-k0.5 vdp-velocity-k2"
+for name in ${*:-$all}; do
   "$evaluate" "$name.json" --samples 200 --json "results/$name.json" | tee "results/$name.txt"
 done
 python3 - <<'PY'
 import json, re
-names = ["double-integrator", "vdp-velocity", "vdp-compare", "vdp-tracker",
+names = ["double-integrator", "vdp-velocity", "vdp-compare-base", "vdp-compare", "vdp-tracker",
          "vdp-velocity-k0.1", "vdp-velocity-k0.5", "vdp-velocity-k2"]
-bars = {"double-integrator": 1.01, "vdp-velocity": 1.05, "vdp-compare": 1.10, "vdp-tracker": None,
+bars = {"double-integrator": 1.01, "vdp-velocity": 1.05, "vdp-compare-base": 1.10, "vdp-compare": 1.10, "vdp-tracker": None,
         "vdp-velocity-k0.1": None, "vdp-velocity-k0.5": None, "vdp-velocity-k2": None}
 times = {}
 try:
@@ -54,13 +57,16 @@ median / 95th percentile.
 - PMP residual RMS on 2000 held-out points: terminal state / co-state equation / terminal co-state /
   stationarity
 - training: wall time of `weights/train-all.sh` on this 2-core machine, from scratch (vdp-tracker:
-  from vdp-velocity)
+  from vdp-velocity; vdp-compare: from vdp-compare-base)
 
 | controller | terminal error | J_h / J* | J_h / J_lim | J* / J_lim | bar (median) | PMP residual RMS | training (s) | verdict |
 |---|---|---|---|---|---|---|---|---|
 """)
     f.write("\n".join(rows) + "\n")
     f.write("""
+vdp-compare is vdp-compare-base fine-tuned (`--init`, 14 LM rounds of 8 iterations at 3000 points
+drawn with time_power 3): it is the controller of the comparison (Table 1).
+
 vdp-velocity-k* are vdp-velocity fine-tuned (`--init`) to L = κ q'² with κ = 0.1, 0.5, 2 for the
 paper's Fig. 10; no bar applies to them (their training time is from the parent).
 

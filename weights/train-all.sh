@@ -15,7 +15,8 @@ run() {  # name [--init parent.json]
 : > training-times.txt
 run double-integrator
 run vdp-velocity
-run vdp-compare
+run vdp-compare-base
+run vdp-compare --init vdp-compare-base.json   # 14 LM rounds with time_power 3 (README.md)
 run vdp-tracker --init vdp-velocity.json
 # Fig. 10 (paper §4.5): vdp-velocity fine-tuned to other transient weights κ in L = κ q'².
 for kappa in 0.1 0.5 2; do run vdp-velocity-k$kappa --init vdp-velocity.json; done

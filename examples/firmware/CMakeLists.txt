@@ -54,12 +54,14 @@ else()
     endforeach()
     hion_add_cross_build(control_loop SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
       CMAKE_ARGS -DHION_CONTROLLER_INCLUDE_DIR=${CMAKE_CURRENT_BINARY_DIR}/hion_generated/vdp_compare_controller)
-    # Host and target differ in expf's last bits; over 2.5 s of open-loop playback that grows
-    # to ~6e-5 in the state (measured), hence an absolute 1e-4 besides the relative one.
+    # Host and target round differently (the target fuses multiply-adds; float throughout). The
+    # states agree to 4e-6 (measured); the command right after an observation — the steepest part
+    # of a plan, |u| up to 334 within the first millisecond — to 6.5e-4, 2e-6 of the largest
+    # command. Hence an absolute 1e-3 besides the relative 1e-4 (one tolerance for all columns).
     foreach(period 500 2500)
       hion_add_firmware_test(firmware_loop_${period} BUILD control_loop
                              FIRMWARE hion_firmware_${period}
-                             HOST_COMMAND hion-firmware-host-${period} RTOL 1e-4 ATOL 1e-4
+                             HOST_COMMAND hion-firmware-host-${period} RTOL 1e-4 ATOL 1e-3
                              TIMEOUT 300)
     endforeach()
   endif()
