@@ -122,3 +122,8 @@ if(TARGET hion::sim_scenarios)
     HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HION_SCENARIO_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/scenarios")
 endif()
+
+# Inputs the tools must reject cleanly, at the command line (issue #6; tests/rejected/, the table
+# docs/rejected-inputs.md): one test per case (label `rejected`), training that diverges, and
+# training killed with SIGKILL and resumed to the same bytes.
+add_subdirectory(rejected)

@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cfloat>
@@ -998,6 +999,13 @@ TEST(JsonIoRejectsWeights, SaveRefusesAnInvalidFile) {
                        "inf");
   EXPECT_TRUE(dir.Entries().empty());
   weights = MakeWeights();
+  weights.costate_params.back() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(SaveWeightsFile(dir.File("model.json"), weights, &error));
+  EXPECT_EQ(error, dir.File("model.json") + ": not saved: costate_generator.params[" +
+                       std::to_string(weights.costate_params.size() - 1) +
+                       "]: expected a finite number; found NaN");
+  EXPECT_TRUE(dir.Entries().empty());
+  weights = MakeWeights();
   weights.provenance.parent = "\xff\xfe";  // not UTF-8: JSON cannot hold it
   EXPECT_FALSE(SaveWeightsFile(dir.File("model.json"), weights, &error));
   EXPECT_THAT(error, HasSubstr("not saved: cannot format:"));
@@ -1105,16 +1113,80 @@ TEST(JsonIoAtomicWrite, FailedWriteLeavesTheExistingFileIntact) {
   EXPECT_EQ(dir.Entries(), std::set<std::string>{"model.json"});  // no temporary file left
 }
 
-TEST(JsonIoAtomicWrite, FailedRenameLeavesTheTargetIntact) {
+// A directory at the target is refused before anything is written (a rename would fail only
+// after the temporary file, and a tool's whole run, had been made).
+TEST(JsonIoAtomicWrite, DirectoryTargetIsRefusedAndLeftIntact) {
   const TempDir dir;
   const std::string path = dir.File("target");
   ASSERT_EQ(::mkdir(path.c_str(), 0755), 0);
   WriteText(path + "/inside", "kept");
   std::string error;
   EXPECT_FALSE(WriteFileAtomically(path, "x", &error));
-  EXPECT_THAT(error, StartsWith(path + ": cannot rename "));
+  EXPECT_EQ(error, path + ": is a directory");
+  EXPECT_FALSE(CheckOutputPath(path, &error));
+  EXPECT_EQ(error, path + ": is a directory");
   EXPECT_EQ(ReadText(path + "/inside"), "kept");
   EXPECT_EQ(dir.Entries(), std::set<std::string>{"target"});
+}
+
+// A device, FIFO or socket is never replaced: as root, `-o /dev/null` used to rename a regular
+// file over /dev/null. (Checked on a FIFO of our own: a regression must not touch /dev.)
+TEST(JsonIoAtomicWrite, SpecialFileTargetIsRefused) {
+  const TempDir dir;
+  const std::string fifo = dir.File("fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  std::string error;
+  EXPECT_FALSE(WriteFileAtomically(fifo, "x", &error));
+  EXPECT_THAT(error, StartsWith(fifo + ": not a regular file"));
+  EXPECT_FALSE(CheckOutputPath(fifo, &error));
+  EXPECT_THAT(error, StartsWith(fifo + ": not a regular file"));
+  struct stat status {};
+  ASSERT_EQ(::stat(fifo.c_str(), &status), 0);
+  EXPECT_TRUE(S_ISFIFO(status.st_mode));
+  EXPECT_EQ(dir.Entries(), std::set<std::string>{"fifo"});
+}
+
+TEST(JsonIoAtomicWrite, CheckOutputPathCreatesNothing) {
+  const TempDir dir;
+  std::string error;
+  EXPECT_TRUE(CheckOutputPath(dir.File("out.json"), &error)) << error;
+  EXPECT_TRUE(dir.Entries().empty());
+  WriteText(dir.File("out.json"), "old");
+  EXPECT_TRUE(CheckOutputPath(dir.File("out.json"), &error)) << error;
+  EXPECT_EQ(ReadText(dir.File("out.json")), "old");
+  EXPECT_FALSE(CheckOutputPath(dir.File("missing/out.json"), &error));
+  EXPECT_EQ(error, dir.File("missing/out.json") + ": cannot create a temporary file in " +
+                       dir.File("missing/") + ": No such file or directory");
+  EXPECT_FALSE(CheckOutputPath("/proc/hion_json_io_test.json", &error));
+  EXPECT_EQ(dir.Entries(), std::set<std::string>{"out.json"});
+}
+
+// A writer killed between creating its temporary file and the rename leaves the temporary file;
+// the next successful write of the same file removes it, but not one of a live writer.
+TEST(JsonIoAtomicWrite, StaleTemporaryFilesOfDeadWritersAreRemoved) {
+  const TempDir dir;
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // now a pid no process has
+  const std::string dead = ".out.json.tmp-" + std::to_string(child) + "-3";
+  const std::string live = ".out.json.tmp-1-0";  // init: alive
+  const std::string other = ".other.json.tmp-" + std::to_string(child) + "-0";
+  for (const std::string& name : {dead, live, other}) WriteText(dir.File(name), "partial");
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(dir.File("out.json"), "new", &error)) << error;
+  EXPECT_EQ(dir.Entries(), (std::set<std::string>{"out.json", live, other}));
+  EXPECT_EQ(ReadText(dir.File("out.json")), "new");
+}
+
+TEST(JsonIoAtomicWrite, SamePathSeesThroughSpellings) {
+  const TempDir dir;
+  WriteText(dir.File("a.json"), "x");
+  EXPECT_TRUE(SamePath(dir.File("a.json"), dir.File("./a.json")));
+  EXPECT_TRUE(SamePath(dir.File("new.json"), dir.File("sub/../new.json")));  // neither exists
+  EXPECT_FALSE(SamePath(dir.File("a.json"), dir.File("b.json")));
+  ASSERT_EQ(::symlink("a.json", dir.File("link.json").c_str()), 0);
+  EXPECT_TRUE(SamePath(dir.File("a.json"), dir.File("link.json")));
 }
 
 TEST(JsonIoAtomicWrite, RejectsAPathWithoutAFileName) {

@@ -126,5 +126,64 @@ TEST(TrainerTest, RejectsWeightsThatDoNotFitTheArchitecture) {
   EXPECT_NE(error.find("expected"), std::string::npos) << error;
 }
 
+// Divergence (issue #6) on a real problem: x_0 ~ normal(0, 3e38) makes round 6 draw points at
+// which the residuals' gradient overflows (tests/rejected/inputs/diverges-mid-run.config.json,
+// which hion_train_cli_diverges runs through the tool). Train() fails naming the round, leaves
+// `out` alone, and was asked to checkpoint only the five finite rounds before it.
+TEST(TrainerTest, DivergenceStopsWithAnErrorAndCheckpointsOnlyFiniteRounds) {
+  TrainingConfig c;
+  c.problem.system = "van_der_pol";
+  c.problem.constants = {{"mu", 1.0}};
+  c.problem.horizon = 2.0;
+  c.problem.cost.referenced = {0};
+  c.problem.cost.state_weight = {0.0, 1.0};
+  c.problem.cost.error_weight = {1.0};
+  c.problem.cost.control_weight = {0.5};
+  c.problem.invariant = {false};
+  c.problem.sampling.observed = {{Distribution::Kind::kNormal, 0, 3e38},
+                                 {Distribution::Kind::kNormal, 0, 1}};
+  c.problem.sampling.reference_noise = {{Distribution::Kind::kNormal, 0, 1}};
+  c.state_network = {4, 1, 0};
+  c.costate_network = {4, 1, 0};
+  c.schedule = {{StageSpec::Solver::kLbfgs, 6, 3, 20}};
+  c.seed = 10;
+  c.checkpoint_seconds = 1e-9;
+  TrainingState start;
+  std::string error;
+  ASSERT_TRUE(InitialParams(c, &start.params, &error)) << error;
+  std::vector<TrainingState> checkpoints;
+  TrainingObserver observer;
+  observer.on_checkpoint = [&](const TrainingState& s) { checkpoints.push_back(s); };
+  WeightsFile out;
+  out.provenance.parent = "untouched";
+  EXPECT_FALSE(hion::train::Train(c, start, "", observer, &out, &error));
+  EXPECT_EQ(error.rfind("training diverged (", 0), 0u) << error;
+  EXPECT_NE(error.find(") at stage 1/1, round 6/6 (Ceres: "), std::string::npos) << error;
+  EXPECT_EQ(out.provenance.parent, "untouched");
+  EXPECT_TRUE(out.state_params.empty());
+  ASSERT_EQ(checkpoints.size(), 5u);
+  for (const TrainingState& s : checkpoints) {
+    EXPECT_TRUE(std::all_of(s.params.begin(), s.params.end(), [](double x) { return std::isfinite(x); }));
+  }
+  EXPECT_EQ(checkpoints.back().round, 5);
+}
+
+// A schedule the machine cannot hold is refused before anything is allocated for it: LM's
+// dense normal matrix for half a million parameters is 2 TB.
+TEST(TrainerTest, RefusesAScheduleLargerThanTheMachine) {
+  TrainingConfig config = TinyConfig();
+  config.state_network = {1000, 2, 1};
+  config.schedule = {{StageSpec::Solver::kLevenbergMarquardt, 1, 1, 10}};
+  std::string error;
+  EXPECT_FALSE(CheckTrainingMemory(config, &error));
+  EXPECT_EQ(error.rfind("schedule[0]: needs about ", 0), 0u) << error;
+  EXPECT_NE(error.find("normal matrix of Levenberg-Marquardt"), std::string::npos) << error;
+  TrainingState state;  // Train() checks before it looks at the weights
+  WeightsFile out;
+  EXPECT_FALSE(hion::train::Train(config, state, "", {}, &out, &error));
+  EXPECT_EQ(error.rfind("schedule[0]: needs about ", 0), 0u) << error;
+  EXPECT_TRUE(CheckTrainingMemory(TinyConfig(), &error)) << error;
+}
+
 }  // namespace
 }  // namespace hion::train

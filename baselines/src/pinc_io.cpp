@@ -4,8 +4,11 @@
 // checked against the named system, the first problem reported with its JSON path. Text goes
 // through hion::train::ParseJsonText (duplicate keys, overflow, trailing content) and
 // hion::train::FormatJson (deterministic layout).
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <limits>
@@ -34,8 +37,19 @@ std::string Where(const std::string& path) { return path.empty() ? "(top level)"
 [[noreturn]] void Fail(const std::string& path, const std::string& problem) {
   throw InvalidDocument{Where(path) + ": " + problem};
 }
+/// A field name as paths show it: as is, or JSON-quoted when it holds control characters, so
+/// that a message stays one line.
+std::string KeyText(const std::string& name) {
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f)
+      return nlohmann::json(name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+  return name;
+}
+
 std::string FieldPath(const std::string& path, const std::string& name) {
-  return path.empty() ? name : path + "." + name;
+  return path.empty() ? KeyText(name) : path + "." + KeyText(name);
 }
 std::string ElementPath(const std::string& path, std::size_t i) {
   return path + "[" + std::to_string(i) + "]";
@@ -239,9 +253,10 @@ Json HeaderToJson(const std::string& system, const std::map<std::string, double>
 }
 
 PincTrainingConfig ReadConfig(const Json& top, const std::string& path) {
+  // Format first: given another kind of file, "wrong format" says more than "unknown field".
+  if (path.empty() && top.is_object()) CheckHeader(top, kPincConfigFormat);
   Object(top, path, {"format", "version", "system", "constants", "window", "domain", "network",
                      "schedule", "seed", "threads"});
-  if (path.empty()) CheckHeader(top, kPincConfigFormat);
   const ModelHeader h = ReadModelHeader(top, path);
   PincTrainingConfig c;
   c.system = h.system;
@@ -303,9 +318,9 @@ std::vector<double> Numbers(const Json& j, const std::string& path, int count) {
 }
 
 PincWeightsFile ReadWeights(const Json& top) {
+  if (top.is_object()) CheckHeader(top, kPincWeightsFormat);  // format first, as above
   Object(top, "", {"format", "version", "system", "constants", "window", "domain", "network",
                    "params", "provenance"});
-  CheckHeader(top, kPincWeightsFormat);
   const ModelHeader h = ReadModelHeader(top, "");
   PincWeightsFile w;
   w.model.system = h.system;
@@ -380,9 +395,14 @@ Json WeightsToJson(const PincWeightsFile& w) {
 }
 
 bool ReadText(const std::string& path, std::string* text, std::string* error) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    if (error) *error = path + ": is a directory";
+    return false;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    if (error) *error = path + ": cannot open";
+    if (error) *error = path + ": cannot open: " + std::strerror(errno);
     return false;
   }
   std::ostringstream s;

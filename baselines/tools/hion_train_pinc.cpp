@@ -9,9 +9,12 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <new>
 #include <string>
 
 #include "hion/baselines/pinc.h"
+#include "hion/train/json_io.h"
 
 namespace {
 
@@ -40,7 +43,7 @@ std::string Vector(const std::vector<double>& v) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   std::string config_path, out_path;
   int held_out = 2000;
   bool quiet = false;
@@ -70,10 +73,14 @@ int main(int argc, char** argv) {
   }
   if (config_path.empty()) return Usage("no config given");
   if (out_path.empty()) return Usage("no output given (-o OUT.json)");
+  if (hion::train::SamePath(out_path, config_path))
+    return Usage("-o " + out_path + " would overwrite the config " + config_path);
 
   std::string error;
   PincTrainingConfig config;
   if (!LoadPincTrainingConfig(config_path, &config, &error)) return Fail(error);
+  // Before the training, not after it.
+  if (!hion::train::CheckOutputPath(out_path, &error)) return Fail(error);
   const auto start = std::chrono::steady_clock::now();
   std::function<void(const PincProgress&)> progress;
   if (!quiet) {
@@ -99,4 +106,14 @@ int main(int argc, char** argv) {
                  Vector(a.rollout_rms).c_str(), Vector(a.rollout_max).c_str(), out_path.c_str());
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return Fail("out of memory");
+  } catch (const std::exception& e) {
+    return Fail(std::string("internal error: ") + e.what());
+  }
 }

@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
+#include <new>
 #include <string>
 
 #include "hion/codegen/generator.h"
@@ -69,7 +71,7 @@ bool SameFile(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   std::string weights_path, output_path;
   bool have_weights = false, have_output = false, have_scalar = false, have_namespace = false,
        have_degree = false, have_costate = false;
@@ -162,4 +164,14 @@ int main(int argc, char** argv) {
     return Fail(weights_path + ": " + error);
   if (!hion::train::WriteFileAtomically(output_path, header, &error)) return Fail(error);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {  // nothing escapes as an abort
+    return Main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return Fail("out of memory");
+  } catch (const std::exception& e) {
+    return Fail(std::string("internal error: ") + e.what());
+  }
 }

@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -332,7 +334,7 @@ bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {
     }
     std::ifstream in(path, std::ios::binary);
     if (!in) {
-      if (error != nullptr) *error = path + ": cannot open";
+      if (error != nullptr) *error = path + ": cannot open: " + std::strerror(errno);
       return false;
     }
     std::ostringstream buffer;

@@ -11,8 +11,14 @@
 // the scenario are tried from its directory, then from --repo (default: this source tree).
 // Format: docs/experiments.md. Exit 0 on success, 1 on a bad scenario or a failed run, 2 on
 // usage.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <string>
 
 #include "hion/sim/experiment.h"
@@ -20,11 +26,46 @@
 
 namespace {
 
+constexpr const char* kUsage =
+    "usage: hion-sim SCENARIO.json -o OUTDIR [--repo DIR] [--quiet]\n"
+    "       hion-sim --check SCENARIO.json [--repo DIR]\n";
+
 int Usage(const std::string& message) {
-  std::fprintf(stderr, "hion-sim: %s\nusage: hion-sim SCENARIO.json -o OUTDIR [--repo DIR] [--quiet]\n"
-               "       hion-sim --check SCENARIO.json [--repo DIR]\n",
-               message.c_str());
+  std::fprintf(stderr, "hion-sim: %s\n%s", message.c_str(), kUsage);
   return 2;
+}
+
+// Whether OUTDIR can take the outputs, asked before the runs: an existing directory this
+// process can create files in, or a path whose nearest existing ancestor is one (the missing
+// directories are created at the end). Probes with a file it removes at once.
+bool CheckOutputDirectory(const std::string& dir, std::string* error) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path where(dir);
+  if (fs::exists(where, ec)) {
+    if (!fs::is_directory(where, ec)) {
+      *error = dir + ": exists and is not a directory";
+      return false;
+    }
+  } else {
+    do {
+      where = where.parent_path();
+    } while (!where.empty() && !fs::exists(where, ec));
+    if (where.empty()) where = ".";
+    if (!fs::is_directory(where, ec)) {
+      *error = dir + ": cannot create the output directory: " + where.string() + " is not a directory";
+      return false;
+    }
+  }
+  const std::string probe = (where / (".hion-sim-probe." + std::to_string(::getpid()))).string();
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    *error = dir + ": cannot write in " + where.string() + ": " + std::strerror(errno);
+    return false;
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return true;
 }
 
 void PrintRun(const nlohmann::json& m) {
@@ -69,7 +110,7 @@ int Main(int argc, char** argv) {
     } else if (arg == "--quiet") {
       quiet = true;
     } else if (arg == "-h" || arg == "--help") {
-      Usage("runs a scenario (docs/experiments.md)");
+      std::printf("hion-sim: runs a scenario (docs/experiments.md)\n%s", kUsage);
       return 0;
     } else if (!arg.empty() && arg[0] == '-') {
       return Usage("unknown option or missing value: '" + arg + "'");
@@ -96,6 +137,10 @@ int Main(int argc, char** argv) {
   if (check) {
     std::printf("%s: valid, %zu run(s)\n", scenario_path.c_str(), scenario.runs.size());
     return 0;
+  }
+  if (!CheckOutputDirectory(out_dir, &error)) {
+    std::fprintf(stderr, "hion-sim: error: %s\n", error.c_str());
+    return 1;
   }
   std::vector<hion::sim::RunOutput> outputs;
   if (!hion::sim::RunScenario(prepared, &outputs, &error)) {

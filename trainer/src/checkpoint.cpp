@@ -1,7 +1,13 @@
 // Hion trainer — checkpoint files. See checkpoint.h.
 #include "hion/train/checkpoint.h"
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -10,6 +16,12 @@
 namespace hion::train {
 
 bool SaveCheckpoint(const std::string& path, const Checkpoint& c, std::string* error) {
+  for (std::size_t i = 0; i < c.state.params.size(); ++i) {
+    if (!std::isfinite(c.state.params[i])) {  // JSON would write null; never a checkpoint of it
+      *error = path + ": not saved: params[" + std::to_string(i) + "] is not finite";
+      return false;
+    }
+  }
   nlohmann::json j;
   j["format"] = kCheckpointFormat;
   j["version"] = kFormatVersion;
@@ -29,14 +41,24 @@ bool SaveCheckpoint(const std::string& path, const Checkpoint& c, std::string* e
 bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error) {
   std::string text;
   {
+    struct stat status {};
+    if (::stat(path.c_str(), &status) == 0 && S_ISDIR(status.st_mode)) {
+      *error = path + ": is a directory";
+      return false;
+    }
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (f == nullptr) {
-      *error = path + ": cannot open";
+      *error = path + ": cannot open: " + std::strerror(errno);
       return false;
     }
     char buffer[1 << 16];
     for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) text.append(buffer, n);
+    const bool failed = std::ferror(f) != 0;
     std::fclose(f);
+    if (failed) {
+      *error = path + ": cannot read";
+      return false;
+    }
   }
   nlohmann::json j;
   if (!ParseJsonText(text, &j, error)) {
@@ -49,7 +71,8 @@ bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error
   };
   if (!j.is_object()) return fail("not a JSON object");
   if (!j.contains("format") || j["format"] != kCheckpointFormat)
-    return fail("format: expected \"hion-checkpoint\"");
+    return fail("format: expected \"hion-checkpoint\"; found " +
+                (j.contains("format") ? j["format"].dump() : std::string("no format field")));
   if (!j.contains("version") || j["version"] != kFormatVersion)
     return fail("version: unsupported (this build reads version " + std::to_string(kFormatVersion) + ")");
   Checkpoint c;
@@ -60,11 +83,14 @@ bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error
   if (!j.contains("state") || !j["state"].is_object()) return fail("state: expected an object");
   const auto& s = j["state"];
   for (const char* key : {"stage", "round", "iterations"})
-    if (!s.contains(key) || !s[key].is_number_integer() || s[key].get<long long>() < 0)
-      return fail(std::string("state.") + key + ": expected a non-negative integer");
+    if (!s.contains(key) || !s[key].is_number_integer() || s[key].get<long long>() < 0 ||
+        s[key].get<long long>() > std::numeric_limits<int>::max())
+      return fail(std::string("state.") + key + ": expected an integer in [0, 2^31 - 1]");
   for (const char* key : {"trust_region_radius", "seconds"})
     if (!s.contains(key) || !s[key].is_number() || !std::isfinite(s[key].get<double>()))
       return fail(std::string("state.") + key + ": expected a finite number");
+  if (!(s["trust_region_radius"].get<double>() > 0))
+    return fail("state.trust_region_radius: expected a number > 0");
   c.state.stage = s["stage"].get<int>();
   c.state.round = s["round"].get<int>();
   c.state.iterations = s["iterations"].get<int>();
@@ -72,6 +98,13 @@ bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error
   c.state.seconds = s["seconds"].get<double>();
   if (c.state.stage > static_cast<int>(c.config.schedule.size()))
     return fail("state.stage: beyond the schedule");
+  const int rounds = c.state.stage < static_cast<int>(c.config.schedule.size())
+                         ? c.config.schedule[c.state.stage].rounds
+                         : 1;  // after the last stage only round 0
+  if (c.state.round >= rounds)
+    return fail("state.round: expected a round in [0, " + std::to_string(rounds - 1) +
+                "] of stage " + std::to_string(c.state.stage) + "; found " +
+                std::to_string(c.state.round));
   int state_params = 0, costate_params = 0;
   if (!CountParams(c.config.problem, c.config.state_network, c.config.costate_network,
                    &state_params, &costate_params, error))

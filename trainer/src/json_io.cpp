@@ -1,7 +1,9 @@
 // Hion trainer — reading and writing training configs and weights files (docs/formats.md).
 #include "hion/train/json_io.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,6 +12,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <initializer_list>
 #include <limits>
 #include <type_traits>
@@ -42,8 +45,18 @@ std::string Where(const std::string& path) { return path.empty() ? "(top level)"
   throw InvalidDocument{Where(path) + ": " + problem};
 }
 
+// A field name as paths show it: as is, or JSON-quoted when it holds control characters (a
+// newline in a key must not split a message, nor start a line of its own).
+std::string KeyText(const std::string& name) {
+  const bool plain = std::none_of(name.begin(), name.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u < 0x20 || u == 0x7f;
+  });
+  return plain ? name : Json(name).dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
 std::string FieldPath(const std::string& path, const std::string& name) {
-  return path.empty() ? name : path + "." + name;
+  return path.empty() ? KeyText(name) : path + "." + KeyText(name);
 }
 
 std::string ElementPath(const std::string& path, std::size_t index) {
@@ -603,9 +616,14 @@ void CheckFormatAndVersion(const ObjectReader& top, const std::string& expected)
     Fail(top.PathOf("format"), "expected " + quoted + "; found " + Describe(format) + hint);
   }
   const std::string path = top.PathOf("version");
-  const std::int64_t version = ReadInteger(
-      top.Required("version", "; expected " + std::to_string(kFormatVersion)), path,
-      std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+  const Json& version_json = top.Required("version", "; expected " + std::to_string(kFormatVersion));
+  if (!version_json.is_number()) {  // not "an integer in [-2^63, 2^63 - 1]", which says little
+    Fail(path, "expected an integer (this build reads version " + std::to_string(kFormatVersion) +
+                   "); found " + Describe(version_json));
+  }
+  const std::int64_t version =
+      ReadInteger(version_json, path, std::numeric_limits<std::int64_t>::min(),
+                  std::numeric_limits<std::int64_t>::max());
   if (version != kFormatVersion) {
     Fail(path, "unsupported version " + std::to_string(version) + " (this build reads version " +
                    std::to_string(kFormatVersion) + ")");
@@ -1210,15 +1228,103 @@ nlohmann::json WeightsFileToJson(const WeightsFile& weights) {
   return j;
 }
 
-bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error) {
+namespace {
+
+// Splits `path` for WriteFileAtomically(): the directory part with its slash ("" for none), the
+// file name, the directory to open. False (with a message) when the path names no file or names
+// something a rename must not replace: a directory (the rename would fail half way, after the
+// work), a device, FIFO or socket (as root, `-o /dev/null` would replace /dev/null).
+bool SplitOutputPath(const std::string& path, std::string* prefix, std::string* base,
+                     std::string* directory, std::string* error) {
   const std::size_t slash = path.find_last_of('/');
-  const std::string prefix = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-  const std::string base = path.substr(prefix.size());
-  const std::string directory = prefix.empty() ? "." : prefix;
-  if (base.empty() || base == "." || base == "..") {
+  *prefix = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+  *base = path.substr(prefix->size());
+  *directory = prefix->empty() ? "." : *prefix;
+  if (base->empty() || *base == "." || *base == "..") {
     SetError(error, path + ": not a file name");
     return false;
   }
+  struct stat status {};
+  if (::stat(path.c_str(), &status) == 0) {
+    if (S_ISDIR(status.st_mode)) {
+      SetError(error, path + ": is a directory");
+      return false;
+    }
+    if (!S_ISREG(status.st_mode)) {
+      SetError(error, path + ": not a regular file (a device, FIFO or socket is never replaced)");
+      return false;
+    }
+  }
+  return true;
+}
+
+// Removes the temporary files of earlier writers of `base` in `directory` that were killed
+// before their rename (".BASE.tmp-PID-N" whose process no longer exists). Best effort.
+void RemoveStaleTemporaries(const std::string& prefix, const std::string& base,
+                            const std::string& directory) {
+  DIR* dir = ::opendir(directory.c_str());
+  if (dir == nullptr) return;
+  const std::string start = "." + base + ".tmp-";
+  std::vector<std::string> stale;
+  while (const dirent* entry = ::readdir(dir)) {
+    const std::string name = entry->d_name;
+    if (name.compare(0, start.size(), start) != 0) continue;
+    const std::string rest = name.substr(start.size());  // PID-N
+    const std::size_t dash = rest.find('-');
+    const auto digits = [](const std::string& s) {
+      return !s.empty() && s.size() <= 18 &&
+             std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+    };
+    if (dash == std::string::npos || !digits(rest.substr(0, dash)) || !digits(rest.substr(dash + 1)))
+      continue;
+    const long long pid = std::stoll(rest.substr(0, dash));
+    if (pid <= 0 || pid == ::getpid() || pid > std::numeric_limits<pid_t>::max()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) stale.push_back(prefix + name);
+  }
+  ::closedir(dir);
+  for (const std::string& file : stale) ::unlink(file.c_str());
+}
+
+}  // namespace
+
+bool CheckOutputPath(const std::string& path, std::string* error) {
+  std::string prefix, base, directory;
+  if (!SplitOutputPath(path, &prefix, &base, &directory, error)) return false;
+  // The probe is the temporary file WriteFileAtomically() would create, so the answer is the
+  // file system's own (also for root, read-only mounts and /proc), not a guess from the mode.
+  static std::atomic<unsigned> counter{0};
+  std::string probe;
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    probe = prefix + "." + base + ".tmp-" + std::to_string(::getpid()) + "-" +
+            std::to_string(counter++);
+    fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
+  }
+  if (fd < 0) {
+    SetError(error, path + ": cannot create a temporary file in " + directory + ": " +
+                        std::strerror(errno));
+    return false;
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return true;
+}
+
+bool SamePath(const std::string& a, const std::string& b) {
+  struct stat sa {}, sb {};
+  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0) {
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  }
+  std::error_code ea, eb;
+  const std::filesystem::path ca = std::filesystem::weakly_canonical(a, ea);
+  const std::filesystem::path cb = std::filesystem::weakly_canonical(b, eb);
+  return !ea && !eb ? ca == cb : a == b;
+}
+
+bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error) {
+  std::string prefix, base, directory;
+  if (!SplitOutputPath(path, &prefix, &base, &directory, error)) return false;
   const auto fail = [&](const std::string& what, int errno_value) {
     SetError(error, path + ": " + what + ": " + std::strerror(errno_value));
     return false;
@@ -1259,6 +1365,7 @@ bool WriteFileAtomically(const std::string& path, const std::string& contents, s
   fd = -1;
   if (closed != 0) return discard("cannot close " + temp);
   if (::rename(temp.c_str(), path.c_str()) != 0) return discard("cannot rename " + temp);
+  RemoveStaleTemporaries(prefix, base, directory);
 
   // Makes the rename itself durable. Best effort: the new file is complete and in place, and
   // some file systems cannot sync a directory.

@@ -6,8 +6,11 @@
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <utility>
+
+#include <unistd.h>
 
 #include <ceres/ceres.h>
 
@@ -184,9 +187,15 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
       if (observer.on_solve_report) observer.on_solve_report(summary.FullReport());
       if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost) ||
           !AllFinite(state->params)) {
+        const char* what = !AllFinite(state->params)           ? "non-finite weights"
+                           : !std::isfinite(summary.final_cost) ? "non-finite cost"
+                                                                : "the solver failed";
         state->params = before;
-        *error = "training diverged at stage " + std::to_string(stage) + ", round " +
-                 std::to_string(round) + ": " + summary.message;
+        // 1-based, as the progress lines count.
+        *error = "training diverged (" + std::string(what) + ") at stage " +
+                 std::to_string(stage + 1) + "/" + std::to_string(config.schedule.size()) +
+                 ", round " + std::to_string(round + 1) + "/" + std::to_string(spec.rounds) +
+                 " (Ceres: " + summary.message + ")";
         return false;
       }
       const int iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
@@ -227,6 +236,40 @@ bool CountParams(const ProblemSpec& problem, const NetworkSpec& state_network,
   });
 }
 
+bool CheckTrainingMemory(const TrainingConfig& config, std::string* error) {
+  return WithSetup(config.problem, config.state_network, config.costate_network, error,
+                   [&](const auto& setup) {
+    using L = PmpLayout<typename std::decay_t<decltype(setup)>::Model>;
+    const double params = setup.model->num_params();
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGESIZE);
+    const double available = pages > 0 && page_size > 0 ? double(pages) * double(page_size) : 0.0;
+    const auto gb = [](double bytes) {
+      char buffer[32];
+      std::snprintf(buffer, sizeof buffer, "%.3g GB", bytes / 1e9);
+      return std::string(buffer);
+    };
+    for (std::size_t i = 0; i < config.schedule.size(); ++i) {
+      const StageSpec& stage = config.schedule[i];
+      // The dense Jacobian of the two residual blocks, and for LM the dense normal matrix;
+      // a few copies of the parameter vector.
+      const bool lm = stage.solver == StageSpec::Solver::kLevenbergMarquardt;
+      const double jacobian = 8.0 * double(stage.points) * L::kResiduals * params;
+      const double normal = lm ? 8.0 * params * params : 0.0;
+      const double bytes = jacobian + normal + 8.0 * 16 * params;
+      if (available > 0 && bytes > available) {
+        *error = "schedule[" + std::to_string(i) + "]: needs about " + gb(bytes) +
+                 " of memory (" + std::to_string(setup.model->num_params()) +
+                 " parameters; a " + std::to_string(stage.points) + "-point Jacobian" +
+                 (lm ? " and the " + std::to_string(setup.model->num_params()) + "^2 normal "
+                       "matrix of Levenberg-Marquardt" : std::string()) +
+                 "), more than the " + gb(available) + " of this machine";
+        return false;
+      }
+    }
+    return true;
+  });
+}
+
 bool InitialParams(const TrainingConfig& config, std::vector<double>* params, std::string* error) {
   return WithSetup(config.problem, config.state_network, config.costate_network, error,
                    [&](const auto& setup) {
@@ -245,6 +288,7 @@ bool Train(const TrainingConfig& config, TrainingState state, const std::string&
     *error = "schedule: no stages to run";
     return false;
   }
+  if (!CheckTrainingMemory(config, error)) return false;
   return WithSetup(config.problem, config.state_network, config.costate_network, error,
                    [&](const auto& setup) {
                      const auto& model = *setup.model;

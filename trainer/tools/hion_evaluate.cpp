@@ -7,6 +7,8 @@
 // file, 2 on usage.
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <new>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -38,7 +40,7 @@ nlohmann::json QuantilesJson(const Quantiles& q) {
 }
 }  // namespace
 
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   std::string weights_path, json_path;
   EvaluationOptions options;
   for (int i = 1; i < argc; ++i) {
@@ -52,6 +54,10 @@ int main(int argc, char** argv) {
       else options.oracle_intervals = static_cast<int>(v);
     } else if (arg == "--json" && i + 1 < argc) {
       json_path = argv[++i];
+    } else if (arg == "-h" || arg == "--help") {
+      std::printf("usage: hion-evaluate WEIGHTS.json [--samples N] [--seed S] "
+                  "[--oracle-intervals N] [--json OUT]\n");
+      return 0;
     } else if (!arg.empty() && arg[0] == '-') {
       return Usage("unknown option or missing value: '" + arg + "'");
     } else if (weights_path.empty()) {
@@ -61,9 +67,16 @@ int main(int argc, char** argv) {
     }
   }
   if (weights_path.empty()) return Usage("no weights file given");
+  if (!json_path.empty() && SamePath(json_path, weights_path))
+    return Usage("--json " + json_path + " would overwrite the weights file " + weights_path);
   std::string error;
   WeightsFile weights;
   if (!LoadWeightsFile(weights_path, &weights, &error)) {
+    std::fprintf(stderr, "hion-evaluate: error: %s\n", error.c_str());
+    return 1;
+  }
+  // Before the evaluation, not after it.
+  if (!json_path.empty() && !CheckOutputPath(json_path, &error)) {
     std::fprintf(stderr, "hion-evaluate: error: %s\n", error.c_str());
     return 1;
   }
@@ -109,4 +122,15 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "hion-evaluate: error: out of memory\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hion-evaluate: error: internal error: %s\n", e.what());
+  }
+  return 1;
 }

@@ -10,7 +10,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
+#include <new>
 #include <string>
+#include <utility>
 
 #include "hion/train/checkpoint.h"
 #include "hion/train/json_io.h"
@@ -43,7 +46,7 @@ std::string Duration(double seconds) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   std::string config_path, out_path, init_path, resume_path, checkpoint_path;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
@@ -79,6 +82,20 @@ int main(int argc, char** argv) {
   if (!init_path.empty() && !resume_path.empty())
     return Usage("--init and --resume exclude each other (a checkpoint knows its start)");
   if (checkpoint_path.empty()) checkpoint_path = out_path + ".checkpoint";
+  // An output over an input would destroy it (the config, the weights to fine-tune); the
+  // weights over the checkpoint would be deleted with it at the end.
+  const std::pair<const char*, const std::string*> inputs[] = {
+      {"the config", &config_path}, {"the --init weights", &init_path},
+      {"the --resume checkpoint", &resume_path}};
+  for (const auto& [name, path] : inputs) {
+    if (path->empty()) continue;
+    if (SamePath(out_path, *path))
+      return Usage("-o " + out_path + " would overwrite " + name + " " + *path);
+    if (path != &resume_path && SamePath(checkpoint_path, *path))
+      return Usage("the checkpoint " + checkpoint_path + " would overwrite " + name + " " + *path);
+  }
+  if (SamePath(out_path, checkpoint_path))
+    return Usage("-o and --checkpoint name the same file (" + out_path + ")");
 
   std::string error;
   TrainingConfig config;
@@ -107,9 +124,13 @@ int main(int argc, char** argv) {
       return Fail("--init: the weights' network architecture differs from the config's");
     state.params = FlatParams(init);
     parent = init_path;
-  } else if (!InitialParams(config, &state.params, &error)) {
-    return Fail(error);
+  } else if (!CheckTrainingMemory(config, &error) ||
+             !InitialParams(config, &state.params, &error)) {
+    return Fail(config_path + ": " + error);
   }
+  // Before the work, not after it: a missing directory or a directory at -o fails now.
+  if (!CheckOutputPath(out_path, &error) || !CheckOutputPath(checkpoint_path, &error))
+    return Fail(error);
 
   TrainingObserver observer;
   if (!quiet) {
@@ -123,19 +144,26 @@ int main(int argc, char** argv) {
                    p.groups.stationarity, Duration(p.elapsed).c_str(), Duration(p.eta).c_str());
     };
   }
-  bool checkpoint_failed = false;
+  bool checkpoint_failed = false, checkpoint_written = false;
   observer.on_checkpoint = [&](const TrainingState& s) {
     std::string e;
     if (!SaveCheckpoint(checkpoint_path, {config, parent, s}, &e)) {
       std::fprintf(stderr, "hion-train: warning: checkpoint not written: %s\n", e.c_str());
       checkpoint_failed = true;
+    } else {
+      checkpoint_written = true;
     }
   };
 
   WeightsFile weights;
   if (!Train(config, state, parent, observer, &weights, &error)) {
-    return Fail(error + (checkpoint_failed ? "" : "; the last checkpoint (" + checkpoint_path +
-                                                      ", if any) is intact"));
+    // Checkpoints are written only after rounds that stayed finite, so the last one is good.
+    const bool have_checkpoint =
+        checkpoint_written || (!resume_path.empty() && SamePath(resume_path, checkpoint_path));
+    return Fail(error + "; no weights written" +
+                (checkpoint_failed    ? std::string()
+                 : have_checkpoint    ? "; the last good checkpoint " + checkpoint_path + " is intact"
+                                      : std::string("; no checkpoint was written")));
   }
   if (!SaveWeightsFile(out_path, weights, &error)) return Fail(error);
   std::remove(checkpoint_path.c_str());
@@ -146,4 +174,16 @@ int main(int argc, char** argv) {
                out_path.c_str(), weights.provenance.iterations, r.terminal_state, r.costate,
                r.terminal_costate, r.stationarity);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  // Nothing may escape as an abort: an allocation that fails (a network too large for the
+  // machine) or any other exception becomes one line and exit status 1.
+  try {
+    return Main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return Fail("out of memory");
+  } catch (const std::exception& e) {
+    return Fail(std::string("internal error: ") + e.what());
+  }
 }

@@ -42,9 +42,20 @@ inline std::string DescribeJson(const nlohmann::json& j) {
   return text;
 }
 
+/// A field name as paths show it: as is, or JSON-quoted when it holds control characters, so
+/// that a message stays one line.
+inline std::string KeyText(const std::string& name) {
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f)
+      return nlohmann::json(name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+  return name;
+}
+
 /// Path of field `name` in the object at `path`.
 inline std::string FieldPath(const std::string& path, const std::string& name) {
-  return path.empty() ? name : path + "." + name;
+  return path.empty() ? KeyText(name) : path + "." + KeyText(name);
 }
 
 /// Path of element `index` of the array at `path`.

@@ -57,6 +57,11 @@ bool CountParams(const ProblemSpec& problem, const NetworkSpec& state_network,
                  const NetworkSpec& costate_network, int* state_params, int* costate_params,
                  std::string* error);
 
+/// Fails, naming the stage, when a stage of the schedule would need more memory than the machine
+/// has (dense Jacobian, and LM's dense normal matrix: parameters^2 doubles). Train() checks it;
+/// a tool can check before allocating the initial weights.
+bool CheckTrainingMemory(const TrainingConfig& config, std::string* error);
+
 /// Fresh initial weights for a config (deterministic in config.seed).
 bool InitialParams(const TrainingConfig& config, std::vector<double>* params, std::string* error);
 

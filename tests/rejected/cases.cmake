@@ -1,0 +1,556 @@
+# Rejected inputs (issue #6): every case is one row of docs/rejected-inputs.md and one CTest
+# test, rejected.<tool>.<case> (label `rejected`). How a case runs and what it must show:
+# lib.cmake. The table: make-table.sh (it runs the cases; rejected.table checks it lists them).
+#
+#   rejected_case(<tool>.<case>
+#     [FILES file...]                 copied from inputs/
+#     [MAKE file FROM base            made from inputs/base by
+#        [SET path=json ...]            setting a member (path "a.b.0"; any JSON text: NaN, 1e999)
+#        [REMOVE path ...]              removing one
+#        [REPLACE old new]              replacing text (the first occurrence)
+#        [TRUNCATE bytes] [APPEND text]]
+#     [SETUP "sh commands"]           run in the case's directory first
+#     RUN "command line"              run there by sh, the tools on PATH
+#     [EXIT 1]                        1: a rejected input, 2: usage, 0: --help
+#     EXPECT "regex"                  the first line of stderr (naming the field)
+#     [INPUT "text"]                  the table's description of the input (else from MAKE)
+#     [NORMALIZE regex replacement]   for the table: what depends on the machine
+#     [SKIP_IF_WRITABLE dir])         skip when this process may write to dir (root)
+#
+# Inputs: good.weights.json (a tiny trained double-integrator model, width 2), good.config.json
+# (its config), good.checkpoint.json (a checkpoint of that config at its start),
+# good.scenario.json (a 0.5 s closed loop of good.weights.json), good.pinc-config.json.
+
+# ---------------------------------------------------------------------------------------------
+# hion-codegen: weights file -> header
+
+set(cg "hion-codegen w.json -o out.hpp")
+set(cgerr "^hion-codegen: error: w\\.json: ")
+
+rejected_case(hion-codegen.not-json FILES not-json.txt RUN "hion-codegen not-json.txt -o out.hpp"
+  INPUT "a line of text"
+  EXPECT [=[^hion-codegen: error: not-json\.txt: \(top level\): not valid JSON at byte 1]=])
+rejected_case(hion-codegen.empty FILES empty.json RUN "hion-codegen empty.json -o out.hpp"
+  INPUT "an empty file"
+  EXPECT [=[^hion-codegen: error: empty\.json: \(top level\): not valid JSON at byte 1: .*end of input]=])
+rejected_case(hion-codegen.truncated MAKE w.json FROM good.weights.json TRUNCATE 1500 RUN "${cg}"
+  EXPECT "${cgerr}provenance\\.config\\.problem\\.cost: not valid JSON at byte 1501: .*end of input")
+rejected_case(hion-codegen.trailing-content MAKE w.json FROM good.weights.json APPEND "{}" RUN "${cg}"
+  EXPECT "${cgerr}\\(top level\\): not valid JSON at byte 3165: .*expected end of input")
+rejected_case(hion-codegen.deep-nesting FILES deep.json RUN "hion-codegen deep.json -o out.hpp"
+  INPUT "100 nested arrays"
+  EXPECT [=[^hion-codegen: error: deep\.json: (\[0\])+: nested deeper than 64 levels]=])
+rejected_case(hion-codegen.top-level-array MAKE w.json FROM empty.json APPEND "[1, 2]" RUN "${cg}"
+  EXPECT "${cgerr}\\(top level\\): expected an object; found an array of 2 elements")
+rejected_case(hion-codegen.duplicate-key MAKE w.json FROM good.weights.json
+  REPLACE [["horizon": 2.0,]] [["horizon": 2.0, "horizon": 3.0,]] RUN "${cg}"
+  EXPECT "${cgerr}problem\\.horizon: duplicate field")
+rejected_case(hion-codegen.nan-literal MAKE w.json FROM good.weights.json
+  REPLACE 0.3778568928412795 NaN RUN "${cg}"
+  EXPECT "${cgerr}state_generator\\.params\\[0\\]: not valid JSON at byte [0-9]+: .*invalid literal")
+rejected_case(hion-codegen.infinity-literal MAKE w.json FROM good.weights.json
+  REPLACE 0.3778568928412795 Infinity RUN "${cg}"
+  EXPECT "${cgerr}state_generator\\.params\\[0\\]: not valid JSON at byte [0-9]+: .*invalid literal")
+rejected_case(hion-codegen.overflowing-literal MAKE w.json FROM good.weights.json
+  REPLACE 0.3778568928412795 1e999 RUN "${cg}"
+  EXPECT "${cgerr}state_generator\\.params\\[0\\]: number out of range at byte [0-9]+")
+rejected_case(hion-codegen.config-not-weights MAKE w.json FROM good.config.json RUN "${cg}"
+  EXPECT "${cgerr}format: expected \"hion-weights\"; found \"hion-config\" \\(this is a training config, not a weights file\\)")
+rejected_case(hion-codegen.missing-format MAKE w.json FROM good.weights.json REMOVE format RUN "${cg}"
+  EXPECT "${cgerr}format: required field is missing; expected \"hion-weights\"")
+rejected_case(hion-codegen.unsupported-version MAKE w.json FROM good.weights.json SET version=2 RUN "${cg}"
+  EXPECT "${cgerr}version: unsupported version 2 \\(this build reads version 1\\)")
+rejected_case(hion-codegen.version-not-a-number MAKE w.json FROM good.weights.json SET [[version="1"]]
+  RUN "${cg}" EXPECT "${cgerr}version: expected an integer \\(this build reads version 1\\); found \"1\"")
+rejected_case(hion-codegen.unknown-field MAKE w.json FROM good.weights.json SET [[comment="hi"]]
+  RUN "${cg}" EXPECT "${cgerr}comment: unknown field \\(known: format, version, problem, ")
+rejected_case(hion-codegen.missing-generator MAKE w.json FROM good.weights.json REMOVE state_generator
+  RUN "${cg}" EXPECT "${cgerr}state_generator: required field is missing")
+rejected_case(hion-codegen.missing-system MAKE w.json FROM good.weights.json REMOVE problem.system
+  RUN "${cg}" EXPECT "${cgerr}problem\\.system: required field is missing; a problem must name its system")
+rejected_case(hion-codegen.horizon-a-string MAKE w.json FROM good.weights.json SET [[problem.horizon="2"]]
+  RUN "${cg}" EXPECT "${cgerr}problem\\.horizon: expected a number; found \"2\"")
+rejected_case(hion-codegen.params-null MAKE w.json FROM good.weights.json SET state_generator.params=null
+  RUN "${cg}" EXPECT "${cgerr}state_generator\\.params: expected an array; found null")
+rejected_case(hion-codegen.param-a-string MAKE w.json FROM good.weights.json
+  REPLACE 0.3778568928412795 [["0.37"]] RUN "${cg}"
+  EXPECT "${cgerr}state_generator\\.params\\[0\\]: expected a number; found \"0\\.37\"")
+rejected_case(hion-codegen.params-count MAKE w.json FROM good.weights.json REMOVE state_generator.params.0
+  RUN "${cg}" EXPECT "${cgerr}state_generator\\.params: expected 15 numbers for width 2, depth 1, blocks 0; found 14")
+rejected_case(hion-codegen.state-weight-length MAKE w.json FROM good.weights.json
+  SET problem.cost.state_weight=[0,1,2] RUN "${cg}"
+  EXPECT "${cgerr}problem\\.cost\\.state_weight: expected 2 numbers \\(one per state of double_integrator\\); found 3")
+rejected_case(hion-codegen.invariant-length MAKE w.json FROM good.weights.json
+  SET problem.invariant=[true,true] RUN "${cg}"
+  EXPECT "${cgerr}problem\\.invariant: expected 1 boolean")
+rejected_case(hion-codegen.unknown-system MAKE w.json FROM good.weights.json SET [[problem.system="pendulum"]]
+  RUN "${cg}" EXPECT "${cgerr}problem\\.system: unknown system \"pendulum\" \\(known: ")
+rejected_case(hion-codegen.system-name-injection MAKE w.json FROM good.weights.json
+  SET [[problem.system="double_integrator\n#include \"evil.h\""]] RUN "${cg}"
+  EXPECT "${cgerr}problem\\.system: unknown system ")
+rejected_case(hion-codegen.constant-name-injection MAKE w.json FROM good.weights.json
+  SET [[problem.constants={"k*/ #include <evil.h>": 1}]] RUN "${cg}"
+  EXPECT "${cgerr}problem\\.constants\\.k\\*/ #include <evil\\.h>: unknown constant of double_integrator \\(it has none\\)")
+rejected_case(hion-codegen.unknown-cost-field MAKE w.json FROM good.weights.json
+  SET problem.cost.state_weigth=[0,1] RUN "${cg}"
+  EXPECT "${cgerr}problem\\.cost\\.state_weigth: unknown field \\(known: referenced, state_weight, ")
+rejected_case(hion-codegen.negative-weight MAKE w.json FROM good.weights.json
+  SET problem.cost.control_weight=[-0.5] RUN "${cg}"
+  EXPECT "${cgerr}problem\\.cost\\.control_weight\\[0\\]: expected a number >= 0; found -0\\.5")
+rejected_case(hion-codegen.absurd-width MAKE w.json FROM good.weights.json
+  SET state_generator.width=1000000000 RUN "${cg}"
+  EXPECT "${cgerr}state_generator\\.width: expected an integer in \\[2, 4096\\]; found 1000000000")
+rejected_case(hion-codegen.absurd-parameter-count MAKE w.json FROM good.weights.json
+  SET state_generator.width=4096 state_generator.depth=64 state_generator.blocks=64 RUN "${cg}"
+  EXPECT "${cgerr}state_generator: width 4096, depth 64, blocks 64 give [0-9]+ parameters for double_integrator; at most 100000000 are supported")
+rejected_case(hion-codegen.width-not-an-integer MAKE w.json FROM good.weights.json
+  SET state_generator.width=2.5 RUN "${cg}"
+  EXPECT "${cgerr}state_generator\\.width: expected an integer; found 2\\.5")
+rejected_case(hion-codegen.provenance-problem-tampered MAKE w.json FROM good.weights.json
+  SET provenance.config.problem.horizon=3.0 RUN "${cg}"
+  EXPECT "${cgerr}provenance\\.config\\.problem\\.horizon: is 3\\.0 but problem\\.horizon is 2\\.0; a weights file must record the config")
+rejected_case(hion-codegen.provenance-architecture-tampered MAKE w.json FROM good.weights.json
+  SET provenance.config.costate_network.width=3 RUN "${cg}"
+  EXPECT "${cgerr}provenance\\.config\\.costate_network: width 3, depth 1, blocks 0 differs from costate_generator")
+rejected_case(hion-codegen.provenance-missing MAKE w.json FROM good.weights.json REMOVE provenance
+  RUN "${cg}" EXPECT "${cgerr}provenance: required field is missing")
+rejected_case(hion-codegen.missing-input RUN "hion-codegen missing.json -o out.hpp"
+  INPUT "no such file"
+  EXPECT [=[^hion-codegen: error: missing\.json: cannot open: No such file or directory]=])
+rejected_case(hion-codegen.input-is-a-directory SETUP "mkdir d" RUN "hion-codegen d -o out.hpp"
+  INPUT "a directory"
+  EXPECT [=[^hion-codegen: error: d: is a directory]=])
+# Misuse of the command line and of the output.
+rejected_case(hion-codegen.unknown-flag FILES good.weights.json EXIT 2
+  RUN "hion-codegen good.weights.json -o out.hpp --scaler float"
+  EXPECT [=[^hion-codegen: error: unknown option '--scaler' \(hion-codegen --help shows the usage\)]=])
+rejected_case(hion-codegen.missing-output-value FILES good.weights.json EXIT 2
+  RUN "hion-codegen good.weights.json -o"
+  EXPECT [=[^hion-codegen: error: -o: missing the header file name]=])
+rejected_case(hion-codegen.no-output FILES good.weights.json EXIT 2 RUN "hion-codegen good.weights.json"
+  EXPECT [=[^hion-codegen: error: no output header given \(-o HEADER\)]=])
+rejected_case(hion-codegen.bad-scalar FILES good.weights.json EXIT 2
+  RUN "hion-codegen good.weights.json -o out.hpp --scalar half"
+  EXPECT [=[^hion-codegen: error: --scalar: expected float or double; found 'half']=])
+rejected_case(hion-codegen.bad-derivatives FILES good.weights.json EXIT 2
+  RUN "hion-codegen good.weights.json -o out.hpp --derivatives 1x"
+  EXPECT [=[^hion-codegen: error: --derivatives: expected an integer in \[k, [0-9]+\]]=])
+rejected_case(hion-codegen.derivatives-below-order FILES good.weights.json
+  RUN "hion-codegen good.weights.json -o out.hpp --derivatives 1"
+  EXPECT [=[^hion-codegen: error: good\.weights\.json: --derivatives: expected an integer in \[2, [0-9]+\] for double_integrator]=])
+rejected_case(hion-codegen.flag-twice FILES good.weights.json EXIT 2
+  RUN "hion-codegen good.weights.json -o out.hpp --costate --costate"
+  EXPECT [=[^hion-codegen: error: --costate: given twice]=])
+rejected_case(hion-codegen.namespace-injection FILES good.weights.json EXIT 2
+  RUN [[hion-codegen good.weights.json -o out.hpp --namespace 'x; system("rm -rf /"); //']]
+  EXPECT [=[^hion-codegen: error: --namespace: 'x; system\("rm -rf /"\); //' is not a valid namespace name: character ';']=])
+rejected_case(hion-codegen.namespace-comment-injection FILES good.weights.json EXIT 2
+  RUN [[hion-codegen good.weights.json -o out.hpp --namespace 'a */ #include <evil.h> /*']]
+  EXPECT [=[^hion-codegen: error: --namespace: 'a \*/ #include <evil\.h> /\*' is not a valid namespace name: character ' ']=])
+rejected_case(hion-codegen.namespace-newline FILES good.weights.json EXIT 2
+  RUN [[hion-codegen good.weights.json -o out.hpp --namespace "$(printf 'a\n#define x')"]]
+  EXPECT [=[^hion-codegen: error: --namespace: 'a\?#define x' is not a valid namespace name]=])
+rejected_case(hion-codegen.namespace-keyword FILES good.weights.json EXIT 2
+  RUN "hion-codegen good.weights.json -o out.hpp --namespace app::class"
+  EXPECT [=[^hion-codegen: error: --namespace: 'app::class' is not a valid namespace name]=])
+rejected_case(hion-codegen.namespace-digit FILES good.weights.json EXIT 2
+  RUN "hion-codegen good.weights.json -o out.hpp --namespace 9lives"
+  EXPECT [=[^hion-codegen: error: --namespace: '9lives' is not a valid namespace name]=])
+rejected_case(hion-codegen.namespace-std FILES good.weights.json EXIT 2
+  RUN "hion-codegen good.weights.json -o out.hpp --namespace std::hion"
+  EXPECT [=[^hion-codegen: error: --namespace: 'std::hion' is reserved for the standard library]=])
+rejected_case(hion-codegen.output-is-the-input FILES good.weights.json EXIT 2
+  RUN "hion-codegen good.weights.json -o ./good.weights.json"
+  EXPECT [=[^hion-codegen: error: the output '\./good\.weights\.json' is the weights file itself]=])
+rejected_case(hion-codegen.output-is-a-directory FILES good.weights.json SETUP "mkdir out.hpp"
+  RUN "hion-codegen good.weights.json -o out.hpp"
+  EXPECT [=[^hion-codegen: error: out\.hpp: is a directory]=])
+rejected_case(hion-codegen.output-is-a-fifo FILES good.weights.json SETUP "mkfifo out.hpp"
+  RUN "hion-codegen good.weights.json -o out.hpp"
+  EXPECT [=[^hion-codegen: error: out\.hpp: not a regular file]=])
+rejected_case(hion-codegen.output-directory-missing FILES good.weights.json
+  RUN "hion-codegen good.weights.json -o missing/out.hpp"
+  EXPECT [=[^hion-codegen: error: missing/out\.hpp: cannot create a temporary file in missing/: No such file or directory]=])
+rejected_case(hion-codegen.output-under-a-file FILES good.weights.json
+  RUN "hion-codegen good.weights.json -o good.weights.json/out.hpp"
+  EXPECT [=[^hion-codegen: error: good\.weights\.json/out\.hpp: cannot create a temporary file in good\.weights\.json/: Not a directory]=])
+rejected_case(hion-codegen.output-not-a-file-name FILES good.weights.json
+  RUN "hion-codegen good.weights.json -o include/"
+  EXPECT [=[^hion-codegen: error: include/: not a file name$]=])
+rejected_case(hion-codegen.output-in-proc FILES good.weights.json
+  RUN "hion-codegen good.weights.json -o /proc/hion-rejected.hpp"
+  EXPECT [=[^hion-codegen: error: /proc/hion-rejected\.hpp: cannot create a temporary file in /proc/]=])
+rejected_case(hion-codegen.output-read-only FILES good.weights.json SETUP "mkdir ro && chmod 555 ro"
+  SKIP_IF_WRITABLE ro INPUT "`ro/` of mode 0555" RUN "hion-codegen good.weights.json -o ro/out.hpp"
+  EXPECT [=[^hion-codegen: error: ro/out\.hpp: cannot create a temporary file in ro/: Permission denied]=])
+rejected_case(hion-codegen.existing-header-kept MAKE w.json FROM good.weights.json TRUNCATE 100
+  SETUP "echo '// the previous header' > out.hpp" RUN "${cg}"
+  INPUT "a truncated weights file; `out.hpp` exists and must stay as it was"
+  EXPECT "${cgerr}.*not valid JSON")
+rejected_case(hion-codegen.help EXIT 0 RUN "hion-codegen --help" INPUT "" EXPECT "")
+
+# ---------------------------------------------------------------------------------------------
+# hion-train: config (and --init weights, --resume checkpoint) -> weights
+
+set(tr "hion-train c.json -o out.json")
+set(trerr "^hion-train: error: c\\.json: ")
+
+rejected_case(hion-train.not-json FILES not-json.txt RUN "hion-train not-json.txt -o out.json"
+  INPUT "a line of text"
+  EXPECT [=[^hion-train: error: not-json\.txt: \(top level\): not valid JSON at byte 1]=])
+rejected_case(hion-train.empty FILES empty.json RUN "hion-train empty.json -o out.json"
+  INPUT "an empty file"
+  EXPECT [=[^hion-train: error: empty\.json: \(top level\): not valid JSON at byte 1]=])
+rejected_case(hion-train.truncated MAKE c.json FROM good.config.json TRUNCATE 200 RUN "${tr}"
+  EXPECT "${trerr}problem: not valid JSON at byte 201: .*end of input")
+rejected_case(hion-train.duplicate-key MAKE c.json FROM good.config.json
+  REPLACE [["seed": 1]] [["seed": 1, "seed": 2]] RUN "${tr}"
+  EXPECT "${trerr}seed: duplicate field")
+rejected_case(hion-train.nan-literal MAKE c.json FROM good.config.json
+  REPLACE [["horizon": 2]] [["horizon": NaN]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.horizon: not valid JSON at byte [0-9]+: .*invalid literal")
+rejected_case(hion-train.infinity-literal MAKE c.json FROM good.config.json
+  REPLACE [["horizon": 2]] [["horizon": -Infinity]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.horizon: not valid JSON at byte [0-9]+")
+rejected_case(hion-train.overflowing-literal MAKE c.json FROM good.config.json
+  REPLACE [["horizon": 2]] [["horizon": 1e999]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.horizon: number out of range at byte [0-9]+")
+rejected_case(hion-train.weights-not-config MAKE c.json FROM good.weights.json RUN "${tr}"
+  EXPECT "${trerr}format: expected \"hion-config\"; found \"hion-weights\" \\(this is a weights file, not a training config\\)")
+rejected_case(hion-train.unsupported-version MAKE c.json FROM good.config.json SET version=2 RUN "${tr}"
+  EXPECT "${trerr}version: unsupported version 2 \\(this build reads version 1\\)")
+rejected_case(hion-train.unknown-field MAKE c.json FROM good.config.json SET checkpoint_second=5
+  RUN "${tr}" EXPECT "${trerr}checkpoint_second: unknown field \\(known: ")
+rejected_case(hion-train.missing-problem MAKE c.json FROM good.config.json REMOVE problem
+  RUN "${tr}" EXPECT "${trerr}problem: required field is missing")
+rejected_case(hion-train.missing-cost MAKE c.json FROM good.config.json REMOVE problem.cost
+  RUN "${tr}" EXPECT "${trerr}problem\\.cost: required field is missing")
+rejected_case(hion-train.missing-referenced MAKE c.json FROM good.config.json REMOVE problem.cost.referenced
+  RUN "${tr}" EXPECT "${trerr}problem\\.cost\\.referenced: required field is missing")
+rejected_case(hion-train.unknown-system MAKE c.json FROM good.config.json SET [[problem.system="cartpole"]]
+  RUN "${tr}" EXPECT "${trerr}problem\\.system: unknown system \"cartpole\" \\(known: ")
+rejected_case(hion-train.unknown-constant MAKE c.json FROM good.config.json
+  SET [[problem.system="van_der_pol"]] [[problem.constants={"mu\n#define x": 1}]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.constants\\.\"mu\\\\n#define x\": unknown constant of van_der_pol \\(known: mu\\)")
+rejected_case(hion-train.unknown-cost-field MAKE c.json FROM good.config.json
+  SET problem.cost.control_weigth=[1] RUN "${tr}"
+  EXPECT "${trerr}problem\\.cost\\.control_weigth: unknown field")
+rejected_case(hion-train.system-not-a-string MAKE c.json FROM good.config.json SET problem.system=3
+  RUN "${tr}" EXPECT "${trerr}problem\\.system: expected a string; found 3")
+rejected_case(hion-train.horizon-zero MAKE c.json FROM good.config.json SET problem.horizon=0
+  RUN "${tr}" EXPECT "${trerr}problem\\.horizon: expected a number > 0; found 0")
+rejected_case(hion-train.seed-negative MAKE c.json FROM good.config.json SET seed=-1
+  RUN "${tr}" EXPECT "${trerr}seed: expected an integer in \\[0, 2\\^64 - 1\\]; found -1")
+rejected_case(hion-train.threads-zero MAKE c.json FROM good.config.json SET threads=0
+  RUN "${tr}" EXPECT "${trerr}threads: expected an integer in \\[1, 1024\\]; found 0")
+rejected_case(hion-train.checkpoint-seconds-zero MAKE c.json FROM good.config.json
+  SET checkpoint_seconds=0 RUN "${tr}"
+  EXPECT "${trerr}checkpoint_seconds: expected a number > 0; found 0")
+rejected_case(hion-train.all-weights-zero MAKE c.json FROM good.config.json
+  SET problem.cost.state_weight=[0,0] problem.cost.control_weight=[0] RUN "${tr}"
+  EXPECT "${trerr}problem\\.cost: every weight is zero, so the problem has nothing to minimise")
+rejected_case(hion-train.state-weight-length MAKE c.json FROM good.config.json
+  SET problem.cost.state_weight=[1] RUN "${tr}"
+  EXPECT "${trerr}problem\\.cost\\.state_weight: expected 2 numbers \\(one per state of double_integrator\\); found 1")
+rejected_case(hion-train.referenced-out-of-range MAKE c.json FROM good.config.json
+  SET problem.cost.referenced=[2] RUN "${tr}"
+  EXPECT "${trerr}problem\\.cost\\.referenced\\[0\\]: expected a state index of double_integrator in \\[0, 1\\]; found 2")
+rejected_case(hion-train.two-references MAKE c.json FROM good.config.json
+  SET problem.cost.referenced=[0,1] RUN "${tr}"
+  EXPECT "${trerr}problem\\.cost\\.referenced: this build supports exactly 1 referenced state; found 2")
+rejected_case(hion-train.observed-length MAKE c.json FROM good.config.json
+  SET [[problem.sampling={"observed": [{"uniform": [-1, 1]}]}]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.sampling\\.observed: expected 2 distributions \\(one per state of double_integrator\\); found 1")
+rejected_case(hion-train.unknown-distribution MAKE c.json FROM good.config.json
+  SET [[problem.sampling={"reference_noise": [{"cauchy": [0, 1]}]}]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.sampling\\.reference_noise\\[0\\]\\.cauchy: unknown distribution \\(known: uniform, normal\\)")
+rejected_case(hion-train.empty-interval MAKE c.json FROM good.config.json
+  SET [[problem.sampling={"reference_noise": [{"uniform": [1, 1]}]}]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.sampling\\.reference_noise\\[0\\]\\.uniform: expected lo < hi; found \\[1\\.0, 1\\.0\\]")
+rejected_case(hion-train.invariant-not-allowed MAKE c.json FROM good.config.json
+  SET [[problem.system="van_der_pol"]] problem.invariant=[true] RUN "${tr}"
+  EXPECT "${trerr}problem\\.invariant\\[0\\]: the dynamics of van_der_pol depend on primitive 0, so it cannot be invariant")
+rejected_case(hion-train.absurd-width MAKE c.json FROM good.config.json
+  SET state_network.width=1000000000 RUN "${tr}"
+  EXPECT "${trerr}state_network\\.width: expected an integer in \\[2, 4096\\]; found 1000000000")
+rejected_case(hion-train.absurd-parameter-count MAKE c.json FROM good.config.json
+  SET costate_network.width=4096 costate_network.depth=64 costate_network.blocks=64 RUN "${tr}"
+  EXPECT "${trerr}costate_network: width 4096, depth 64, blocks 64 give [0-9]+ parameters for double_integrator; at most 100000000 are supported")
+rejected_case(hion-train.too-large-for-this-machine MAKE c.json FROM good.config.json
+  SET state_network.width=1000 [=[schedule=[{"solver": "lm", "points": 10}]]=] RUN "${tr}"
+  NORMALIZE "the [0-9.e+]+ GB of this machine" "the N GB of this machine"
+  EXPECT "${trerr}schedule\\[0\\]: needs about [0-9.e+]+ GB of memory \\(506026 parameters; a 10-point Jacobian and the 506026\\^2 normal matrix of Levenberg-Marquardt\\), more than the")
+rejected_case(hion-train.empty-schedule MAKE c.json FROM good.config.json SET schedule=[] RUN "${tr}"
+  EXPECT "${trerr}schedule: expected at least one stage; found none")
+rejected_case(hion-train.unknown-solver MAKE c.json FROM good.config.json SET [[schedule.0.solver="adam"]]
+  RUN "${tr}" EXPECT "${trerr}schedule\\[0\\]\\.solver: unknown solver \"adam\" \\(known: lbfgs, lm\\)")
+rejected_case(hion-train.zero-points MAKE c.json FROM good.config.json SET schedule.0.points=0
+  RUN "${tr}" EXPECT "${trerr}schedule\\[0\\]\\.points: expected an integer in \\[1, 10000000\\]; found 0")
+rejected_case(hion-train.absurd-iterations MAKE c.json FROM good.config.json
+  SET schedule.0.iterations=1000000000 RUN "${tr}"
+  EXPECT "${trerr}schedule\\[0\\]\\.iterations: expected an integer in \\[1, 100000000\\]; found 1000000000")
+rejected_case(hion-train.time-power-out-of-range MAKE c.json FROM good.config.json
+  SET schedule.0.time_power=11 RUN "${tr}"
+  EXPECT "${trerr}schedule\\[0\\]\\.time_power: expected a number in \\[1, 10\\]; found 11")
+rejected_case(hion-train.diverges MAKE c.json FROM good.config.json
+  SET [[problem.system="van_der_pol"]] [[problem.constants={"mu": 1e300}]] RUN "${tr} --quiet"
+  EXPECT "^hion-train: error: training diverged \\(.*\\) at stage 1/1, round 1/1 \\(Ceres: .*\\); no weights written; no checkpoint was written$")
+# --init and --resume
+rejected_case(hion-train.init-missing FILES good.config.json
+  RUN "hion-train good.config.json -o out.json --init missing.json"
+  INPUT "no such file"
+  EXPECT [=[^hion-train: error: missing\.json: cannot open: No such file or directory]=])
+rejected_case(hion-train.init-is-a-config FILES good.config.json
+  RUN "hion-train good.config.json -o out.json --init good.config.json"
+  INPUT "the config given as the weights"
+  EXPECT [=[^hion-train: error: good\.config\.json: format: expected "hion-weights"; found "hion-config"]=])
+rejected_case(hion-train.init-other-system FILES good.config.json
+  MAKE vdp.json FROM good.weights.json
+  SET [[problem.system="van_der_pol"]] [[problem.constants={"mu": 1.0}]] problem.invariant=[false]
+      [[provenance.config.problem.system="van_der_pol"]]
+      [[provenance.config.problem.constants={"mu": 1.0}]] provenance.config.problem.invariant=[false]
+  RUN "hion-train good.config.json -o out.json --init vdp.json"
+  INPUT "`vdp.json`: `good.weights.json` made a Van der Pol model (the same sizes), to fine-tune for the double integrator"
+  EXPECT [=[^hion-train: error: --init: weights are for system 'van_der_pol', the config trains 'double_integrator']=])
+rejected_case(hion-train.init-other-architecture FILES good.weights.json
+  MAKE c.json FROM good.config.json SET state_network.width=3
+  RUN "hion-train c.json -o out.json --init good.weights.json"
+  EXPECT [=[^hion-train: error: --init: the weights' network architecture differs from the config's]=])
+rejected_case(hion-train.init-truncated FILES good.config.json MAKE w.json FROM good.weights.json
+  TRUNCATE 2000 RUN "hion-train good.config.json -o out.json --init w.json"
+  EXPECT [=[^hion-train: error: w\.json: .*not valid JSON at byte 2001]=])
+rejected_case(hion-train.resume-missing FILES good.config.json
+  RUN "hion-train good.config.json -o out.json --resume missing.json"
+  INPUT "no such file"
+  EXPECT [=[^hion-train: error: missing\.json: cannot open: No such file or directory]=])
+rejected_case(hion-train.resume-a-directory FILES good.config.json SETUP "mkdir d"
+  RUN "hion-train good.config.json -o out.json --resume d" INPUT "a directory"
+  EXPECT [=[^hion-train: error: d: is a directory]=])
+rejected_case(hion-train.resume-weights-not-checkpoint FILES good.config.json good.weights.json
+  RUN "hion-train good.config.json -o out.json --resume good.weights.json"
+  INPUT "a weights file given as the checkpoint"
+  EXPECT [=[^hion-train: error: good\.weights\.json: format: expected "hion-checkpoint"; found "hion-weights"]=])
+rejected_case(hion-train.resume-truncated FILES good.config.json
+  MAKE ck.json FROM good.checkpoint.json TRUNCATE 1000
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: .*not valid JSON at byte 1001]=])
+rejected_case(hion-train.resume-other-config FILES good.checkpoint.json
+  MAKE c.json FROM good.config.json REPLACE [["seed": 1]] [["seed": 2]]
+  RUN "hion-train c.json -o out.json --resume good.checkpoint.json"
+  EXPECT [=[^hion-train: error: good\.checkpoint\.json: the checkpoint was made with a different config than c\.json]=])
+rejected_case(hion-train.resume-round-beyond-stage FILES good.config.json
+  MAKE ck.json FROM good.checkpoint.json SET state.round=5
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: state\.round: expected a round in \[0, 0\] of stage 0; found 5]=])
+rejected_case(hion-train.resume-params-count FILES good.config.json
+  MAKE ck.json FROM good.checkpoint.json REMOVE params.0
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: params: expected 40 numbers]=])
+rejected_case(hion-train.resume-radius-zero FILES good.config.json
+  MAKE ck.json FROM good.checkpoint.json SET state.trust_region_radius=0
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: state\.trust_region_radius: expected a number > 0]=])
+# Misuse of the command line and of the outputs.
+rejected_case(hion-train.unknown-flag FILES good.config.json EXIT 2
+  RUN "hion-train good.config.json -o out.json --seed 3"
+  EXPECT [=[^hion-train: unknown option '--seed'$]=])
+rejected_case(hion-train.missing-output-value FILES good.config.json EXIT 2
+  RUN "hion-train good.config.json -o" EXPECT [=[^hion-train: -o needs a path$]=])
+rejected_case(hion-train.no-output FILES good.config.json EXIT 2
+  RUN "hion-train good.config.json" EXPECT [=[^hion-train: no output given \(-o OUT\.json\)$]=])
+rejected_case(hion-train.no-config EXIT 2 RUN "hion-train -o out.json"
+  EXPECT [=[^hion-train: no config given$]=])
+rejected_case(hion-train.two-configs FILES good.config.json EXIT 2
+  RUN "hion-train good.config.json good.config.json -o out.json"
+  EXPECT [=[^hion-train: more than one config given]=])
+rejected_case(hion-train.init-and-resume FILES good.config.json good.weights.json good.checkpoint.json EXIT 2
+  RUN "hion-train good.config.json -o out.json --init good.weights.json --resume good.checkpoint.json"
+  EXPECT [=[^hion-train: --init and --resume exclude each other]=])
+rejected_case(hion-train.missing-config RUN "hion-train missing.json -o out.json"
+  INPUT "no such file"
+  EXPECT [=[^hion-train: error: missing\.json: cannot open: No such file or directory$]=])
+rejected_case(hion-train.config-is-a-directory SETUP "mkdir d" RUN "hion-train d -o out.json"
+  INPUT "a directory" EXPECT [=[^hion-train: error: d: is a directory$]=])
+rejected_case(hion-train.output-is-the-config FILES good.config.json EXIT 2
+  RUN "hion-train good.config.json -o ./good.config.json"
+  EXPECT [=[^hion-train: -o \./good\.config\.json would overwrite the config good\.config\.json$]=])
+rejected_case(hion-train.output-is-the-init-weights FILES good.config.json good.weights.json EXIT 2
+  RUN "hion-train good.config.json -o good.weights.json --init good.weights.json"
+  EXPECT [=[^hion-train: -o good\.weights\.json would overwrite the --init weights good\.weights\.json$]=])
+rejected_case(hion-train.checkpoint-is-the-output FILES good.config.json EXIT 2
+  RUN "hion-train good.config.json -o out.json --checkpoint out.json"
+  EXPECT [=[^hion-train: -o and --checkpoint name the same file \(out\.json\)$]=])
+rejected_case(hion-train.checkpoint-is-the-config FILES good.config.json EXIT 2
+  RUN "hion-train good.config.json -o out.json --checkpoint good.config.json"
+  EXPECT [=[^hion-train: the checkpoint good\.config\.json would overwrite the config good\.config\.json$]=])
+rejected_case(hion-train.output-is-a-directory FILES good.config.json SETUP "mkdir out.json"
+  RUN "hion-train good.config.json -o out.json"
+  EXPECT [=[^hion-train: error: out\.json: is a directory$]=])
+rejected_case(hion-train.output-is-a-fifo FILES good.config.json SETUP "mkfifo out.json"
+  RUN "hion-train good.config.json -o out.json"
+  EXPECT [=[^hion-train: error: out\.json: not a regular file]=])
+rejected_case(hion-train.checkpoint-is-a-directory FILES good.config.json SETUP "mkdir ck"
+  RUN "hion-train good.config.json -o out.json --checkpoint ck"
+  EXPECT [=[^hion-train: error: ck: is a directory$]=])
+rejected_case(hion-train.output-directory-missing FILES good.config.json
+  RUN "hion-train good.config.json -o missing/out.json"
+  EXPECT [=[^hion-train: error: missing/out\.json: cannot create a temporary file in missing/: No such file or directory$]=])
+rejected_case(hion-train.output-in-proc FILES good.config.json
+  RUN "hion-train good.config.json -o /proc/hion-rejected.json"
+  EXPECT [=[^hion-train: error: /proc/hion-rejected\.json: cannot create a temporary file in /proc/]=])
+rejected_case(hion-train.output-read-only FILES good.config.json SETUP "mkdir ro && chmod 555 ro"
+  SKIP_IF_WRITABLE ro INPUT "`ro/` of mode 0555" RUN "hion-train good.config.json -o ro/out.json"
+  EXPECT [=[^hion-train: error: ro/out\.json: cannot create a temporary file in ro/: Permission denied$]=])
+rejected_case(hion-train.help EXIT 0 RUN "hion-train --help" INPUT "" EXPECT "")
+
+# ---------------------------------------------------------------------------------------------
+# hion-evaluate: weights file -> report
+
+rejected_case(hion-evaluate.not-json FILES not-json.txt RUN "hion-evaluate not-json.txt"
+  INPUT "a line of text"
+  EXPECT [=[^hion-evaluate: error: not-json\.txt: \(top level\): not valid JSON at byte 1]=])
+rejected_case(hion-evaluate.truncated MAKE w.json FROM good.weights.json TRUNCATE 3000
+  RUN "hion-evaluate w.json" EXPECT [=[^hion-evaluate: error: w\.json: .*not valid JSON at byte 3001]=])
+rejected_case(hion-evaluate.config-not-weights FILES good.config.json RUN "hion-evaluate good.config.json"
+  INPUT "a training config"
+  EXPECT [=[^hion-evaluate: error: good\.config\.json: format: expected "hion-weights"; found "hion-config"]=])
+rejected_case(hion-evaluate.params-count MAKE w.json FROM good.weights.json
+  REMOVE costate_generator.params.24 RUN "hion-evaluate w.json"
+  EXPECT [=[^hion-evaluate: error: w\.json: costate_generator\.params: expected 25 numbers for width 2, depth 1, blocks 0; found 24]=])
+rejected_case(hion-evaluate.provenance-tampered MAKE w.json FROM good.weights.json
+  SET provenance.config.problem.cost.control_weight=[1] RUN "hion-evaluate w.json"
+  EXPECT [=[^hion-evaluate: error: w\.json: provenance\.config\.problem\.cost\.control_weight\[0\]: is 1(\.0)? but problem\.cost\.control_weight\[0\] is 0\.5]=])
+rejected_case(hion-evaluate.missing-input RUN "hion-evaluate missing.json" INPUT "no such file"
+  EXPECT [=[^hion-evaluate: error: missing\.json: cannot open: No such file or directory$]=])
+rejected_case(hion-evaluate.input-is-a-directory SETUP "mkdir d" RUN "hion-evaluate d"
+  INPUT "a directory" EXPECT [=[^hion-evaluate: error: d: is a directory$]=])
+rejected_case(hion-evaluate.unknown-flag FILES good.weights.json EXIT 2
+  RUN "hion-evaluate good.weights.json --sample 5"
+  EXPECT [=[^hion-evaluate: unknown option or missing value: '--sample'$]=])
+rejected_case(hion-evaluate.missing-value FILES good.weights.json EXIT 2
+  RUN "hion-evaluate good.weights.json --samples"
+  EXPECT [=[^hion-evaluate: unknown option or missing value: '--samples'$]=])
+rejected_case(hion-evaluate.bad-count FILES good.weights.json EXIT 2
+  RUN "hion-evaluate good.weights.json --samples 0"
+  EXPECT [=[^hion-evaluate: bad value for --samples$]=])
+rejected_case(hion-evaluate.no-input EXIT 2 RUN "hion-evaluate --samples 5"
+  EXPECT [=[^hion-evaluate: no weights file given$]=])
+rejected_case(hion-evaluate.json-is-the-input FILES good.weights.json EXIT 2
+  RUN "hion-evaluate good.weights.json --json ./good.weights.json"
+  EXPECT [=[^hion-evaluate: --json \./good\.weights\.json would overwrite the weights file good\.weights\.json$]=])
+rejected_case(hion-evaluate.json-directory-missing FILES good.weights.json
+  RUN "hion-evaluate good.weights.json --samples 2 --json missing/e.json"
+  EXPECT [=[^hion-evaluate: error: missing/e\.json: cannot create a temporary file in missing/: No such file or directory$]=])
+rejected_case(hion-evaluate.json-is-a-directory FILES good.weights.json SETUP "mkdir e.json"
+  RUN "hion-evaluate good.weights.json --samples 2 --json e.json"
+  EXPECT [=[^hion-evaluate: error: e\.json: is a directory$]=])
+rejected_case(hion-evaluate.help EXIT 0 RUN "hion-evaluate --help" INPUT "" EXPECT "")
+
+# ---------------------------------------------------------------------------------------------
+# hion-sim: scenario file -> trajectories and metrics (an output directory)
+
+set(sim "hion-sim s.json -o out")
+set(simerr "^hion-sim: error: s\\.json: ")
+
+rejected_case(hion-sim.not-json FILES not-json.txt RUN "hion-sim not-json.txt -o out"
+  INPUT "a line of text"
+  EXPECT [=[^hion-sim: error: not-json\.txt: \(top level\): not valid JSON at byte 1]=])
+rejected_case(hion-sim.truncated MAKE s.json FROM good.scenario.json TRUNCATE 200 RUN "${sim}"
+  EXPECT "${simerr}.*not valid JSON at byte 201")
+rejected_case(hion-sim.duplicate-key MAKE s.json FROM good.scenario.json
+  REPLACE [["duration": 0.5,]] [["duration": 0.5, "duration": 1,]] RUN "${sim}"
+  EXPECT "${simerr}duration: duplicate field")
+rejected_case(hion-sim.nan-literal MAKE s.json FROM good.scenario.json
+  REPLACE [["duration": 0.5,]] [["duration": NaN,]] RUN "${sim}"
+  EXPECT "${simerr}duration: not valid JSON at byte [0-9]+")
+rejected_case(hion-sim.weights-not-scenario MAKE s.json FROM good.weights.json RUN "${sim}"
+  EXPECT "${simerr}format: ")
+rejected_case(hion-sim.unsupported-version MAKE s.json FROM good.scenario.json SET version=2
+  RUN "${sim}" EXPECT "${simerr}version: unsupported")
+rejected_case(hion-sim.unknown-field MAKE s.json FROM good.scenario.json SET [[timming={}]]
+  RUN "${sim}" EXPECT "${simerr}timming: unknown field")
+rejected_case(hion-sim.missing-mode MAKE s.json FROM good.scenario.json REMOVE mode
+  RUN "${sim}" EXPECT "${simerr}mode: required field is missing")
+rejected_case(hion-sim.unknown-system MAKE s.json FROM good.scenario.json SET [[plant.system="pendulum"]]
+  RUN "${sim}" EXPECT "${simerr}plant\\.system: unknown system")
+rejected_case(hion-sim.initial-state-length MAKE s.json FROM good.scenario.json
+  SET initial_state=[0,0,0] RUN "${sim}" EXPECT "${simerr}initial_state: expected 2 numbers")
+rejected_case(hion-sim.weights-missing MAKE s.json FROM good.scenario.json
+  SET [[controller.weights="missing.json"]] RUN "${sim} --repo ."
+  EXPECT "${simerr}controller\\.weights: file not found: \"missing\\.json\"")
+rejected_case(hion-sim.weights-invalid FILES not-json.txt MAKE s.json FROM good.scenario.json
+  SET [[controller.weights="not-json.txt"]] RUN "${sim}"
+  EXPECT "${simerr}controller\\.weights: not-json\\.txt: \\(top level\\): not valid JSON")
+rejected_case(hion-sim.weights-other-system MAKE vdp.json FROM good.weights.json
+  SET [[problem.system="van_der_pol"]] [[problem.constants={"mu": 1.0}]] problem.invariant=[false]
+      [[provenance.config.problem.system="van_der_pol"]]
+      [[provenance.config.problem.constants={"mu": 1.0}]] provenance.config.problem.invariant=[false]
+  SETUP [[sed 's/good.weights.json/vdp.json/' good.scenario.json > s.json]] FILES good.scenario.json
+  RUN "${sim}"
+  INPUT "`good.scenario.json` naming `vdp.json`: `good.weights.json` made a Van der Pol model"
+  EXPECT "${simerr}controller\\.weights: vdp\\.json is a controller for van_der_pol; the plant is double_integrator")
+rejected_case(hion-sim.key-with-newline MAKE s.json FROM good.scenario.json
+  REPLACE [["mode": "closed-loop",]] [["mo\nde": 1, "mode": "closed-loop",]] RUN "${sim}"
+  EXPECT "${simerr}\"mo\\\\nde\": unknown field")
+rejected_case(hion-sim.missing-input RUN "hion-sim missing.json -o out" INPUT "no such file"
+  EXPECT [=[^hion-sim: error: missing\.json: cannot open]=])
+rejected_case(hion-sim.input-is-a-directory SETUP "mkdir d" RUN "hion-sim d -o out"
+  INPUT "a directory" EXPECT [=[^hion-sim: error: d: is a directory$]=])
+rejected_case(hion-sim.unknown-flag FILES good.scenario.json good.weights.json EXIT 2
+  RUN "hion-sim good.scenario.json -o out --fast"
+  EXPECT [=[^hion-sim: unknown option or missing value: '--fast'$]=])
+rejected_case(hion-sim.no-output FILES good.scenario.json good.weights.json EXIT 2
+  RUN "hion-sim good.scenario.json" EXPECT [=[^hion-sim: no output directory given \(-o OUTDIR\)$]=])
+rejected_case(hion-sim.output-is-a-file FILES good.scenario.json good.weights.json
+  RUN "hion-sim good.scenario.json -o good.weights.json"
+  EXPECT [=[^hion-sim: error: good\.weights\.json: exists and is not a directory$]=])
+rejected_case(hion-sim.output-under-a-file FILES good.scenario.json good.weights.json
+  RUN "hion-sim good.scenario.json -o good.weights.json/out"
+  EXPECT [=[^hion-sim: error: good\.weights\.json/out: cannot create the output directory: good\.weights\.json is not a directory$]=])
+rejected_case(hion-sim.output-in-proc FILES good.scenario.json good.weights.json
+  RUN "hion-sim good.scenario.json -o /proc/hion-rejected"
+  EXPECT [=[^hion-sim: error: /proc/hion-rejected: cannot write in /proc: ]=])
+rejected_case(hion-sim.output-read-only FILES good.scenario.json good.weights.json
+  SETUP "mkdir ro && chmod 555 ro" SKIP_IF_WRITABLE ro INPUT "`ro/` of mode 0555" RUN "hion-sim good.scenario.json -o ro/out"
+  EXPECT [=[^hion-sim: error: ro/out: cannot write in ro: Permission denied$]=])
+rejected_case(hion-sim.help EXIT 0 RUN "hion-sim --help" INPUT "" EXPECT "")
+
+# ---------------------------------------------------------------------------------------------
+# hion-train-pinc: PINC config -> PINC weights
+
+set(pinc "hion-train-pinc p.json -o out.json --quiet")
+set(pincerr "^hion-train-pinc: error: p\\.json: ")
+
+rejected_case(hion-train-pinc.not-json FILES not-json.txt RUN "hion-train-pinc not-json.txt -o out.json"
+  INPUT "a line of text"
+  EXPECT [=[^hion-train-pinc: error: not-json\.txt: \(top level\): not valid JSON at byte 1]=])
+rejected_case(hion-train-pinc.hion-config-not-pinc MAKE p.json FROM good.config.json RUN "${pinc}"
+  EXPECT "${pincerr}format: expected \"hion-pinc-config\"; found \"hion-config\"")
+rejected_case(hion-train-pinc.unknown-system MAKE p.json FROM good.pinc-config.json
+  SET [[system="cartpole"]] RUN "${pinc}" EXPECT "${pincerr}system: unknown system \"cartpole\"")
+rejected_case(hion-train-pinc.absurd-width MAKE p.json FROM good.pinc-config.json
+  SET network.width=1000000000 RUN "${pinc}"
+  EXPECT "${pincerr}network\\.width: expected an integer in \\[2, 4096\\]; found 1000000000")
+rejected_case(hion-train-pinc.domain-length MAKE p.json FROM good.pinc-config.json
+  SET domain.state=[[-2,2]] RUN "${pinc}" EXPECT "${pincerr}domain\\.state: expected 2 intervals")
+rejected_case(hion-train-pinc.missing-input RUN "hion-train-pinc missing.json -o out.json"
+  INPUT "no such file"
+  EXPECT [=[^hion-train-pinc: error: missing\.json: cannot open: No such file or directory$]=])
+rejected_case(hion-train-pinc.input-is-a-directory SETUP "mkdir d" RUN "hion-train-pinc d -o out.json"
+  INPUT "a directory" EXPECT [=[^hion-train-pinc: error: d: is a directory$]=])
+rejected_case(hion-train-pinc.unknown-flag FILES good.pinc-config.json EXIT 2
+  RUN "hion-train-pinc good.pinc-config.json -o out.json --held-out-samples 5"
+  EXPECT [=[^hion-train-pinc: unknown option '--held-out-samples'$]=])
+rejected_case(hion-train-pinc.missing-value FILES good.pinc-config.json EXIT 2
+  RUN "hion-train-pinc good.pinc-config.json -o out.json --held-out"
+  EXPECT [=[^hion-train-pinc: --held-out needs a count$]=])
+rejected_case(hion-train-pinc.output-is-the-config FILES good.pinc-config.json EXIT 2
+  RUN "hion-train-pinc good.pinc-config.json -o ./good.pinc-config.json"
+  EXPECT [=[^hion-train-pinc: -o \./good\.pinc-config\.json would overwrite the config good\.pinc-config\.json$]=])
+rejected_case(hion-train-pinc.output-is-a-directory FILES good.pinc-config.json SETUP "mkdir out.json"
+  RUN "hion-train-pinc good.pinc-config.json -o out.json"
+  EXPECT [=[^hion-train-pinc: error: out\.json: is a directory$]=])
+rejected_case(hion-train-pinc.output-directory-missing FILES good.pinc-config.json
+  RUN "hion-train-pinc good.pinc-config.json -o missing/out.json"
+  EXPECT [=[^hion-train-pinc: error: missing/out\.json: cannot create a temporary file in missing/: No such file or directory$]=])
+rejected_case(hion-train-pinc.help EXIT 0 RUN "hion-train-pinc --help" INPUT "" EXPECT "")
