@@ -17,9 +17,16 @@ option(HION_WITH_CERES "Build the parts that need Ceres Solver (trainer, Jet-bas
 option(HION_BUILD_BENCHMARKS "Build the benchmarks in bench/ (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 option(HION_BUILD_FIRMWARE_TESTS "With the tests: cross-build firmware for Cortex-M4F/M7 and run it under QEMU (skipped when arm-none-eabi-g++ is missing)" ON)
 option(HION_SANITIZE "Build every host target with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test-sanitizers.sh); the cross-compiled firmware sub-builds are not affected" OFF)
+option(HION_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
+
+if(HION_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "HION_FUZZ needs clang++ (libFuzzer, -fsanitize=fuzzer); this is "
+                      "${CMAKE_CXX_COMPILER_ID} (${CMAKE_CXX_COMPILER}). Configure a separate build "
+                      "with -DCMAKE_CXX_COMPILER=clang++, as scripts/fuzz.sh does.")
+endif()
 
 # Sanitizers for the host build: every target below gets them (the firmware is built by separate
 # cross sub-builds with their own flags, so it does not). Any UB report is an error.
@@ -55,6 +62,9 @@ if(HION_BUILD_BENCHMARKS AND HION_WITH_CERES)
 endif()
 if(HION_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(HION_FUZZ OR HION_BUILD_TESTS)
+  add_subdirectory(fuzz)  # libFuzzer targets (HION_FUZZ) and their replay test (fuzz/README.md)
 endif()
 
 # Package: find_package(hion) gives hion::runtime.

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -44,6 +45,12 @@ std::string ShortestDecimal(double v) {
 }
 
 const char* Suffix(ScalarType scalar) { return scalar == ScalarType::kFloat ? "f" : ""; }
+
+// Whether `v` is finite in the generated scalar type (float: |v| <= FLT_MAX, so that the rounding
+// below never overflows).
+bool FitsScalar(double v, ScalarType scalar) {
+  return scalar == ScalarType::kFloat ? std::fabs(v) <= FLT_MAX : std::isfinite(v);
+}
 
 // `v` rounded once to the generated scalar type.
 double ToScalar(double v, ScalarType scalar) {
@@ -681,9 +688,10 @@ class HeaderWriter {
       const Node& node = nodes[i];
       if (node.a >= 0) needed_[static_cast<std::size_t>(node.a)] = true;
       if (node.b >= 0) needed_[static_cast<std::size_t>(node.b)] = true;
-      if (node.op == Op::kConstant && !std::isfinite(node.value)) {
+      if (node.op == Op::kConstant && !FitsScalar(node.value, opt_.scalar)) {
         *error = "the control definition F_u of " + sys_.name + " with this file's constants "
-                 "contains a non-finite constant (" + ShortestDecimal(node.value) + ")";
+                 "contains a constant that is not finite in " + ScalarName() + " (" +
+                 ShortestDecimal(node.value) + ")";
         return false;
       }
       if (node.op == Op::kInput && (node.n < 0 || node.n > p_ * (k_ + 1))) {
@@ -1524,6 +1532,25 @@ bool GenerateHeader(const train::WeightsFile& weights, const SystemModel& system
       *error = "problem.constants." + name + ": expected a finite number";
       return false;
     }
+  }
+  // What the header holds as Scalar must fit it: a double beyond float's range would be written
+  // as an out-of-range literal (-0x1p+1024f: a warning, an error under -Werror, and inf).
+  if (opt.scalar == ScalarType::kFloat) {
+    const auto fits = [&](double value, const std::string& where) {
+      if (FitsScalar(value, ScalarType::kFloat)) return true;
+      *error = where + ": " + ShortestDecimal(value) +
+               " is beyond float's range (|x| <= 3.4028235e38); generate a double header";
+      return false;
+    };
+    const auto all_fit = [&](const std::vector<double>& values, const std::string& what) {
+      for (std::size_t i = 0; i < values.size(); ++i)
+        if (!fits(values[i], what + "[" + std::to_string(i) + "]")) return false;
+      return true;
+    };
+    if (!fits(problem.horizon, "problem.horizon") ||
+        !all_fit(weights.state_params, "state_generator.params") ||
+        (opt.costate && !all_fit(weights.costate_params, "costate_generator.params")))
+      return false;
   }
   HeaderWriter writer(weights, system, opt);
   return writer.Write(header, error);
