@@ -1,4 +1,73 @@
-# Benchmarks (Google Benchmark). Not part of the test suite: timings are reported, never asserted.
+# Benchmarks (Google Benchmark) and the FLOP counter. Not part of the test suite: timings are
+# reported, never asserted. Every target here is EXCLUDE_FROM_ALL, so the default build (and
+# scripts/test.sh) does not pay for them; `cmake --build <dir> --target hion_bench` builds them
+# all, and bench/run.sh builds and runs them (bench/README.md).
 find_package(benchmark REQUIRED)
-add_executable(jacobian_bench jacobian_bench.cpp)
+
+add_library(hion_bench_support INTERFACE)
+target_include_directories(hion_bench_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hion_bench_support INTERFACE hion::trainer)
+target_compile_definitions(hion_bench_support INTERFACE
+  HION_BENCH_VDP_COMPARE_WEIGHTS="${PROJECT_SOURCE_DIR}/weights/vdp-compare.json")
+
+# ---- generated headers of vdp-compare: every variant of bench/include/hion/bench/variants.h ----
+# and a counting copy of each (bench/cmake/counting_header.cmake) for hion-flop-count.
+set(_vdp_weights ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json)
+set(_counting_dir ${CMAKE_CURRENT_BINARY_DIR}/counting)
+add_library(hion_bench_generated INTERFACE)
+add_library(hion_bench_counting INTERFACE)
+target_include_directories(hion_bench_counting INTERFACE ${_counting_dir})
+set(_counting_headers)
+foreach(_variant IN ITEMS k2 k2_costate k3 k3_costate)
+  set(_args)
+  if(_variant MATCHES "^k3")
+    list(APPEND _args DERIVATIVES 3)
+  endif()
+  if(_variant MATCHES "costate")
+    list(APPEND _args COSTATE)
+  endif()
+  foreach(_scalar IN ITEMS double float)
+    string(SUBSTRING ${_scalar} 0 1 _s)
+    set(_target bench_vdp_${_variant}_${_s})
+    hion_add_controller(${_target} WEIGHTS ${_vdp_weights} SCALAR ${_scalar} ${_args})
+    target_link_libraries(hion_bench_generated INTERFACE ${_target})
+    get_target_property(_header ${_target} HION_CONTROLLER_HEADER)
+    set(_counting ${_counting_dir}/${_target}_counting.hpp)
+    add_custom_command(
+      OUTPUT ${_counting}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${_counting_dir}
+      COMMAND ${CMAKE_COMMAND} -DIN=${_header} -DOUT=${_counting} -DNAMESPACE=${_target}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/counting_header.cmake
+      DEPENDS ${_header} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/counting_header.cmake
+      COMMENT "counting copy of ${_target}.hpp"
+      VERBATIM)
+    list(APPEND _counting_headers ${_counting})
+  endforeach()
+endforeach()
+add_custom_target(hion_bench_counting_headers DEPENDS ${_counting_headers})
+add_dependencies(hion_bench_counting hion_bench_counting_headers)
+
+# ---- targets -------------------------------------------------------------------------------
+add_executable(jacobian_bench EXCLUDE_FROM_ALL jacobian_bench.cpp)
 target_link_libraries(jacobian_bench PRIVATE hion::trainer benchmark::benchmark)
+
+add_executable(hion-flop-count EXCLUDE_FROM_ALL flop_count.cpp)
+target_link_libraries(hion-flop-count PRIVATE hion_bench_support hion_bench_counting)
+
+add_executable(inference_bench EXCLUDE_FROM_ALL inference_bench.cpp)
+target_link_libraries(inference_bench PRIVATE hion_bench_support hion_bench_generated
+                      hion_bench_counting benchmark::benchmark)
+
+add_executable(hion-eval-loop EXCLUDE_FROM_ALL eval_loop.cpp)
+target_link_libraries(hion-eval-loop PRIVATE hion_bench_support hion_bench_generated)
+
+add_executable(hion-lm-iteration EXCLUDE_FROM_ALL lm_iteration.cpp)
+target_link_libraries(hion-lm-iteration PRIVATE hion_bench_support)
+
+add_custom_target(hion_bench)
+add_dependencies(hion_bench jacobian_bench hion-flop-count inference_bench hion-eval-loop
+                 hion-lm-iteration)
+
+# Cortex-M benchmark: bench/cortex-m is a cross project (bench/cortex-m/run.sh builds and runs
+# it); its host side adds nothing unless -DHION_BENCH_CORTEX_M_TESTS=ON (bench/README.md).
+add_subdirectory(cortex-m)

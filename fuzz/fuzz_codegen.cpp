@@ -221,7 +221,17 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
       guard_line = name == guard && name.compare(0, 15, "HION_GENERATED_") == 0 &&
                    std::all_of(name.begin(), name.end(), IdentifierChar);
     }
-    HION_FUZZ_CHECK(include || guard_line, "an unexpected preprocessor line: " + line);
+    // The generator's own fixed switch between its two forms of the layers (codegen/src/
+    // generator.cpp: HION_CODEGEN_BLOCKED_LAYERS); nothing in it comes from the input.
+    const bool layers_switch =
+        directive == "#ifndef HION_CODEGEN_BLOCKED_LAYERS" ||
+        directive == "#if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'" ||
+        directive == "#define HION_CODEGEN_BLOCKED_LAYERS 1" ||
+        directive == "#define HION_CODEGEN_BLOCKED_LAYERS 0" ||
+        directive == "#if HION_CODEGEN_BLOCKED_LAYERS" || directive == "#else" ||
+        directive == "#endif";
+    HION_FUZZ_CHECK(include || guard_line || layers_switch,
+                    "an unexpected preprocessor line: " + line);
   }
 
   // What came from outside the weights' numbers.

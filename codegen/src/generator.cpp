@@ -4,7 +4,8 @@
 // same order of operations where that is free, so the generated double model agrees with the
 // template model to rounding. Deliberate differences, all within an ulp per operation:
 //   - the sigmoid pair s(a), s(-a) comes from one exp(-|a|) and one division (the runtime calls
-//     exp twice and divides twice);
+//     exp twice and divides twice); in float headers that exp is ExpOfNegative(), in float
+//     arithmetic without libm, within 1.1 ulp (std::exp: 0.5 ulp);
 //   - the Taylor recurrences multiply by 1/m instead of dividing by m (a division costs ~14
 //     cycles on a Cortex-M4F, a multiplication 1);
 //   - coefficients known to be zero are not computed: the state generator's entry layer sees
@@ -263,10 +264,64 @@ class Sha256 {
 // ---------------------------------------------------------------------------------------------
 // The Taylor helpers of the generated header, emitted only when used (F_u) or always (MLP).
 
+// exp(-a), a >= 0, for SigmoidPair(): std::exp in double headers.
+const char* const kExpOfNegativeDouble = R"(// exp(-a) for a >= 0 (NaN gives NaN).
+inline Scalar ExpOfNegative(Scalar a) noexcept { return std::exp(-a); }
+
+)";
+
+// In float headers, exp(-a) in float arithmetic without libm: newlib's expf (fdlibm) costs ~64
+// instructions a call on a Cortex-M4F, ~30 % of an evaluation (bench/README.md). The
+// polynomial: near-minimax (Chebyshev) fit of (exp(r) - 1 - r) / r^2 on [-ln2/2, ln2/2] with
+// float coefficients, relative error 1e-8 before rounding, evaluated in Estrin's form (with
+// VFMA's accumulating form, a Horner step costs a register copy too); exhaustively over every
+// float a in [0, 87.3] the result is within 1.08 ulp of exp(-a) without FMA contraction and
+// 1.05 ulp with it (std::exp: 0.5 ulp).
+const char* const kExpOfNegativeFloat = R"(// 2^-k, k = 0..126: the scale of ExpOfNegative().
+inline constexpr float kExp2Negative[127] = {
+    1.0f, 0x1p-1f, 0x1p-2f, 0x1p-3f, 0x1p-4f, 0x1p-5f, 0x1p-6f, 0x1p-7f, 0x1p-8f, 0x1p-9f,
+    0x1p-10f, 0x1p-11f, 0x1p-12f, 0x1p-13f, 0x1p-14f, 0x1p-15f, 0x1p-16f, 0x1p-17f, 0x1p-18f,
+    0x1p-19f, 0x1p-20f, 0x1p-21f, 0x1p-22f, 0x1p-23f, 0x1p-24f, 0x1p-25f, 0x1p-26f, 0x1p-27f,
+    0x1p-28f, 0x1p-29f, 0x1p-30f, 0x1p-31f, 0x1p-32f, 0x1p-33f, 0x1p-34f, 0x1p-35f, 0x1p-36f,
+    0x1p-37f, 0x1p-38f, 0x1p-39f, 0x1p-40f, 0x1p-41f, 0x1p-42f, 0x1p-43f, 0x1p-44f, 0x1p-45f,
+    0x1p-46f, 0x1p-47f, 0x1p-48f, 0x1p-49f, 0x1p-50f, 0x1p-51f, 0x1p-52f, 0x1p-53f, 0x1p-54f,
+    0x1p-55f, 0x1p-56f, 0x1p-57f, 0x1p-58f, 0x1p-59f, 0x1p-60f, 0x1p-61f, 0x1p-62f, 0x1p-63f,
+    0x1p-64f, 0x1p-65f, 0x1p-66f, 0x1p-67f, 0x1p-68f, 0x1p-69f, 0x1p-70f, 0x1p-71f, 0x1p-72f,
+    0x1p-73f, 0x1p-74f, 0x1p-75f, 0x1p-76f, 0x1p-77f, 0x1p-78f, 0x1p-79f, 0x1p-80f, 0x1p-81f,
+    0x1p-82f, 0x1p-83f, 0x1p-84f, 0x1p-85f, 0x1p-86f, 0x1p-87f, 0x1p-88f, 0x1p-89f, 0x1p-90f,
+    0x1p-91f, 0x1p-92f, 0x1p-93f, 0x1p-94f, 0x1p-95f, 0x1p-96f, 0x1p-97f, 0x1p-98f, 0x1p-99f,
+    0x1p-100f, 0x1p-101f, 0x1p-102f, 0x1p-103f, 0x1p-104f, 0x1p-105f, 0x1p-106f, 0x1p-107f,
+    0x1p-108f, 0x1p-109f, 0x1p-110f, 0x1p-111f, 0x1p-112f, 0x1p-113f, 0x1p-114f, 0x1p-115f,
+    0x1p-116f, 0x1p-117f, 0x1p-118f, 0x1p-119f, 0x1p-120f, 0x1p-121f, 0x1p-122f, 0x1p-123f,
+    0x1p-124f, 0x1p-125f, 0x1p-126f};
+
+// exp(-a) for a >= 0 in float arithmetic, without libm (a libm expf may work in double, or
+// cost several times this): a = k ln2 - r with |r| <= ln2/2 (ln2 in two parts, so k ln2 is
+// exact), exp(r) = 1 + r + r^2 q(r) with q of degree 4 (near-minimax, relative error 1e-8
+// before rounding; the result is within 1.1 ulp of exp(-a)), times 2^-k from the table. Where
+// exp(-a) < 2^-126 it returns 0 (std::exp: a subnormal); NaN gives NaN.
+inline float ExpOfNegative(float a) noexcept {
+  if (!(a <= 0x1.5d589ep+6f)) return a > 0.0f ? 0.0f : a;  // a > -ln(2^-126), or NaN
+  const int k = static_cast<int>(a * 0x1.715476p+0f + 0.5f);  // round(a / ln2), in [0, 126]
+  const float kf = static_cast<float>(k);
+  const float r = (kf * 0x1.62e4p-1f - a) + kf * 0x1.7f7d1cp-20f;  // k ln2 - a
+  const float r2 = r * r;
+  const float q = (0x1.5554dep-3f * r + 0.5f) +
+                  r2 * ((0x1.120b62p-7f * r + 0x1.55551ap-5f) + 0x1.6d10fcp-10f * r2);
+  return (1.0f + (r + r2 * q)) * kExp2Negative[k];
+}
+// The same for any other scalar type (std::exp), should Scalar be replaced by one.
+template <class T>
+inline T ExpOfNegative(const T& a) noexcept {
+  return std::exp(-a);
+}
+
+)";
+
 const char* const kMlpHelpers = R"(// s = sigmoid(x) and r = sigmoid(-x) = 1 - s without cancellation, from one exponential:
 // exp(-|x|) lies in (0, 1], so it cannot overflow, and both tails keep full relative precision.
 inline void SigmoidPair(Scalar x, Scalar* s, Scalar* r) noexcept {
-  const Scalar e = std::exp(-std::fabs(x));
+  const Scalar e = ExpOfNegative(std::fabs(x));
   const Scalar high = Scalar(1) / (Scalar(1) + e);  // sigmoid(|x|)
   const Scalar low = e * high;                      // sigmoid(-|x|)
   const bool positive = x >= Scalar(0);
@@ -274,71 +329,36 @@ inline void SigmoidPair(Scalar x, Scalar* s, Scalar* r) noexcept {
   *r = positive ? low : high;
 }
 
-// In place: a <- SiLU(a) = a sigmoid(a) for a series of N normalised Taylor coefficients.
-// s' = w a' with w = s (1 - s) gives m s_m = sum_{j=1..m} j a_j w_{m-j}; w_0 = s(a_0) s(-a_0)
-// (not s_0 - s_0^2, which cancels to 0 for |a_0| >> 1), w_m = (1 - 2 s_0) s_m - sum s_j s_{m-j}.
-template <std::size_t N>
-inline void Silu(Scalar (&a)[N]) noexcept {
-  Scalar s[N];
-  Scalar r0;
-  SigmoidPair(a[0], &s[0], &r0);
-  if constexpr (N > 1) {
-    Scalar w[N - 1];
-    w[0] = s[0] * r0;
-    const Scalar d0 = r0 - s[0];  // 1 - 2 s_0, as accurate as s_0
-    for (std::size_t m = 1; m < N; ++m) {
-      Scalar sum = a[1] * w[m - 1];
-      for (std::size_t j = 2; j <= m; ++j) sum += static_cast<Scalar>(j) * a[j] * w[m - j];
-      s[m] = sum * kInverse[m];
-      if (m + 1 < N) {
-        Scalar ws = d0 * s[m];
-        for (std::size_t j = 1; j < m; ++j) ws -= s[j] * s[m - j];
-        w[m] = ws;
-      }
-    }
-  }
-  for (std::size_t m = N; m-- > 0;) {  // a <- a * s (Cauchy product), top coefficient first
-    Scalar y = a[0] * s[m];
-    for (std::size_t j = 1; j <= m; ++j) y += a[j] * s[m - j];
-    a[m] = y;
-  }
-}
+)";
 
-// Silu() for an argument that is linear in the time offset (a_m = 0 for m >= 2), as in the
-// state generator's entry layer: the recurrences lose their inner sums.
-template <std::size_t N>
-inline void SiluLinearArgument(Scalar (&a)[N]) noexcept {
-  Scalar s[N];
-  Scalar r0;
-  SigmoidPair(a[0], &s[0], &r0);
-  if constexpr (N > 1) {
-    Scalar w[N - 1];
-    w[0] = s[0] * r0;
-    const Scalar d0 = r0 - s[0];
-    for (std::size_t m = 1; m < N; ++m) {
-      s[m] = a[1] * w[m - 1] * kInverse[m];
-      if (m + 1 < N) {
-        Scalar ws = d0 * s[m];
-        for (std::size_t j = 1; j < m; ++j) ws -= s[j] * s[m - j];
-        w[m] = ws;
-      }
-    }
-    for (std::size_t m = N - 1; m >= 1; --m) a[m] = a[0] * s[m] + a[1] * s[m - 1];
-  }
-  a[0] = a[0] * s[0];
-}
-
-template <std::size_t Rows, std::size_t N>
+// After the Silu() overloads (SiluHelper()), which SiluRows() must see.
+const char* const kMlpRowHelpers = R"(template <std::size_t Rows, std::size_t N>
 inline void SiluRows(Scalar (&x)[Rows][N]) noexcept {
   for (std::size_t r = 0; r < Rows; ++r) Silu(x[r]);
 }
 
-// Linear() for the state generator's input: x holds the values (t_hat, x_o, x_r) (masked); as
-// series, t_hat + e has coefficients (t_hat, 1, 0, ...) and the others are constants, so
-// y_1 = W[:, 0] and y_m = 0 for m >= 2.
-template <std::size_t Out, std::size_t In, std::size_t N>
+// The state generator's entry layer, W (t_hat, x_o, x_r) + b: as series, t_hat + e has the
+// coefficients (t_hat, 1, 0, ...) and the other inputs are constants, so row r's series is
+// (W[r] x + b[r], W[r][0], 0, ...), N coefficients. Each finished row goes to store(r, series)
+// (see Linear()).
+template <std::size_t N, std::size_t Out, std::size_t In, class Store>
 inline void LinearTimeInput(const Scalar (&w)[Out * In], const Scalar (&b)[Out],
-                            const Scalar (&x)[In], Scalar (&y)[Out][N]) noexcept {
+                            const Scalar (&x)[In], Store&& store) noexcept {
+  for (std::size_t r = 0; r < Out; ++r) {
+    const Scalar* row = w + r * In;
+    Scalar acc = row[0] * x[0];
+    for (std::size_t c = 1; c < In; ++c) acc += row[c] * x[c];
+    Scalar y[N] = {};
+    y[0] = acc + b[r];
+    if constexpr (N > 1) y[1] = row[0];
+    store(r, y);
+  }
+}
+
+// LinearTimeInput() one row at a time into y (HION_CODEGEN_BLOCKED_LAYERS 0).
+template <std::size_t Out, std::size_t In, std::size_t N>
+inline void LinearTimeInputInto(const Scalar (&w)[Out * In], const Scalar (&b)[Out],
+                                const Scalar (&x)[In], Scalar (&y)[Out][N]) noexcept {
   for (std::size_t r = 0; r < Out; ++r) {
     const Scalar* row = w + r * In;
     Scalar acc = row[0] * x[0];
@@ -642,7 +662,12 @@ class HeaderWriter {
     OutputStruct();
     out_ += "namespace detail {\n\n";
     Tables();
+    out_ += opt_.scalar == ScalarType::kFloat ? kExpOfNegativeFloat : kExpOfNegativeDouble;
     out_ += kMlpHelpers;
+    SiluHelper(nc_, /*linear_argument=*/false);
+    if (opt_.costate && nu_ != nc_) SiluHelper(nu_, /*linear_argument=*/false);
+    SiluHelper(nc_, /*linear_argument=*/true);
+    out_ += kMlpRowHelpers;
     out_ += "\n";
     LinearHelper(nc_);
     if (opt_.costate && nu_ != nc_) LinearHelper(nu_);
@@ -761,6 +786,19 @@ class HeaderWriter {
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+
+// 1: the layers compute their rows in blocks and activate each row as it is finished (fewest
+// instructions: for in-order cores, the default on ARM's M profile, Cortex-M); 0: one row at a
+// time, each activation a pass over the layer (faster on out-of-order cores, the default
+// elsewhere). The same operations in the same order, so the same results. Define it before
+// the first generated header to choose.
+#ifndef HION_CODEGEN_BLOCKED_LAYERS
+#if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
+#define HION_CODEGEN_BLOCKED_LAYERS 1
+#else
+#define HION_CODEGEN_BLOCKED_LAYERS 0
+#endif
+#endif
 
 namespace )" + opt_.name_space + " {\n\n";
   }
@@ -903,16 +941,150 @@ struct Output {
     out_ += "};\n\n";
   }
 
-  // y = W x + b on series of `coefficients` coefficients, one accumulator per coefficient (in
-  // registers, so the sums run side by side instead of one long dependency chain).
+  // Silu() (linear_argument: SiluLinearArgument()) for series of n coefficients, written out:
+  // the operations of the recurrence's loops in their order, with the indices fixed, so that
+  // no optimisation level keeps a loop (at -O2 and -Os GCC keeps the loops of a template).
+  void SiluHelper(int n, bool linear_argument) {
+    const std::string nn = Str(n);
+    const auto at = [](const char* array, int i) { return std::string(array) + "[" + Str(i) + "]"; };
+    std::string& o = out_;
+    if (linear_argument) {
+      o += "// Silu() for an argument that is linear in the time offset (a_m = 0 for m >= 2), as in the\n"
+           "// state generator's entry layer: the recurrences lose their inner sums.\n";
+    } else {
+      o += "// In place: a <- SiLU(a) = a sigmoid(a) for a series of " + nn + " normalised Taylor coefficient(s).\n"
+           "// s' = w a' with w = s (1 - s) gives m s_m = sum_{j=1..m} j a_j w_{m-j}; w_0 = s(a_0) s(-a_0)\n"
+           "// (not s_0 - s_0^2, which cancels to 0 for |a_0| >> 1), w_m = (1 - 2 s_0) s_m - sum s_j s_{m-j}.\n";
+    }
+    o += std::string("inline void ") + (linear_argument ? "SiluLinearArgument" : "Silu") +
+         "(Scalar (&a)[" + nn + "]) noexcept {\n";
+    o += "  Scalar s[" + nn + "];\n  Scalar r0;\n  SigmoidPair(a[0], &s[0], &r0);\n";
+    if (n > 1) {
+      o += "  Scalar w[" + Str(n - 1) + "];\n";
+      o += "  w[0] = s[0] * r0;\n";
+      if (n > 2) o += "  const Scalar d0 = r0 - s[0];  // 1 - 2 s_0, as accurate as s_0\n";
+      for (int m = 1; m < n; ++m) {
+        if (linear_argument) {
+          o += "  " + at("s", m) + " = a[1] * " + at("w", m - 1) + " * " + at("kInverse", m) + ";\n";
+        } else {
+          std::vector<std::string> sum{"a[1] * " + at("w", m - 1)};
+          for (int j = 2; j <= m; ++j)
+            sum.push_back("+ " + Lit(j) + " * " + at("a", j) + " * " + at("w", m - j));
+          sum.back() += ") * " + at("kInverse", m) + ";";
+          o += SumLine("  " + at("s", m) + " = (", sum, " ", "");
+        }
+        if (m + 1 < n) {
+          std::vector<std::string> ws{"d0 * " + at("s", m)};
+          for (int j = 1; j < m; ++j) ws.push_back("- " + at("s", j) + " * " + at("s", m - j));
+          ws.back() += ";";
+          o += SumLine("  " + at("w", m) + " = ", ws, " ", "");
+        }
+      }
+    }
+    if (linear_argument) {
+      for (int m = n - 1; m >= 1; --m)
+        o += "  " + at("a", m) + " = a[0] * " + at("s", m) + " + a[1] * " + at("s", m - 1) + ";\n";
+      o += "  a[0] = a[0] * s[0];\n";
+    } else {
+      o += "  // a <- a * s (Cauchy product), top coefficient first\n";
+      for (int m = n - 1; m >= 0; --m) {
+        std::vector<std::string> terms{"a[0] * " + at("s", m)};
+        for (int j = 1; j <= m; ++j) terms.push_back(at("a", j) + " * " + at("s", m - j));
+        o += SumStatement("  " + at("a", m) + " = ", terms);
+      }
+    }
+    o += "}\n\n";
+  }
+
+  // Output rows computed together by Linear() on series of `coefficients` coefficients: one
+  // accumulator per row and coefficient, so that each weight and each input is loaded once per
+  // block and the sums run side by side; at most 16 accumulators, which leaves a Cortex-M4F's
+  // 32 single-precision registers room for the operands.
+  static int LinearBlock(int coefficients) { return std::max(1, std::min(5, 16 / coefficients)); }
+
+  // y = W x + b on series of `coefficients` coefficients, rows handed to a store callback.
   void LinearHelper(int coefficients) {
     const std::string nn = Str(coefficients);
+    const int block = LinearBlock(coefficients);
+    const std::string bs = Str(block);
+    const auto acc = [](int row, int m) { return "a" + Str(row) + Str(m); };
     out_ += "// y = W x + b on series of " + nn + " coefficient(s), one row per quantity; W is Out x In,\n"
             "// row-major (PyTorch's nn.Linear.weight); the bias acts on the value (coefficient 0).\n"
-            "// One accumulator per coefficient, so the sums run side by side.\n";
-    out_ += "template <std::size_t Out, std::size_t In>\n";
+            "// Each finished row goes to store(r, y_r) (Scalar (&)[" + nn + "]), so that the caller applies\n"
+            "// the activation and the skip connection while the row is in registers. Rows are\n"
+            "// computed " + bs + " at a time with one accumulator per row and coefficient (each weight and\n"
+            "// input loaded once per block, the sums side by side), inputs two at a time; every sum\n"
+            "// runs over the inputs in order, as in the template model, and the bias comes last.\n";
+    out_ += "template <std::size_t Out, std::size_t In, class Store>\n";
     out_ += "inline void Linear(const Scalar (&w)[Out * In], const Scalar (&b)[Out],\n"
-            "                   const Scalar (&x)[In][" + nn + "], Scalar (&y)[Out][" + nn +
+            "                   const Scalar (&x)[In][" + nn + "], Store&& store) noexcept {\n";
+    if (block > 1) {
+      out_ += "  constexpr std::size_t kBlocked = Out / " + bs + " * " + bs + ";\n";
+      out_ += "  if constexpr (kBlocked > 0) {\n";
+      out_ += "    for (std::size_t r = 0; r < kBlocked; r += " + bs + ") {\n";
+      out_ += "      const Scalar* w0 = w + r * In;\n";
+      for (int i = 1; i < block; ++i)
+        out_ += "      const Scalar* w" + Str(i) + " = w" + Str(i - 1) + " + In;\n";
+      for (int i = 0; i < block; ++i) {
+        std::vector<std::string> inits;
+        for (int m = 0; m < coefficients; ++m)
+          inits.push_back(acc(i, m) + " = w" + Str(i) + "[0] * x[0][" + Str(m) + "]");
+        out_ += SumLine("      Scalar ", inits, ", ", ";");
+      }
+      const auto body = [&](const std::string& c, const std::string& indent) {
+        std::vector<std::string> loads;
+        for (int m = 0; m < coefficients; ++m)
+          loads.push_back("x" + Str(m) + " = x[" + c + "][" + Str(m) + "]");
+        out_ += SumLine(indent + "const Scalar ", loads, ", ", ";");
+        for (int i = 0; i < block; ++i) {
+          std::vector<std::string> terms;
+          for (int m = 0; m < coefficients; ++m)
+            terms.push_back(acc(i, m) + " += w" + Str(i) + "[" + c + "] * x" + Str(m) + ";");
+          out_ += SumLine(indent, terms, " ", "");
+        }
+      };
+      out_ += "      std::size_t c = 1;\n";
+      out_ += "      for (; c + 1 < In; c += 2) {\n";
+      out_ += "        {\n";
+      body("c", "          ");
+      out_ += "        }\n        {\n";
+      body("c + 1", "          ");
+      out_ += "        }\n      }\n";
+      out_ += "      if constexpr (In % 2 == 0) {  // the last input, when In - 1 is odd\n";
+      body("In - 1", "        ");
+      out_ += "      }\n";
+      for (int i = 0; i < block; ++i) {
+        std::vector<std::string> values{acc(i, 0) + " + b[r" + (i ? " + " + Str(i) : "") + "]"};
+        for (int m = 1; m < coefficients; ++m) values.push_back(acc(i, m));
+        out_ += "      {\n";
+        out_ += SumLine("        Scalar y[" + nn + "] = {", values, ", ", "};");
+        out_ += "        store(r" + (i ? " + " + Str(i) : "") + ", y);\n";
+        out_ += "      }\n";
+      }
+      out_ += "    }\n  }\n";
+    }
+    out_ += block > 1 ? "  for (std::size_t r = kBlocked; r < Out; ++r) {  // the rows left over, one at a time\n"
+                      : "  for (std::size_t r = 0; r < Out; ++r) {\n";
+    out_ += "    const Scalar* row = w + r * In;\n";
+    for (int m = 0; m < coefficients; ++m)
+      out_ += "    Scalar a" + Str(m) + " = row[0] * x[0][" + Str(m) + "];\n";
+    out_ += "    for (std::size_t c = 1; c < In; ++c) {\n";
+    out_ += "      const Scalar wc = row[c];\n";
+    for (int m = 0; m < coefficients; ++m)
+      out_ += "      a" + Str(m) + " += wc * x[c][" + Str(m) + "];\n";
+    out_ += "    }\n";
+    std::vector<std::string> values{"a0 + b[r]"};
+    for (int m = 1; m < coefficients; ++m) values.push_back("a" + Str(m));
+    out_ += SumLine("    Scalar y[" + nn + "] = {", values, ", ", "};");
+    out_ += "    store(r, y);\n";
+    out_ += "  }\n}\n\n";
+
+    // The one-row-at-a-time form (HION_CODEGEN_BLOCKED_LAYERS 0), into an array.
+    out_ += "// y = W x + b on series of " + nn + " coefficient(s), one row at a time into y (the form for\n"
+            "// out-of-order cores, HION_CODEGEN_BLOCKED_LAYERS 0), one accumulator per coefficient.\n";
+    out_ += "template <std::size_t Out, std::size_t In>\n";
+    out_ += "inline void LinearInto(const Scalar (&w)[Out * In], const Scalar (&b)[Out],\n"
+            "                       const Scalar (&x)[In][" + nn + "], Scalar (&y)[Out][" + nn +
             "]) noexcept {\n";
     out_ += "  for (std::size_t r = 0; r < Out; ++r) {\n";
     out_ += "    const Scalar* row = w + r * In;\n";
@@ -927,6 +1099,25 @@ struct Output {
     for (int m = 1; m < coefficients; ++m)
       out_ += "    y[r][" + Str(m) + "] = a" + Str(m) + ";\n";
     out_ += "  }\n}\n\n";
+  }
+
+  // `head` items joined by `sep` and `tail`, wrapped before an item where a line would pass
+  // 100 columns (continuation lines indented two more than `head`'s leading blanks).
+  static std::string SumLine(const std::string& head, const std::vector<std::string>& items,
+                             const std::string& sep, const std::string& tail) {
+    const std::string indent(head.find_first_not_of(' ') + 4, ' ');
+    std::string out, line = head;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string piece = items[i] + (i + 1 < items.size() ? (sep == " " ? "" : ",") : tail);
+      const std::string gap = i == 0 ? "" : " ";
+      if (i > 0 && line.size() + gap.size() + piece.size() > 100) {
+        out += line + "\n";
+        line = indent + piece;
+      } else {
+        line += gap + piece;
+      }
+    }
+    return out + line + "\n";
   }
 
   void FuHelpers() {
@@ -1014,43 +1205,92 @@ struct Output {
     const std::string ew = Str(net.width / 2);
     out_ += "\n// The " + title + " on series of " + nn + " coefficient(s) (degree " +
             Str(coefficients - 1) + ").\n";
+    // Two forms of the same operations in the same order (HION_CODEGEN_BLOCKED_LAYERS, see
+    // BlockedLayersSwitch()): each layer hands its finished rows to a lambda that applies the
+    // activation (and the skip connection) and stores them, so that on an in-order core no pass
+    // over the whole layer follows (a step that would read what it writes, a residual block of
+    // depth 1, stays a separate pass); or, for out-of-order cores, which overlap independent
+    // rows better, the rows are stored and each activation is a pass over the layer.
+    const std::string lambda = "[&](std::size_t row, Scalar (&v)[" + nn + "]) noexcept {\n";
+    const auto copy = [&](const std::string& indent, const std::string& to) {
+      return indent + "for (std::size_t m = 0; m < " + nn + "; ++m) " + to + "[row][m] = v[m];\n";
+    };
+    const auto linear = [&](const std::string& indent, int l, const std::string& from,
+                            const std::string& body) {
+      out_ += indent + "Linear(k" + prefix + "W" + Str(l) + ", k" + prefix + "B" + Str(l) + ", " +
+              from + ", " + lambda + body + indent + "});\n";
+    };
     if (time_input) {
       out_ += "inline void " + prefix + "Generator(const Scalar (&x)[" + Str(in) +
               "], Scalar (&y)[" + Str(out) + "][" + nn + "]) noexcept {\n";
-      out_ += "  Scalar h[" + wd + "][" + nn + "];\n";
-      out_ += "  LinearTimeInput(k" + prefix + "W0, k" + prefix + "B0, x, h);\n";
-      out_ += "  for (auto& row : h) SiluLinearArgument(row);\n";
     } else {
       out_ += "inline void " + prefix + "Generator(const Scalar (&x)[" + Str(in) + "][" + nn +
               "], Scalar (&y)[" + Str(out) + "][" + nn + "]) noexcept {\n";
-      out_ += "  Scalar h[" + wd + "][" + nn + "];\n";
-      out_ += "  Linear(k" + prefix + "W0, k" + prefix + "B0, x, h);\n";
-      out_ += "  SiluRows(h);\n";
     }
-    int layer = 1;
-    for (int b = 0; b < net.blocks; ++b) {
-      out_ += "  {  // residual block " + Str(b) + ": h += F(h), F = " + Str(net.depth) +
-              " x (Linear -> SiLU)\n";
-      out_ += "    Scalar f0[" + wd + "][" + nn + "];\n";
-      if (net.depth > 1) out_ += "    Scalar f1[" + wd + "][" + nn + "];\n";
-      std::string from = "h";
-      for (int d = 0; d < net.depth; ++d, ++layer) {
-        const std::string to = "f" + Str(d % 2);
-        out_ += "    Linear(k" + prefix + "W" + Str(layer) + ", k" + prefix + "B" + Str(layer) +
+    out_ += "  Scalar h[" + wd + "][" + nn + "];\n";
+    for (const bool fused : {true, false}) {
+      out_ += fused ? "#if HION_CODEGEN_BLOCKED_LAYERS\n" : "#else\n";
+      const auto into = [&](const std::string& indent, int l, const std::string& from,
+                            const std::string& to) {
+        out_ += indent + "LinearInto(k" + prefix + "W" + Str(l) + ", k" + prefix + "B" + Str(l) +
                 ", " + from + ", " + to + ");\n";
-        out_ += "    SiluRows(" + to + ");\n";
-        from = to;
+      };
+      if (time_input && fused) {
+        out_ += "  LinearTimeInput<" + nn + ">(k" + prefix + "W0, k" + prefix + "B0, x, " + lambda +
+                "    SiluLinearArgument(v);\n" + copy("    ", "h") + "  });\n";
+      } else if (time_input) {
+        out_ += "  LinearTimeInputInto(k" + prefix + "W0, k" + prefix + "B0, x, h);\n";
+        out_ += "  for (auto& row : h) SiluLinearArgument(row);\n";
+      } else if (fused) {
+        linear("  ", 0, "x", "    Silu(v);\n" + copy("    ", "h"));
+      } else {
+        into("  ", 0, "x", "h");
+        out_ += "  SiluRows(h);\n";
       }
-      out_ += "    AddTo(h, " + from + ");\n  }\n";
+      if (net.blocks == 0) out_ += "  SiluRows(h);\n";
+      int layer = 1;
+      for (int b = 0; b < net.blocks; ++b) {
+        const bool last_block = b + 1 == net.blocks;
+        out_ += "  {  // residual block " + Str(b) + ": h += F(h), F = " + Str(net.depth) +
+                " x (Linear -> SiLU)" + (last_block ? ", then h = SiLU(h)" : "") + "\n";
+        const bool into_h = fused && net.depth > 1;  // the last layer adds to h itself
+        const int buffers = into_h ? std::min(2, net.depth - 1) : std::min(2, net.depth);
+        for (int i = 0; i < buffers; ++i)
+          out_ += "    Scalar f" + Str(i) + "[" + wd + "][" + nn + "];\n";
+        std::string from = "h";
+        for (int d = 0; d < net.depth; ++d, ++layer) {
+          if (into_h && d + 1 == net.depth) {
+            linear("    ", layer, from, "      Silu(v);\n      for (std::size_t m = 0; m < " + nn +
+                                            "; ++m) h[row][m] += v[m];\n" +
+                                            (last_block ? "      Silu(h[row]);\n" : ""));
+          } else {
+            const std::string to = "f" + Str(d % 2);
+            if (fused) {
+              linear("    ", layer, from, "      Silu(v);\n" + copy("      ", to));
+            } else {
+              into("    ", layer, from, to);
+              out_ += "    SiluRows(" + to + ");\n";
+            }
+            from = to;
+          }
+        }
+        if (!into_h) {
+          out_ += "    AddTo(h, " + from + ");\n";
+          if (last_block) out_ += "    SiluRows(h);\n";
+        }
+        out_ += "  }\n";
+      }
+      out_ += "  Scalar e[" + ew + "][" + nn + "];\n";
+      if (fused) {
+        linear("  ", layer, "h", "    Silu(v);\n" + copy("    ", "e"));
+        linear("  ", layer + 1, "e", copy("    ", "y"));
+      } else {
+        into("  ", layer, "h", "e");
+        out_ += "  SiluRows(e);\n";
+        into("  ", layer + 1, "e", "y");
+      }
     }
-    out_ += "  SiluRows(h);\n";
-    out_ += "  Scalar e[" + ew + "][" + nn + "];\n";
-    out_ += "  Linear(k" + prefix + "W" + Str(layer) + ", k" + prefix + "B" + Str(layer) +
-            ", h, e);\n";
-    out_ += "  SiluRows(e);\n";
-    ++layer;
-    out_ += "  Linear(k" + prefix + "W" + Str(layer) + ", k" + prefix + "B" + Str(layer) +
-            ", e, y);\n";
+    out_ += "#endif\n";
     out_ += "}\n\n";
   }
 

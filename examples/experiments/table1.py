@@ -29,6 +29,16 @@ def limit_cost(initial_state, references, horizon, error_weight, speed_weight):
     return total
 
 
+def compute_per_step(run):
+    """(median, max) seconds of compute per control step of one run of the metrics: MPCs compute
+    at observations (and re-plans); Hion evaluates its plan on every tick. (bench/run.sh uses
+    this too.)"""
+    c = run["compute"]
+    if run["controller"]["kind"] == "hion":
+        return c["per_tick_median_s"], c["per_tick_max_s"]
+    return c["per_observation_or_replan_median_s"], c["per_observation_or_replan_max_s"]
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: table1.py METRICS.json")
@@ -71,10 +81,7 @@ def main():
     for label in labels:
         r = runs[label]
         c = r["compute"]
-        kind = r["controller"]["kind"]
-        # MPCs compute at observations (and re-plans); Hion evaluates its plan on every tick.
-        step = (c["per_tick_median_s"], c["per_tick_max_s"]) if kind == "hion" else \
-               (c["per_observation_or_replan_median_s"], c["per_observation_or_replan_max_s"])
+        step = compute_per_step(r)
         ratio = f"{hion['J'] / r['J']:.3f}" if hion else "—"
         print(f"| {label} | {period(r)} | {r['J']:.4f} | {r['J'] / j_limit:.3f} | {r['tracking']:.4f} | "
               f"{r['max_abs_u']:.4g} | {seconds(step[0])} / {seconds(step[1])} | "

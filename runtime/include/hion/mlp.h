@@ -26,6 +26,7 @@
 #ifndef HION_MLP_H_
 #define HION_MLP_H_
 
+#include <array>
 #include <cstddef>
 
 #include <Eigen/Core>
@@ -50,6 +51,57 @@ M MakeSeriesMatrix(Eigen::Index rows) {
   }
 }
 
+namespace internal {
+/// Whether SiluRows() works on columns (SiluColumns) for fixed row counts: only where Eigen has
+/// SIMD for the scalar (x86 SSE/AVX, NEON, ...). Without SIMD (Cortex-M4F/M7) the row-by-row
+/// recurrences are both smaller and faster (measured: bench/README.md).
+#ifdef EIGEN_VECTORIZE
+inline constexpr bool kSiluByColumns = true;
+#else
+inline constexpr bool kSiluByColumns = false;
+#endif
+
+/// SiluRows() for a fixed number of rows, all rows at once: the same recurrences as
+/// hion::silu(Taylor) (taylor.h) in the same order, on columns of coefficients, so that Eigen
+/// vectorises them across rows, the exponential included (Eigen's packet exp for float and
+/// double, within about an ulp of std::exp). One exp(-|a|) per row gives both sigmoid tails
+/// (SigmoidPair).
+template <class Derived>
+void SiluColumns(Eigen::MatrixBase<Derived>& x) {
+  using T = typename Derived::Scalar;
+  constexpr int kRows = Derived::RowsAtCompileTime;
+  constexpr int K = Derived::ColsAtCompileTime - 1;
+  using Column = Eigen::Array<T, kRows, 1>;
+  std::array<Column, K + 1> a, s, w;
+  for (int m = 0; m <= K; ++m) a[m] = x.col(m).array();
+  const Column e = (-a[0].abs()).exp();  // in (0, 1]: cannot overflow
+  const Column high = (Column::Constant(Constant<T>(1)) + e).inverse();  // sigmoid(|a|)
+  const Column low = e * high;                                          // sigmoid(-|a|)
+  const auto positive = a[0] >= Column::Constant(Constant<T>(0));
+  s[0] = positive.select(high, low);
+  const Column q0 = positive.select(low, high);  // 1 - s_0 without cancellation
+  if constexpr (K >= 1) {
+    w[0] = s[0] * q0;
+    const Column one_minus_2s0 = q0 - s[0];
+    for (int m = 1; m <= K; ++m) {
+      Column sum = a[1] * w[m - 1];
+      for (int j = 2; j <= m; ++j) sum += Constant<T>(j) * a[j] * w[m - j];
+      s[m] = sum / Constant<T>(m);
+      if (m < K) {
+        Column ws = one_minus_2s0 * s[m];
+        for (int j = 1; j < m; ++j) ws -= s[j] * s[m - j];
+        w[m] = ws;
+      }
+    }
+  }
+  for (int m = 0; m <= K; ++m) {  // a * s (Cauchy product)
+    Column y = a[0] * s[m];
+    for (int j = 1; j <= m; ++j) y += a[j] * s[m - j];
+    x.col(m) = y.matrix();
+  }
+}
+}  // namespace internal
+
 /// Applies SiLU to every row of X as a degree-K Taylor series.
 template <class Derived>
 void SiluRows(Eigen::MatrixBase<Derived>& x) {
@@ -57,6 +109,10 @@ void SiluRows(Eigen::MatrixBase<Derived>& x) {
   constexpr int kCols = Derived::ColsAtCompileTime;
   static_assert(kCols != Eigen::Dynamic, "the Taylor degree must be fixed");
   constexpr int K = kCols - 1;
+  if constexpr (internal::kSiluByColumns && Derived::RowsAtCompileTime != Eigen::Dynamic) {
+    internal::SiluColumns(x);  // fixed widths with SIMD: host evaluation
+    return;
+  }
   for (Eigen::Index r = 0; r < x.rows(); ++r) {
     if constexpr (K == 0) {
       x(r, 0) = silu(x(r, 0));
@@ -180,7 +236,14 @@ class Mlp {
     *p += rows * cols;
     Eigen::Map<const Eigen::Matrix<T, R, 1>> b(*p, rows);
     *p += rows;
-    y->noalias() = w * x;
+    if constexpr (R != Eigen::Dynamic && C != Eigen::Dynamic) {
+      // Fixed sizes (firmware, benchmarks): a coefficient-based product, unrolled and
+      // vectorised by Eigen; its general GEMM path packs and blocks the operands first, which
+      // costs more than the product itself at these sizes.
+      y->noalias() = w.lazyProduct(x);
+    } else {
+      y->noalias() = w * x;
+    }
     y->col(0) += b;
   }
 

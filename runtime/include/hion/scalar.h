@@ -32,6 +32,21 @@ T sigmoid(const T& x) {
   return e / (one + e);
 }
 
+/// sigmoid(x) and sigmoid(-x) = 1 - sigmoid(x) together, from one exponential: e = exp(-|x|)
+/// lies in (0, 1] (no overflow), sigmoid(|x|) = 1/(1+e) and sigmoid(-|x|) = e sigmoid(|x|), so
+/// both keep full relative precision in either tail, for one exp and one division.
+template <class T>
+void SigmoidPair(const T& x, T* s, T* r) {
+  using std::exp;
+  const T one = Constant<T>(1);
+  const bool positive = x >= Constant<T>(0);
+  const T e = positive ? T(exp(-x)) : T(exp(x));
+  const T high = one / (one + e);
+  const T low = e * high;
+  *s = positive ? high : low;
+  *r = positive ? low : high;
+}
+
 /// SiLU (swish) x * sigmoid(x), the activation of the paper's networks.
 template <class T>
 T silu(const T& x) { return x * sigmoid(x); }

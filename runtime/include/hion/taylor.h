@@ -205,8 +205,8 @@ Taylor<T, K> log(const Taylor<T, K>& a) {
 template <class T, int K>
 Taylor<T, K> sigmoid(const Taylor<T, K>& a) {
   Taylor<T, K> s, w;
-  const T s0 = sigmoid(a.c[0]);
-  const T q0 = sigmoid(-a.c[0]);  // 1 - s0 without cancellation
+  T s0, q0;  // q0 = 1 - s0 without cancellation
+  SigmoidPair(a.c[0], &s0, &q0);
   const T one_minus_2s0 = q0 - s0;  // as accurate as 1 - 2 s0; reuses q0
   s.c[0] = s0;
   internal::SolveLinearOde(a, &s, &w, [&](int m) {
@@ -214,6 +214,7 @@ Taylor<T, K> sigmoid(const Taylor<T, K>& a) {
       w.c[0] = s0 * q0;
       return;
     }
+    if (m == K) return;  // w_K is not needed: s_m uses w up to w_{m-1}
     // (s - s^2)_m = (1 - 2 s_0) s_m - sum_{j=1..m-1} s_j s_{m-j}
     T sum = one_minus_2s0 * s.c[m];
     for (int j = 1; j < m; ++j) sum -= s.c[j] * s.c[m - j];
