@@ -39,6 +39,9 @@ foreach(t hil_test shipped_weights_test)
   target_compile_definitions(${t} PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
 endforeach()
 hion_add_test(no_heap_test Ceres::ceres)
+# The benchmarks' FLOP counter (header-only; bench/ itself is not built by default).
+hion_add_test(flop_counter_test)
+target_include_directories(flop_counter_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/include)
 target_link_options(no_heap_test PRIVATE
   -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 
