@@ -53,6 +53,11 @@ target_link_libraries(jacobian_bench PRIVATE hion::trainer benchmark::benchmark)
 
 add_executable(hion-flop-count EXCLUDE_FROM_ALL flop_count.cpp)
 target_link_libraries(hion-flop-count PRIVATE hion_bench_support hion_bench_counting)
+# The same counts for the generated headers' Cortex-M form (blocked rows, no padding to SIMD
+# widths), which the firmware runs: bench/cortex-m/run.sh divides instructions by these.
+add_executable(hion-flop-count-blocked EXCLUDE_FROM_ALL flop_count.cpp)
+target_link_libraries(hion-flop-count-blocked PRIVATE hion_bench_support hion_bench_counting)
+target_compile_definitions(hion-flop-count-blocked PRIVATE HION_CODEGEN_BLOCKED_LAYERS=1)
 
 add_executable(inference_bench EXCLUDE_FROM_ALL inference_bench.cpp)
 target_link_libraries(inference_bench PRIVATE hion_bench_support hion_bench_generated
@@ -65,7 +70,7 @@ add_executable(hion-lm-iteration EXCLUDE_FROM_ALL lm_iteration.cpp)
 target_link_libraries(hion-lm-iteration PRIVATE hion_bench_support)
 
 add_custom_target(hion_bench)
-add_dependencies(hion_bench jacobian_bench hion-flop-count inference_bench hion-eval-loop
+add_dependencies(hion_bench jacobian_bench hion-flop-count hion-flop-count-blocked inference_bench hion-eval-loop
                  hion-lm-iteration)
 
 # Cortex-M benchmark: bench/cortex-m is a cross project (bench/cortex-m/run.sh builds and runs

@@ -211,7 +211,8 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
     if (first == std::string::npos || line[first] != '#') continue;
     const std::string directive = line.substr(first);
     const bool include = directive == "#include <array>" || directive == "#include <cmath>" ||
-                         directive == "#include <cstddef>" || directive == "#include <cstdint>";
+                         directive == "#include <cstddef>" || directive == "#include <cstdint>" ||
+                         directive == "#include <cstring>";
     bool guard_line = false;
     for (const char* d : {"#ifndef ", "#define ", "#endif  // "}) {
       const std::string prefix = d;
@@ -228,7 +229,8 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
         directive == "#if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'" ||
         directive == "#define HION_CODEGEN_BLOCKED_LAYERS 1" ||
         directive == "#define HION_CODEGEN_BLOCKED_LAYERS 0" ||
-        directive == "#if HION_CODEGEN_BLOCKED_LAYERS" || directive == "#else" ||
+        directive == "#if HION_CODEGEN_BLOCKED_LAYERS" ||
+        directive == "#if !HION_CODEGEN_BLOCKED_LAYERS" || directive == "#else" ||
         directive == "#endif";
     HION_FUZZ_CHECK(include || guard_line || layers_switch,
                     "an unexpected preprocessor line: " + line);

@@ -3,8 +3,9 @@
 // The emitted forward pass mirrors runtime/include/hion/tmano.h and mlp.h stage by stage, in the
 // same order of operations where that is free, so the generated double model agrees with the
 // template model to rounding. Deliberate differences, all within an ulp per operation:
-//   - the sigmoid pair s(a), s(-a) comes from one exp(-|a|) and one division (the runtime calls
-//     exp twice and divides twice); in float headers that exp is ExpOfNegative(), in float
+//   - the sigmoid pair s(a), s(-a) comes from one exp(-|a|) and one division, s(-|a|) being
+//     e s(|a|) (the runtime's SigmoidPair divides twice, s(-|a|) = e/(1+e), to keep the
+//     trainer's bits); in float headers that exp is ExpOfNegative(), in float
 //     arithmetic without libm, within 1.1 ulp (std::exp: 0.5 ulp);
 //   - the Taylor recurrences multiply by 1/m instead of dividing by m (a division costs ~14
 //     cycles on a Cortex-M4F, a multiplication 1);
@@ -277,7 +278,9 @@ inline Scalar ExpOfNegative(Scalar a) noexcept { return std::exp(-a); }
 // VFMA's accumulating form, a Horner step costs a register copy too); exhaustively over every
 // float a in [0, 87.3] the result is within 1.08 ulp of exp(-a) without FMA contraction and
 // 1.05 ulp with it (std::exp: 0.5 ulp).
-const char* const kExpOfNegativeFloat = R"(// 2^-k, k = 0..126: the scale of ExpOfNegative().
+// The blocked form's (HION_CODEGEN_BLOCKED_LAYERS 1, Cortex-M): 2^-k from a table.
+const char* const kExpOfNegativeFloat = R"(#if HION_CODEGEN_BLOCKED_LAYERS
+// 2^-k, k = 0..126: the scale of ExpOfNegative().
 inline constexpr float kExp2Negative[127] = {
     1.0f, 0x1p-1f, 0x1p-2f, 0x1p-3f, 0x1p-4f, 0x1p-5f, 0x1p-6f, 0x1p-7f, 0x1p-8f, 0x1p-9f,
     0x1p-10f, 0x1p-11f, 0x1p-12f, 0x1p-13f, 0x1p-14f, 0x1p-15f, 0x1p-16f, 0x1p-17f, 0x1p-18f,
@@ -310,6 +313,51 @@ inline float ExpOfNegative(float a) noexcept {
                   r2 * ((0x1.120b62p-7f * r + 0x1.55551ap-5f) + 0x1.6d10fcp-10f * r2);
   return (1.0f + (r + r2 * q)) * kExp2Negative[k];
 }
+#else
+// Bit casts between float and its IEEE-754 binary32 bits (what C++20's std::bit_cast does; a
+// fixed-size memcpy compiles to a register move). Binary32 is float, named by its literal so
+// that it stays float where a copy of this header replaces the word float by another scalar
+// type, and memcpy is called after a using-declaration because that copy refuses qualified
+// std:: calls it does not know (bench/cmake/counting_header.cmake).
+using Binary32 = decltype(0.0f);
+static_assert(sizeof(Binary32) == sizeof(std::uint32_t), "float is not 32 bits");
+inline std::uint32_t BitsOf(Binary32 x) noexcept {
+  using std::memcpy;
+  std::uint32_t bits;
+  memcpy(&bits, &x, sizeof bits);
+  return bits;
+}
+inline Binary32 FromBits(std::uint32_t bits) noexcept {
+  using std::memcpy;
+  Binary32 x;
+  memcpy(&x, &bits, sizeof x);
+  return x;
+}
+
+// exp(-a) for a >= 0 in float arithmetic, without libm: the blocked form's function with the
+// same operations, written without branches or a table so that a loop over rows vectorises
+// (SSE2: 4 rows per instruction). a is clamped, as bits (a >= 0, so its bits order as its
+// values), to the float after -ln(2^-126), where exp(-a) < 2^-126 gives 0 (std::exp: a
+// subnormal); for a up to there the operations and the result are those of the table form
+// (2^-k is the float with exponent field 127 - k, the table's value exactly); beyond it the
+// result is masked to 0, and NaN gives NaN.
+inline float ExpOfNegative(float a) noexcept {
+  constexpr std::int32_t kLimit = 0x42aeac50;  // the float after 0x1.5d589ep+6f
+  const std::int32_t bits = static_cast<std::int32_t>(BitsOf(static_cast<Binary32>(a)));
+  const std::int32_t clamped = bits < kLimit ? bits : kLimit;  // NaN too
+  const float b = FromBits(static_cast<std::uint32_t>(clamped));
+  const int k = static_cast<int>(b * 0x1.715476p+0f + 0.5f);  // round(b / ln2), in [0, 126]
+  const float kf = static_cast<float>(k);
+  const float r = (kf * 0x1.62e4p-1f - b) + kf * 0x1.7f7d1cp-20f;  // k ln2 - b
+  const float r2 = r * r;
+  const float q = (0x1.5554dep-3f * r + 0.5f) +
+                  r2 * ((0x1.120b62p-7f * r + 0x1.55551ap-5f) + 0x1.6d10fcp-10f * r2);
+  const float e = (1.0f + (r + r2 * q)) * FromBits(static_cast<std::uint32_t>(127 - k) << 23);
+  const std::uint32_t keep = 0u - static_cast<std::uint32_t>(clamped < kLimit);
+  const std::uint32_t nan = 0u - static_cast<std::uint32_t>(bits > 0x7f800000);
+  return FromBits((BitsOf(static_cast<Binary32>(e)) & keep) | (nan & 0x7fc00000u));
+}
+#endif
 // The same for any other scalar type (std::exp), should Scalar be replaced by one.
 template <class T>
 inline T ExpOfNegative(const T& a) noexcept {
@@ -331,13 +379,23 @@ inline void SigmoidPair(Scalar x, Scalar* s, Scalar* r) noexcept {
 
 )";
 
-// After the Silu() overloads (SiluHelper()), which SiluRows() must see.
+// After the Silu() overloads (SiluHelper()), which SiluRows() must see. Both forms.
 const char* const kMlpRowHelpers = R"(template <std::size_t Rows, std::size_t N>
 inline void SiluRows(Scalar (&x)[Rows][N]) noexcept {
   for (std::size_t r = 0; r < Rows; ++r) Silu(x[r]);
 }
 
-// The state generator's entry layer, W (t_hat, x_o, x_r) + b: as series, t_hat + e has the
+// h += f (the skip connection around a residual block), element by element: for either layout.
+template <std::size_t Rows, std::size_t N>
+inline void AddTo(Scalar (&h)[Rows][N], const Scalar (&f)[Rows][N]) noexcept {
+  for (std::size_t r = 0; r < Rows; ++r)
+    for (std::size_t m = 0; m < N; ++m) h[r][m] += f[r][m];
+}
+
+)";
+
+// The blocked form's entry layer (HION_CODEGEN_BLOCKED_LAYERS 1; Linear() follows it).
+const char* const kBlockedHelpers = R"(// The state generator's entry layer, W (t_hat, x_o, x_r) + b: as series, t_hat + e has the
 // coefficients (t_hat, 1, 0, ...) and the other inputs are constants, so row r's series is
 // (W[r] x + b[r], W[r][0], 0, ...), N coefficients. Each finished row goes to store(r, series)
 // (see Linear()).
@@ -355,26 +413,61 @@ inline void LinearTimeInput(const Scalar (&w)[Out * In], const Scalar (&b)[Out],
   }
 }
 
-// LinearTimeInput() one row at a time into y (HION_CODEGEN_BLOCKED_LAYERS 0).
-template <std::size_t Out, std::size_t In, std::size_t N>
-inline void LinearTimeInputInto(const Scalar (&w)[Out * In], const Scalar (&b)[Out],
-                                const Scalar (&x)[In], Scalar (&y)[Out][N]) noexcept {
-  for (std::size_t r = 0; r < Out; ++r) {
-    const Scalar* row = w + r * In;
-    Scalar acc = row[0] * x[0];
-    for (std::size_t c = 1; c < In; ++c) acc += row[c] * x[c];
-    y[r][0] = acc + b[r];
-    if constexpr (N > 1) y[r][1] = row[0];
-    for (std::size_t m = 2; m < N; ++m) y[r][m] = Scalar(0);
+)";
+
+// The host form (HION_CODEGEN_BLOCKED_LAYERS 0): activations coefficient-major (x[m][r]: the
+// m-th coefficient of row r) and weights transposed (k...T arrays, In x Out), so that every loop
+// runs over the rows of a layer with the same operation for each and vectorises across them;
+// each row's sums and recurrences are the blocked form's, operation for operation. Rows are
+// padded with zeros to a multiple of a 16-byte vector (Padded()), so that no row is left
+// over for scalar code; padding rows are computed but never read as inputs.
+const char* const kHostHelpers = R"(// The state generator's entry layer (see LinearTimeInput()), coefficient-major: y[0] = W x + b,
+// y[1] = W's first column (the weights of t_hat), y[m] = 0 for m >= 2. wt is W transposed and
+// b the bias, both padded with zeros to Out rows (see LinearColumns()).
+template <std::size_t N, std::size_t Out, std::size_t In>
+inline void LinearTimeInputColumns(const Scalar (&wt)[In * Out], const Scalar (&b)[Out],
+                                   const Scalar (&x)[In], Scalar (&y)[N][Out]) noexcept {
+  Scalar acc[Out];
+  for (std::size_t r = 0; r < Out; ++r) acc[r] = wt[r] * x[0];
+  for (std::size_t c = 1; c < In; ++c)
+    for (std::size_t r = 0; r < Out; ++r) acc[r] += wt[c * Out + r] * x[c];
+  for (std::size_t r = 0; r < Out; ++r) y[0][r] = acc[r] + b[r];
+  if constexpr (N > 1)
+    for (std::size_t r = 0; r < Out; ++r) y[1][r] = wt[r];
+  for (std::size_t m = 2; m < N; ++m)
+    for (std::size_t r = 0; r < Out; ++r) y[m][r] = Scalar(0);
+}
+
+// In place: Silu() (or SiluLinearArgument()) of every row of a coefficient-major layer, the
+// rows side by side.
+template <std::size_t N, std::size_t Rows>
+inline void SiluColumns(Scalar (&x)[N][Rows]) noexcept {
+  for (std::size_t r = 0; r < Rows; ++r) {
+    Scalar a[N];
+    for (std::size_t m = 0; m < N; ++m) a[m] = x[m][r];
+    Silu(a);
+    for (std::size_t m = 0; m < N; ++m) x[m][r] = a[m];
+  }
+}
+template <std::size_t N, std::size_t Rows>
+inline void SiluLinearArgumentColumns(Scalar (&x)[N][Rows]) noexcept {
+  for (std::size_t r = 0; r < Rows; ++r) {
+    Scalar a[N];
+    for (std::size_t m = 0; m < N; ++m) a[m] = x[m][r];
+    SiluLinearArgument(a);
+    for (std::size_t m = 0; m < N; ++m) x[m][r] = a[m];
   }
 }
 
-// h += f (the skip connection around a residual block).
-template <std::size_t Rows, std::size_t N>
-inline void AddTo(Scalar (&h)[Rows][N], const Scalar (&f)[Rows][N]) noexcept {
-  for (std::size_t r = 0; r < Rows; ++r)
-    for (std::size_t m = 0; m < N; ++m) h[r][m] += f[r][m];
+// y[j][i] = x[i][j] for j < C: between the networks' row-major series and the host form's
+// coefficient-major (and padded) layout.
+template <std::size_t A, std::size_t B, std::size_t C>
+inline void Transpose(const Scalar (&x)[A][B], Scalar (&y)[C][A]) noexcept {
+  static_assert(C <= B, "y has more rows than x has columns");
+  for (std::size_t i = 0; i < A; ++i)
+    for (std::size_t j = 0; j < C; ++j) y[j][i] = x[i][j];
 }
+
 )";
 
 struct Helper {
@@ -668,9 +761,20 @@ class HeaderWriter {
     if (opt_.costate && nu_ != nc_) SiluHelper(nu_, /*linear_argument=*/false);
     SiluHelper(nc_, /*linear_argument=*/true);
     out_ += kMlpRowHelpers;
-    out_ += "\n";
+    out_ += "#if HION_CODEGEN_BLOCKED_LAYERS\n";
+    out_ += kBlockedHelpers;
     LinearHelper(nc_);
     if (opt_.costate && nu_ != nc_) LinearHelper(nu_);
+    out_ += "#else\n";
+    out_ += kHostHelpers;
+    std::set<int> rows;  // the host form's layer sizes, padded
+    for (const int r : {w_.state_network.width, w_.state_network.width / 2, p_})
+      rows.insert(Padded(r));
+    if (opt_.costate)
+      for (const int r : {w_.costate_network.width, w_.costate_network.width / 2, n_})
+        rows.insert(Padded(r));
+    for (const int r : rows) HostLinearHelper(r);
+    out_ += "#endif\n\n";
     FuHelpers();
     Network("State", "state generator", w_.state_network, state_in_, p_, w_.state_params, nc_,
             /*time_input=*/true);
@@ -772,10 +876,10 @@ class HeaderWriter {
               "\n";
     out_ += R"(//
 // Self-contained by choice: one file to drop into a firmware project. It depends on <array>,
-// <cmath>, <cstddef> and <cstdint> only; no heap, no exceptions, no RTTI, no iostream, no
-// Eigen, no Hion runtime header. Weights are `inline constexpr` arrays (read-only data, in
-// flash on a microcontroller; no static constructors), written as hexadecimal literals that
-// are the file's doubles exactly)" +
+// <cmath>, <cstddef>, <cstdint> and <cstring> only; no heap, no exceptions, no RTTI, no
+// iostream, no Eigen, no Hion runtime header. Weights are `inline constexpr` arrays (read-only
+// data, in flash on a microcontroller; no static constructors), written as hexadecimal
+// literals that are the file's doubles exactly)" +
             std::string(opt_.scalar == ScalarType::kFloat ? ", rounded once to float" : "") +
             R"(.
 // Evaluate() is reentrant and keeps its work on the stack.
@@ -786,12 +890,14 @@ class HeaderWriter {
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 // 1: the layers compute their rows in blocks and activate each row as it is finished (fewest
-// instructions: for in-order cores, the default on ARM's M profile, Cortex-M); 0: one row at a
-// time, each activation a pass over the layer (faster on out-of-order cores, the default
-// elsewhere). The same operations in the same order, so the same results. Define it before
-// the first generated header to choose.
+// instructions without SIMD: for in-order cores, the default on ARM's M profile, Cortex-M); 0:
+// activations coefficient-major and weights transposed, every step a loop over the rows of a
+// layer that compilers vectorise (SSE2: 4 float rows per instruction; the default elsewhere).
+// The same operations in the same order, so the same results. Define it before the first
+// generated header to choose.
 #ifndef HION_CODEGEN_BLOCKED_LAYERS
 #if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
 #define HION_CODEGEN_BLOCKED_LAYERS 1
@@ -1078,27 +1184,65 @@ struct Output {
     out_ += SumLine("    Scalar y[" + nn + "] = {", values, ", ", "};");
     out_ += "    store(r, y);\n";
     out_ += "  }\n}\n\n";
+  }
 
-    // The one-row-at-a-time form (HION_CODEGEN_BLOCKED_LAYERS 0), into an array.
-    out_ += "// y = W x + b on series of " + nn + " coefficient(s), one row at a time into y (the form for\n"
-            "// out-of-order cores, HION_CODEGEN_BLOCKED_LAYERS 0), one accumulator per coefficient.\n";
-    out_ += "template <std::size_t Out, std::size_t In>\n";
-    out_ += "inline void LinearInto(const Scalar (&w)[Out * In], const Scalar (&b)[Out],\n"
-            "                       const Scalar (&x)[In][" + nn + "], Scalar (&y)[Out][" + nn +
+  // The host form's y = W x + b for layers of `rows` (padded) rows, coefficient-major: one
+  // overload per size, with one accumulator per row written out, so that the compiler keeps
+  // them in vector registers (a loop over an accumulator array goes through memory); rows in
+  // groups of at most 5 vectors.
+  void HostLinearHelper(int rows) {
+    const int lanes = opt_.scalar == ScalarType::kFloat ? 4 : 2;
+    const int group = 5 * lanes;
+    const std::string rs = Str(rows);
+    out_ += "// y = W x + b on series of N coefficients, coefficient-major (x[m][c], y[m][r]), for layers\n"
+            "// of " + rs + " rows (padding included): wt is W transposed, wt[c * " + rs + " + r] = W[r][c], and\n"
+            "// b the bias, both with zeros in padding rows; x holds In inputs (and maybe padding).\n"
+            "// Every sum runs over the inputs in order, as in the template model, and the bias comes\n"
+            "// last (on the value, m = 0). One accumulator per row (in registers: a loop over an\n"
+            "// array of them goes through memory), rows in groups of up to 5 SIMD vectors.\n";
+    out_ += "template <std::size_t In, std::size_t N, std::size_t InPadded>\n";
+    out_ += "inline void LinearColumns(const Scalar (&wt)[In * " + rs + "], const Scalar (&b)[" + rs +
+            "],\n                          const Scalar (&x)[N][InPadded], Scalar (&y)[N][" + rs +
             "]) noexcept {\n";
-    out_ += "  for (std::size_t r = 0; r < Out; ++r) {\n";
-    out_ += "    const Scalar* row = w + r * In;\n";
-    for (int m = 0; m < coefficients; ++m)
-      out_ += "    Scalar a" + Str(m) + " = row[0] * x[0][" + Str(m) + "];\n";
-    out_ += "    for (std::size_t c = 1; c < In; ++c) {\n";
-    out_ += "      const Scalar wc = row[c];\n";
-    for (int m = 0; m < coefficients; ++m)
-      out_ += "      a" + Str(m) + " += wc * x[c][" + Str(m) + "];\n";
-    out_ += "    }\n";
-    out_ += "    y[r][0] = a0 + b[r];\n";
-    for (int m = 1; m < coefficients; ++m)
-      out_ += "    y[r][" + Str(m) + "] = a" + Str(m) + ";\n";
-    out_ += "  }\n}\n\n";
+    out_ += "  static_assert(In >= 1 && In <= InPadded, \"x holds fewer inputs than W has columns\");\n";
+    out_ += "  for (std::size_t m = 0; m < N; ++m) {\n";
+    out_ += "    const Scalar (&xm)[InPadded] = x[m];\n";
+    out_ += "    Scalar (&ym)[" + rs + "] = y[m];\n";
+    for (int r0 = 0; r0 < rows; r0 += group) {
+      const int r1 = std::min(rows, r0 + group);
+      const auto acc = [&](int r) { return "a" + Str(r - r0); };
+      out_ += "    {  // rows " + Str(r0) + " to " + Str(r1 - 1) + "\n";
+      std::vector<std::string> inits;
+      for (int r = r0; r < r1; ++r) inits.push_back(acc(r) + " = wt[" + Str(r) + "] * xm[0]");
+      out_ += SumLine("      Scalar ", inits, ", ", ";");
+      out_ += "      for (std::size_t c = 1; c < In; ++c) {\n";
+      out_ += "        const Scalar* w = wt + c * " + rs + ";\n";
+      out_ += "        const Scalar xc = xm[c];\n";
+      std::vector<std::string> steps;
+      for (int r = r0; r < r1; ++r) steps.push_back(acc(r) + " += w[" + Str(r) + "] * xc;");
+      out_ += Statements("        ", steps);
+      out_ += "      }\n";
+      std::vector<std::string> stores;
+      for (int r = r0; r < r1; ++r) stores.push_back("ym[" + Str(r) + "] = " + acc(r) + ";");
+      out_ += Statements("      ", stores);
+      out_ += "    }\n";
+    }
+    out_ += "  }\n";
+    out_ += "  for (std::size_t r = 0; r < " + rs + "; ++r) y[0][r] += b[r];\n";
+    out_ += "}\n\n";
+  }
+
+  // Statements on lines of at most 100 columns, each line starting with `indent`.
+  static std::string Statements(const std::string& indent, const std::vector<std::string>& items) {
+    std::string out, line = indent;
+    for (const std::string& item : items) {
+      if (line.size() > indent.size() && line.size() + 1 + item.size() > 100) {
+        out += line + "\n";
+        line = indent;
+      }
+      line += (line.size() > indent.size() ? " " : "") + item;
+    }
+    return line.size() > indent.size() ? out + line + "\n" : out;
   }
 
   // `head` items joined by `sep` and `tail`, wrapped before an item where a line would pass
@@ -1181,6 +1325,39 @@ struct Output {
             "};\n";
   }
 
+  // Rows of a host-form layer: `rows` rounded up to a multiple of a 16-byte SIMD vector (4
+  // floats, 2 doubles), so that a loop over them leaves none for scalar code; fewer rows than
+  // a vector holds (a network's output) stay scalar, unpadded.
+  int Padded(int rows) const {
+    const int lanes = opt_.scalar == ScalarType::kFloat ? 4 : 2;
+    return rows < lanes ? rows : (rows + lanes - 1) / lanes * lanes;
+  }
+
+  // The weights of `layer` transposed (in x out: wt[c * out + r] = W[r][c]) and padded with zero
+  // rows to Padded(out), for the host form; with padding, the bias padded too (name + "P").
+  void HostLayerArrays(const std::string& weight_name, const std::string& bias_name,
+                       const Layer& layer) {
+    const int rows = Padded(layer.out);
+    const auto literal = [&](double v) {
+      return HexFloat(ToScalar(v, opt_.scalar)) + Suffix(opt_.scalar);
+    };
+    const auto weight = [&](int r, int c) {
+      return layer.weight[static_cast<std::size_t>(r) * static_cast<std::size_t>(layer.in) +
+                          static_cast<std::size_t>(c)];
+    };
+    std::vector<std::string> items;
+    for (int c = 0; c < layer.in; ++c)
+      for (int r = 0; r < rows; ++r) items.push_back(literal(r < layer.out ? weight(r, c) : 0.0));
+    out_ += "alignas(16) inline constexpr Scalar " + weight_name + "[" + Str(layer.in) + " * " +
+            Str(rows) + "] = {\n" + Wrap(items, "    ") + "};\n";
+    if (rows == layer.out) return;
+    items.clear();
+    for (int r = 0; r < rows; ++r)
+      items.push_back(literal(r < layer.out ? layer.bias[static_cast<std::size_t>(r)] : 0.0));
+    out_ += "alignas(16) inline constexpr Scalar " + bias_name + "P[" + Str(rows) + "] = {\n" +
+            Wrap(items, "    ") + "};\n";
+  }
+
   void Network(const std::string& prefix, const std::string& title, const train::NetworkSpec& net,
                int in, int out, const std::vector<double>& params, int coefficients,
                bool time_input) {
@@ -1200,17 +1377,26 @@ struct Output {
                   Str(layer.out) + " * " + Str(layer.in), layer.weight);
       WeightArray("k" + prefix + "B" + Str(static_cast<long long>(l)), Str(layer.out), layer.bias);
     }
+    out_ += "#if !HION_CODEGEN_BLOCKED_LAYERS\n";
+    out_ += "// The same weights transposed, in x out (column c of W contiguous), rows padded with zeros to\n"
+            "// a multiple of a 16-byte vector (and the bias with them, ...P), for the host form.\n";
+    std::vector<std::string> host_bias;  // the bias each layer's host form reads
+    for (std::size_t l = 0; l < layers.size(); ++l) {
+      const std::string bias = "k" + prefix + "B" + Str(static_cast<long long>(l));
+      HostLayerArrays("k" + prefix + "W" + Str(static_cast<long long>(l)) + "T", bias, layers[l]);
+      host_bias.push_back(Padded(layers[l].out) == layers[l].out ? bias : bias + "P");
+    }
+    out_ += "#endif\n";
     const std::string nn = Str(coefficients);
-    const std::string wd = Str(net.width);
-    const std::string ew = Str(net.width / 2);
     out_ += "\n// The " + title + " on series of " + nn + " coefficient(s) (degree " +
             Str(coefficients - 1) + ").\n";
     // Two forms of the same operations in the same order (HION_CODEGEN_BLOCKED_LAYERS, see
-    // BlockedLayersSwitch()): each layer hands its finished rows to a lambda that applies the
+    // Preamble()): each layer hands its finished rows to a lambda that applies the
     // activation (and the skip connection) and stores them, so that on an in-order core no pass
     // over the whole layer follows (a step that would read what it writes, a residual block of
-    // depth 1, stays a separate pass); or, for out-of-order cores, which overlap independent
-    // rows better, the rows are stored and each activation is a pass over the layer.
+    // depth 1, stays a separate pass); or, for hosts with SIMD, the host form: activations
+    // coefficient-major ([coefficient][row], rows padded, see Padded()), the transposed weights,
+    // and every layer and activation a loop over rows that the compiler vectorises.
     const std::string lambda = "[&](std::size_t row, Scalar (&v)[" + nn + "]) noexcept {\n";
     const auto copy = [&](const std::string& indent, const std::string& to) {
       return indent + "for (std::size_t m = 0; m < " + nn + "; ++m) " + to + "[row][m] = v[m];\n";
@@ -1227,27 +1413,35 @@ struct Output {
       out_ += "inline void " + prefix + "Generator(const Scalar (&x)[" + Str(in) + "][" + nn +
               "], Scalar (&y)[" + Str(out) + "][" + nn + "]) noexcept {\n";
     }
-    out_ += "  Scalar h[" + wd + "][" + nn + "];\n";
     for (const bool fused : {true, false}) {
       out_ += fused ? "#if HION_CODEGEN_BLOCKED_LAYERS\n" : "#else\n";
-      const auto into = [&](const std::string& indent, int l, const std::string& from,
-                            const std::string& to) {
-        out_ += indent + "LinearInto(k" + prefix + "W" + Str(l) + ", k" + prefix + "B" + Str(l) +
-                ", " + from + ", " + to + ");\n";
+      // The host form: coefficient-major arrays ([coefficient][row]) and transposed weights.
+      const auto shape = [&](int rows) {
+        return fused ? "[" + Str(rows) + "][" + nn + "]" : "[" + nn + "][" + Str(Padded(rows)) + "]";
       };
+      const auto columns = [&](const std::string& indent, int l, const std::string& from,
+                               const std::string& to) {
+        out_ += indent + "LinearColumns<" + Str(layers[static_cast<std::size_t>(l)].in) + ">(k" +
+                prefix + "W" + Str(l) + "T, " + host_bias[static_cast<std::size_t>(l)] + ", " +
+                from + ", " + to + ");\n";
+      };
+      const std::string silu_all = fused ? "SiluRows" : "SiluColumns";
+      out_ += "  Scalar h" + shape(net.width) + ";\n";
       if (time_input && fused) {
         out_ += "  LinearTimeInput<" + nn + ">(k" + prefix + "W0, k" + prefix + "B0, x, " + lambda +
                 "    SiluLinearArgument(v);\n" + copy("    ", "h") + "  });\n";
       } else if (time_input) {
-        out_ += "  LinearTimeInputInto(k" + prefix + "W0, k" + prefix + "B0, x, h);\n";
-        out_ += "  for (auto& row : h) SiluLinearArgument(row);\n";
+        out_ += "  LinearTimeInputColumns(k" + prefix + "W0T, " + host_bias[0] + ", x, h);\n";
+        out_ += "  SiluLinearArgumentColumns(h);\n";
       } else if (fused) {
         linear("  ", 0, "x", "    Silu(v);\n" + copy("    ", "h"));
       } else {
-        into("  ", 0, "x", "h");
-        out_ += "  SiluRows(h);\n";
+        out_ += "  Scalar xc[" + nn + "][" + Str(in) + "];\n";
+        out_ += "  Transpose(x, xc);\n";
+        columns("  ", 0, "xc", "h");
+        out_ += "  SiluColumns(h);\n";
       }
-      if (net.blocks == 0) out_ += "  SiluRows(h);\n";
+      if (net.blocks == 0) out_ += "  " + silu_all + "(h);\n";
       int layer = 1;
       for (int b = 0; b < net.blocks; ++b) {
         const bool last_block = b + 1 == net.blocks;
@@ -1256,7 +1450,7 @@ struct Output {
         const bool into_h = fused && net.depth > 1;  // the last layer adds to h itself
         const int buffers = into_h ? std::min(2, net.depth - 1) : std::min(2, net.depth);
         for (int i = 0; i < buffers; ++i)
-          out_ += "    Scalar f" + Str(i) + "[" + wd + "][" + nn + "];\n";
+          out_ += "    Scalar f" + Str(i) + shape(net.width) + ";\n";
         std::string from = "h";
         for (int d = 0; d < net.depth; ++d, ++layer) {
           if (into_h && d + 1 == net.depth) {
@@ -1268,26 +1462,28 @@ struct Output {
             if (fused) {
               linear("    ", layer, from, "      Silu(v);\n" + copy("      ", to));
             } else {
-              into("    ", layer, from, to);
-              out_ += "    SiluRows(" + to + ");\n";
+              columns("    ", layer, from, to);
+              out_ += "    SiluColumns(" + to + ");\n";
             }
             from = to;
           }
         }
         if (!into_h) {
           out_ += "    AddTo(h, " + from + ");\n";
-          if (last_block) out_ += "    SiluRows(h);\n";
+          if (last_block) out_ += "    " + silu_all + "(h);\n";
         }
         out_ += "  }\n";
       }
-      out_ += "  Scalar e[" + ew + "][" + nn + "];\n";
+      out_ += "  Scalar e" + shape(net.width / 2) + ";\n";
       if (fused) {
         linear("  ", layer, "h", "    Silu(v);\n" + copy("    ", "e"));
         linear("  ", layer + 1, "e", copy("    ", "y"));
       } else {
-        into("  ", layer, "h", "e");
-        out_ += "  SiluRows(e);\n";
-        into("  ", layer + 1, "e", "y");
+        columns("  ", layer, "h", "e");
+        out_ += "  SiluColumns(e);\n";
+        out_ += "  Scalar z" + shape(out) + ";\n";
+        columns("  ", layer + 1, "e", "z");
+        out_ += "  Transpose(z, y);\n";
       }
     }
     out_ += "#endif\n";

@@ -4,7 +4,8 @@
 // a microcontroller, no static constructors) and the T-mano forward pass written out in
 // Taylor-mode arithmetic for exactly the requested degrees: the invariant mask, the state
 // generator, the Taylor operator (dividing by n!), the control definition F_u of the system and,
-// optionally, the co-state generator. It depends on <array>, <cmath>, <cstddef> and <cstdint>: no
+// optionally, the co-state generator. It depends on <array>, <cmath>, <cstddef>, <cstdint> and
+// <cstring> (std::memcpy for bit casts in float headers): no
 // heap, no exceptions, no RTTI, no iostream, no Eigen and no Hion runtime header, so firmware
 // users drop one file into their project.
 //
