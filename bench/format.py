@@ -283,13 +283,36 @@ def comparison_table(out, repo, inference):
     return "\n".join(lines) + "\n", summary
 
 
-def goals_table(inference, jacobian, comparison):
+def cortex_m_section(out):
+    """OUTDIR/cortex-m.md (bench/cortex-m/run.sh's table) and the M4F -O3 generated K = 2
+    instructions per FLOP (exp as one call) read from it, or ("", None)."""
+    path = os.path.join(out, "cortex-m.md")
+    if not os.path.exists(path):
+        return "", None
+    with open(path) as f:
+        text = f.read()
+    per_flop = None
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) > 7 and cells[0] == "M4F" and cells[1] == "O3" and cells[2].startswith("generated, x_h u_h"):
+            try:
+                per_flop = float(cells[7])
+            except ValueError:
+                pass
+    return "## Cortex-M (QEMU -icount; bench/cortex-m/run.sh)\n\n" + text, per_flop
+
+
+def goals_table(inference, jacobian, comparison, m4f_per_flop=None):
     lines = ["## Goals (issue #7)", "",
              "| goal | measured | bar | ratio | |", "|---|---|---|---|---|"]
     g = inference.get("generated/float/k2", {}).get("seconds")
     if g:
         lines.append(f"| generated float evaluation (k2) ≤ 0.5 µs | {g * 1e6:.3f} µs | 0.5 µs | "
                      f"{g / 0.5e-6:.2f} of the bar | {'met' if g <= 0.5e-6 else 'MISSED'} |")
+    if m4f_per_flop is not None:
+        lines.append(f"| ≤ 1.3 Cortex-M4F instructions per FLOP (generated float, K = 2, -O3; exp as one call) | "
+                     f"{m4f_per_flop:.2f} | 1.3 | {m4f_per_flop / 1.3:.2f} of the bar | "
+                     f"{'met' if m4f_per_flop <= 1.3 else 'MISSED'} |")
     nmpc = comparison.get("ideal-nmpc-0.5")
     hion = comparison.get("hion-0.5")
     if nmpc and hion:
@@ -325,7 +348,8 @@ def main():
     lm_md = lm_table(out)
     times_md = training_times_table(repo)
     cmp_md, comparison = comparison_table(out, repo, inference)
-    goals_md = goals_table(inference, jacobian, comparison)
+    cortex_m_md, m4f_per_flop = cortex_m_section(out)
+    goals_md = goals_table(inference, jacobian, comparison, m4f_per_flop)
     with open("/proc/loadavg") as f:
         load_end = " ".join(f.read().split()[:3])
     goals_md += f"\nLoad average at the end of the run: {load_end}.\n"
@@ -336,6 +360,8 @@ def main():
             with open(os.path.join(out, name + ".md"), "w") as f:
                 f.write(md)
             sections.append((name, md))
+    if cortex_m_md:
+        sections.append(("cortex-m", cortex_m_md))
     # machine first, then goals, the rest in the order above
     text = "# Hion benchmarks\n\n" + "\n".join(md for _, md in sections)
     with open(os.path.join(out, "BENCH.md"), "w") as f:

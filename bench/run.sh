@@ -14,8 +14,9 @@
 #               valgrind cannot run AVX-512 code, so callgrind is skipped with -march=native)
 #   REPS        Google Benchmark repetitions; medians are reported [10]
 #   MIN_TIME    --benchmark_min_time per repetition, seconds [0.2]
-#   SECTIONS    any of: inference callgrind jacobian lm comparison [all; callgrind only with
-#               valgrind installed]
+#   SECTIONS    any of: inference callgrind jacobian lm comparison cortex-m [all; callgrind
+#               only with valgrind installed, cortex-m only with arm-none-eabi-g++ and
+#               qemu-system-arm (scripts/install-deps.sh --cross): bench/cortex-m/run.sh]
 #   WIDTHS      widths of the LM sweep [16,20,32,48]     POINTS   point counts [250,500,1000,2000]
 #   LM_ITERATIONS  LM iterations per sweep entry [3]
 #   DURATION    seconds of the comparison scenario simulated [20, the full scenario]
@@ -42,6 +43,9 @@ min_time=${MIN_TIME:-0.2}
 default_sections="inference jacobian lm comparison"
 if command -v valgrind >/dev/null && [[ "$arch_flags" != *native* && "$arch_flags" != *avx512* ]]; then
   default_sections="inference callgrind jacobian lm comparison"
+fi
+if command -v arm-none-eabi-g++ >/dev/null && command -v qemu-system-arm >/dev/null; then
+  default_sections="$default_sections cortex-m"
 fi
 sections=${SECTIONS:-$default_sections}
 widths=${WIDTHS:-16,20,32,48}
@@ -134,6 +138,12 @@ json.dump(s, open(sys.argv[2], "w"), indent=1)
 EOF
   "$build/sim/hion-sim" "$scenario" -o "$out/comparison" --repo "$repo" >&2
   python3 "$repo/examples/experiments/table1.py" "$out/comparison/metrics.json" > "$out/TABLE1.md"
+fi
+
+if has cortex-m; then
+  echo "run.sh: Cortex-M4F/M7 under QEMU (bench/cortex-m/run.sh)" >&2
+  "$here/cortex-m/run.sh" --host-build "$build" --output "$out/cortex-m.md" >&2
+  cp "$build/bench/cortex-m/results.txt" "$out/cortex-m.txt"
 fi
 
 python3 "$here/format.py" "$out" --repo "$repo"
