@@ -353,6 +353,42 @@ inline bool WriterOmits(const std::string& path, const Json& value) {
          value.is_number() && value.get<double>() == 1.0;
 }
 
+// ---------------------------------------------------------------------------------------------
+// A reader of the trainer's formats (ParseWeightsFile, ParseTrainingConfig) on `document`:
+// true when it accepts, into *out. A rejection must carry a message naming a field ("path: ...")
+// and leave *out as it was (it starts as `sentinel`).
+template <class T, class Parse>
+bool ReadOrCheckRejection(const Json& document, Parse parse, const T& sentinel, T* out,
+                          std::string* error) {
+  *out = sentinel;
+  if (parse(document, out, error)) return true;
+  HION_FUZZ_CHECK(!error->empty(), "rejected without a message");
+  HION_FUZZ_CHECK(error->find(": ") != std::string::npos, "message names no field: " + *error);
+  HION_FUZZ_CHECK(Same(*out, sentinel), "a rejected input changed the output");
+  return false;
+}
+
+// What the writer makes of an accepted `value`: keeps every field `document` gave (but those
+// WriterOmits names), and write -> format -> parse -> read gives `value` again bit for bit, and
+// the same bytes when written once more.
+template <class T, class Parse, class ToJson>
+void CheckWriteReadWrite(const Json& document, const T& value, Parse parse, ToJson to_json) {
+  std::string error;
+  const Json written = to_json(value);
+  const std::string lost = Uncovered(written, document, "", WriterOmits);
+  HION_FUZZ_CHECK(lost.empty(), "the writer does not say what the file said: " + lost);
+  std::string text;
+  HION_FUZZ_CHECK(train::FormatJson(written, &text, &error), "cannot format: " + error);
+  Json reread;
+  HION_FUZZ_CHECK(train::ParseJsonText(text, &reread, &error), "written text: " + error);
+  T back;
+  HION_FUZZ_CHECK(parse(reread, &back, &error), "the written text is rejected: " + error + "\n" + text);
+  HION_FUZZ_CHECK(Same(value, back), "write -> read changes the value:\n" + text);
+  std::string again;
+  HION_FUZZ_CHECK(train::FormatJson(to_json(back), &again, &error), error);
+  HION_FUZZ_CHECK(again == text, "write -> read -> write changes the bytes");
+}
+
 }  // namespace hion::fuzz
 
 #endif  // HION_FUZZ_FUZZ_COMMON_H_

@@ -28,30 +28,12 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
   Json document;
   if (!fuzz::CheckJsonText(fuzz::Text(data, size), &document)) return 0;
 
-  const train::TrainingConfig sentinel = Sentinel();
-  train::TrainingConfig config = sentinel;
+  train::TrainingConfig config;
   std::string error;
-  if (!train::ParseTrainingConfig(document, &config, &error)) {
-    HION_FUZZ_CHECK(!error.empty(), "rejected without a message");
-    HION_FUZZ_CHECK(error.find(": ") != std::string::npos, "message names no field: " + error);
-    HION_FUZZ_CHECK(fuzz::Same(config, sentinel), "a rejected config changed the output");
+  if (!fuzz::ReadOrCheckRejection(document, train::ParseTrainingConfig, Sentinel(), &config, &error))
     return 0;
-  }
   fuzz::CheckConfig(config);
-
-  const Json written = train::TrainingConfigToJson(config);
-  const std::string lost = fuzz::Uncovered(written, document, "", fuzz::WriterOmits);
-  HION_FUZZ_CHECK(lost.empty(), "the writer does not say what the file said: " + lost);
-  std::string text;
-  HION_FUZZ_CHECK(train::FormatJson(written, &text, &error), "cannot format: " + error);
-  Json reread;
-  HION_FUZZ_CHECK(train::ParseJsonText(text, &reread, &error), "written text: " + error);
-  train::TrainingConfig back;
-  HION_FUZZ_CHECK(train::ParseTrainingConfig(reread, &back, &error),
-                  "the written config is rejected: " + error + "\n" + text);
-  HION_FUZZ_CHECK(fuzz::Same(config, back), "write -> read changes the config:\n" + text);
-  std::string again;
-  HION_FUZZ_CHECK(train::FormatJson(train::TrainingConfigToJson(back), &again, &error), error);
-  HION_FUZZ_CHECK(again == text, "write -> read -> write changes the bytes");
+  fuzz::CheckWriteReadWrite(document, config, train::ParseTrainingConfig,
+                            train::TrainingConfigToJson);
   return 0;
 }

@@ -30,15 +30,10 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
   Json document;
   if (!fuzz::CheckJsonText(fuzz::Text(data, size), &document)) return 0;
 
-  const train::WeightsFile sentinel = Sentinel();
-  train::WeightsFile weights = sentinel;
+  train::WeightsFile weights;
   std::string error;
-  if (!train::ParseWeightsFile(document, &weights, &error)) {
-    HION_FUZZ_CHECK(!error.empty(), "rejected without a message");
-    HION_FUZZ_CHECK(error.find(": ") != std::string::npos, "message names no field: " + error);
-    HION_FUZZ_CHECK(fuzz::Same(weights, sentinel), "a rejected file changed the output");
+  if (!fuzz::ReadOrCheckRejection(document, train::ParseWeightsFile, Sentinel(), &weights, &error))
     return 0;
-  }
   fuzz::CheckWeightsFile(weights);
 
   // The provenance config is a config: the config reader agrees.
@@ -49,19 +44,6 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
   HION_FUZZ_CHECK(fuzz::Same(config, weights.provenance.config),
                   "the two readers read provenance.config differently");
 
-  const Json written = train::WeightsFileToJson(weights);
-  const std::string lost = fuzz::Uncovered(written, document, "", fuzz::WriterOmits);
-  HION_FUZZ_CHECK(lost.empty(), "the writer does not say what the file said: " + lost);
-  std::string text;
-  HION_FUZZ_CHECK(train::FormatJson(written, &text, &error), "cannot format: " + error);
-  Json reread;
-  HION_FUZZ_CHECK(train::ParseJsonText(text, &reread, &error), "written text: " + error);
-  train::WeightsFile back;
-  HION_FUZZ_CHECK(train::ParseWeightsFile(reread, &back, &error),
-                  "the written file is rejected: " + error + "\n" + text);
-  HION_FUZZ_CHECK(fuzz::Same(weights, back), "write -> read changes the weights:\n" + text);
-  std::string again;
-  HION_FUZZ_CHECK(train::FormatJson(train::WeightsFileToJson(back), &again, &error), error);
-  HION_FUZZ_CHECK(again == text, "write -> read -> write changes the bytes");
+  fuzz::CheckWriteReadWrite(document, weights, train::ParseWeightsFile, train::WeightsFileToJson);
   return 0;
 }

@@ -6,10 +6,10 @@
 #
 # Two roles, like examples/firmware-smoke:
 #  - cross build (a project of its own; what run.sh configures), with a host hion-codegen:
-#      cmake -S bench/cortex-m -B /tmp/bench-m4f -G Ninja \
+#      cmake -S bench/cortex-m -B build-bench-m4f -G Ninja \
 #            -DCMAKE_TOOLCHAIN_FILE=$PWD/toolchains/arm-cortex-m4f.cmake \
 #            -DHION_CODEGEN_EXECUTABLE=$PWD/build/codegen/hion-codegen [-DCMAKE_BUILD_TYPE=O2]
-#      cmake --build /tmp/bench-m4f && toolchains/qemu-run.sh /tmp/bench-m4f/bench_generated_tick.elf
+#      cmake --build build-bench-m4f && toolchains/qemu-run.sh build-bench-m4f/bench_generated_tick.elf
 #    Build types: Release (-O3, the default), O2 (-O2, defined here), MinSizeRel (-Os).
 #  - inside the host build (bench/CMakeLists.txt adds it), with -DHION_BENCH_CORTEX_M_TESTS=ON:
 #    the same source as host programs, and the cross sub-build as CTest fixtures (label

@@ -3,9 +3,9 @@
 #
 # Two roles:
 #  - cross build (a project of its own):
-#      cmake -S examples/firmware-smoke -B /tmp/smoke-m4f -G Ninja \
+#      cmake -S examples/firmware-smoke -B build-smoke-m4f -G Ninja \
 #            -DCMAKE_TOOLCHAIN_FILE=$PWD/toolchains/arm-cortex-m4f.cmake
-#      cmake --build /tmp/smoke-m4f && ctest --test-dir /tmp/smoke-m4f
+#      cmake --build build-smoke-m4f && ctest --test-dir build-smoke-m4f
 #  - inside the host build (tests/CMakeLists.txt adds it): the host program firmware_smoke_host
 #    and the CTest fixtures that cross-build this directory for m4f and m7 and compare.
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
