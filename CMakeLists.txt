@@ -47,13 +47,19 @@ if(HION_BUILD_TESTS)
   enable_testing()  # before any folder that registers tests (examples/ does too)
 endif()
 
+# Libraries, each after those it uses (docs/architecture.md): runtime <- model <- codegen;
+# runtime <- sim; with Ceres: runtime <- ocp <- trainer (+ model); ocp <- baselines;
+# sim + baselines + trainer <- experiments.
 add_subdirectory(runtime)
+add_subdirectory(model)
+add_subdirectory(codegen)
+add_subdirectory(sim)
 if(HION_WITH_CERES)
+  add_subdirectory(ocp)
   add_subdirectory(trainer)
-  add_subdirectory(codegen)
   add_subdirectory(baselines)
+  add_subdirectory(experiments)
 endif()
-add_subdirectory(sim)  # after trainer/: hion-sim needs hion::trainer
 if(HION_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

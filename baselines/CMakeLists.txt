@@ -2,5 +2,5 @@
 add_library(hion_baselines INTERFACE)
 add_library(hion::baselines ALIAS hion_baselines)
 target_include_directories(hion_baselines INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hion_baselines INTERFACE hion::runtime hion::trainer hion::sim)
+target_link_libraries(hion_baselines INTERFACE hion::runtime hion::ocp)
 include(${CMAKE_CURRENT_SOURCE_DIR}/pinc.cmake OPTIONAL)

@@ -13,7 +13,7 @@
 #include "hion/initialization.h"
 #include "hion/train/collocation.h"
 #include "hion/train/pmp_cost.h"
-#include "hion/train/systems.h"
+#include "hion/model/systems.h"
 
 namespace {
 
@@ -33,13 +33,13 @@ struct Fixture {
     params.resize(static_cast<std::size_t>(model.num_params()));
     InitializeUniform(model.state_generator(), 1, params.data());
     InitializeUniform(model.costate_generator(), 2, params.data() + model.costate_offset());
-    ProblemSpec p;
+    model::ProblemSpec p;
     p.horizon = 2.5;
     p.cost.referenced = {0};
-    p.sampling.observed = {{Distribution::Kind::kUniform, -5, 5}, {Distribution::Kind::kNormal, 0, 1}};
-    p.sampling.reference_noise = {{Distribution::Kind::kNormal, 0, 1}};
+    p.sampling.observed = {{model::Distribution::Kind::kUniform, -5, 5}, {model::Distribution::Kind::kNormal, 0, 1}};
+    p.sampling.reference_noise = {{model::Distribution::Kind::kNormal, 0, 1}};
     points = DrawCollocationPoints<2, 1>(p, 64, 3);
-    scales = PmpScales::For<Model>(ResidualWeights{}, 64);
+    scales = PmpScales::For<Model>(model::ResidualWeights{}, 64);
   }
 };
 

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "hion/train/json_io.h"
+#include "hion/model/formats.h"
 #include "hion/train/trainer.h"
 
 #ifndef HION_BENCH_VDP_COMPARE_WEIGHTS
@@ -86,9 +86,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hion-lm-iteration: --iterations, --width-points, --points-width must be positive\n");
     return 2;
   }
-  hion::train::TrainingConfig base;
+  hion::model::TrainingConfig base;
   std::string error;
-  if (!hion::train::LoadTrainingConfig(config_path, &base, &error)) {
+  if (!hion::model::LoadTrainingConfig(config_path, &base, &error)) {
     std::fprintf(stderr, "hion-lm-iteration: %s\n", error.c_str());
     return 1;
   }
@@ -101,10 +101,10 @@ int main(int argc, char** argv) {
       runs.emplace_back(points_width, p);
 
   for (const auto& [width, points] : runs) {
-    hion::train::TrainingConfig config = base;
+    hion::model::TrainingConfig config = base;
     config.state_network.width = config.costate_network.width = width;
-    hion::train::StageSpec stage;
-    stage.solver = hion::train::StageSpec::Solver::kLevenbergMarquardt;
+    hion::model::StageSpec stage;
+    stage.solver = hion::model::StageSpec::Solver::kLevenbergMarquardt;
     stage.rounds = 1;
     stage.iterations = iterations;
     stage.points = points;
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
     std::string report;
     hion::train::TrainingObserver observer;
     observer.on_solve_report = [&](const std::string& r) { report = r; };
-    hion::train::WeightsFile out;
+    hion::model::WeightsFile out;
     const auto start = std::chrono::steady_clock::now();
     if (!hion::train::Train(config, state, "", observer, &out, &error)) {
       std::fprintf(stderr, "hion-lm-iteration: width %d, %d points: %s\n", width, points, error.c_str());

@@ -1,10 +1,10 @@
 # hion-codegen — weights JSON -> one self-contained C++17 controller header (docs/codegen.md).
 #
-# Links hion::trainer for the validating weights-file reader (trainer/src/json_io.cpp).
+# Needs the model layer only (the weights reader, the systems registry): no Ceres.
 add_library(hion_codegen STATIC src/generator.cpp src/expression.cpp)
 add_library(hion::codegen_library ALIAS hion_codegen)
 target_include_directories(hion_codegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hion_codegen PUBLIC hion::trainer)
+target_link_libraries(hion_codegen PUBLIC hion::model)
 target_compile_options(hion_codegen PRIVATE -Wall -Wextra)
 
 add_executable(hion-codegen tools/hion_codegen.cpp)

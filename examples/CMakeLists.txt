@@ -1,4 +1,2 @@
 add_subdirectory(plan)
-if(HION_WITH_CERES)
-  add_subdirectory(firmware)  # needs hion-codegen for its controller header
-endif()
+add_subdirectory(firmware)  # hion-codegen makes its controller header (no Ceres needed)

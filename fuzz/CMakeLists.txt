@@ -10,12 +10,12 @@
 # (regressions/<name>/) as the CTest tests fuzz_regressions_<name>.
 #
 # With HION_FUZZ=ON (clang only, checked at the top level): the libFuzzer binaries fuzz_<name>,
-# built with -fsanitize=fuzzer,address,undefined. The code under test (json_io.cpp and the
-# generator) is compiled here, into hion_fuzz_parsers, with the same instrumentation: the regular
-# hion::trainer would be neither instrumented nor free of Ceres, which these sources do not need.
+# built with -fsanitize=fuzzer,address,undefined. The code under test (the model's formats and the
+# generator) is compiled here, into hion_fuzz_parsers, with the same instrumentation (the regular
+# hion::model and hion::codegen_library are not instrumented).
 set(HION_FUZZ_TARGETS weights config codegen)
 
-if(HION_BUILD_TESTS AND TARGET hion::trainer AND TARGET hion::codegen_library)
+if(HION_BUILD_TESTS AND TARGET hion::codegen_library)
   add_executable(fuzz_regressions replay_main.cpp)
   target_compile_options(fuzz_regressions PRIVATE -Wall -Wextra)
   foreach(name IN LISTS HION_FUZZ_TARGETS)
@@ -41,11 +41,11 @@ if(HION_FUZZ)
   set(_fuzz_compile -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                     -fno-omit-frame-pointer -g -UNDEBUG)
   add_library(hion_fuzz_parsers STATIC
-    ${PROJECT_SOURCE_DIR}/trainer/src/json_io.cpp
+    ${PROJECT_SOURCE_DIR}/model/src/formats.cpp
     ${PROJECT_SOURCE_DIR}/codegen/src/generator.cpp
     ${PROJECT_SOURCE_DIR}/codegen/src/expression.cpp)
   target_include_directories(hion_fuzz_parsers PUBLIC
-    ${PROJECT_SOURCE_DIR}/trainer/include ${PROJECT_SOURCE_DIR}/codegen/include)
+    ${PROJECT_SOURCE_DIR}/model/include ${PROJECT_SOURCE_DIR}/codegen/include)
   target_link_libraries(hion_fuzz_parsers PUBLIC hion::runtime nlohmann_json::nlohmann_json)
   target_compile_options(hion_fuzz_parsers PUBLIC ${_fuzz_compile})
   foreach(name IN LISTS HION_FUZZ_TARGETS)

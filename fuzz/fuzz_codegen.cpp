@@ -136,7 +136,7 @@ void CheckHexLiterals(const std::vector<std::string>& lines) {
 // Whether every number the header writes in the generated scalar is finite in it: the state
 // generator's parameters (and the co-state generator's when generated), the horizon, the system's
 // constants and the constants folded into F_u (all of them: a conservative "may fail").
-bool Representable(const train::WeightsFile& w, const codegen::SystemModel& model,
+bool Representable(const model::WeightsFile& w, const codegen::SystemModel& model,
                    const codegen::Options& options) {
   const auto ok = [&](double v) {
     return options.scalar == codegen::ScalarType::kFloat ? std::fabs(v) <= FLT_MAX
@@ -158,9 +158,9 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
   const std::string text = fuzz::Text(data, size);
   Json document;
   std::string error;
-  if (!train::ParseJsonText(text, &document, &error)) return 0;
-  train::WeightsFile weights;
-  if (!train::ParseWeightsFile(document, &weights, &error)) return 0;  // hion-codegen stops here
+  if (!model::ParseJsonText(text, &document, &error)) return 0;
+  model::WeightsFile weights;
+  if (!model::ParseWeightsFile(document, &weights, &error)) return 0;  // hion-codegen stops here
 
   const int knob = weights.provenance.iterations;
   codegen::Options options;
@@ -174,8 +174,8 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
   options.source_sha256 = codegen::Sha256Hex(text);
 
   codegen::SystemModel model;
-  const bool known = train::DispatchSystem(weights.problem.system, [&](auto system) {
-    train::ApplyConstants(weights.problem.constants, &system);
+  const bool known = model::DispatchSystem(weights.problem.system, [&](auto system) {
+    model::ApplyConstants(weights.problem.constants, &system);
     model = codegen::DescribeSystem(system);
   });
   HION_FUZZ_CHECK(known, "the reader accepted a system the generator does not know");
@@ -256,11 +256,11 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
 
   // The same weights, read back from the writer's text, give the same bytes.
   std::string written;
-  HION_FUZZ_CHECK(train::FormatJson(train::WeightsFileToJson(weights), &written, &error), error);
+  HION_FUZZ_CHECK(model::FormatJson(model::WeightsFileToJson(weights), &written, &error), error);
   Json reread;
-  train::WeightsFile back;
-  HION_FUZZ_CHECK(train::ParseJsonText(written, &reread, &error) &&
-                      train::ParseWeightsFile(reread, &back, &error),
+  model::WeightsFile back;
+  HION_FUZZ_CHECK(model::ParseJsonText(written, &reread, &error) &&
+                      model::ParseWeightsFile(reread, &back, &error),
                   "the written weights are rejected: " + error);
   std::string again;
   HION_FUZZ_CHECK(codegen::GenerateHeader(back, options, &again, &error), error);

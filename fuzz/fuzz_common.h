@@ -22,9 +22,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hion/train/json_io.h"
-#include "hion/train/spec.h"
-#include "hion/train/systems.h"
+#include "hion/model/formats.h"
+#include "hion/model/spec.h"
+#include "hion/model/systems.h"
 
 // The entry point's name: LLVMFuzzerTestOneInput for libFuzzer; fuzz_regressions compiles each
 // target with its own name so that all of them fit in one executable.
@@ -61,9 +61,9 @@ inline std::string Text(const std::uint8_t* data, std::size_t size) {
 
 inline bool Finite(double v) { return std::isfinite(v); }
 
-inline void CheckDistribution(const train::Distribution& d, const std::string& where) {
+inline void CheckDistribution(const model::Distribution& d, const std::string& where) {
   HION_FUZZ_CHECK(Finite(d.a) && Finite(d.b), where + ": non-finite distribution");
-  if (d.kind == train::Distribution::Kind::kUniform) {
+  if (d.kind == model::Distribution::Kind::kUniform) {
     HION_FUZZ_CHECK(d.a < d.b && Finite(d.b - d.a), where + ": uniform with lo >= hi");
   } else {
     HION_FUZZ_CHECK(d.b >= 0, where + ": normal with a negative deviation");
@@ -76,17 +76,17 @@ inline void CheckWeights(const std::vector<double>& w, std::size_t count,
   for (const double v : w) HION_FUZZ_CHECK(Finite(v) && v >= 0, where + ": bad weight");
 }
 
-inline void CheckProblem(const train::ProblemSpec& problem) {
-  const bool known = train::DispatchSystem(problem.system, [&](auto system) {
+inline void CheckProblem(const model::ProblemSpec& problem) {
+  const bool known = model::DispatchSystem(problem.system, [&](auto system) {
     using System = decltype(system);
     const std::size_t n = System::kStates, p = System::kPrimitives, m = System::kControls;
-    const auto defaults = train::DefaultConstants(system);
+    const auto defaults = model::DefaultConstants(system);
     HION_FUZZ_CHECK(problem.constants.size() == defaults.size(), "constants: wrong set");
     for (const auto& [name, value] : problem.constants) {
       HION_FUZZ_CHECK(defaults.count(name) == 1, "constants: unknown name " + name);
       HION_FUZZ_CHECK(Finite(value), "constants." + name + ": not finite");
     }
-    const train::CostSpec& cost = problem.cost;
+    const model::CostSpec& cost = problem.cost;
     HION_FUZZ_CHECK(cost.referenced.size() == 1, "this build: exactly one referenced state");
     for (const int index : cost.referenced)
       HION_FUZZ_CHECK(index >= 0 && static_cast<std::size_t>(index) < n, "referenced: range");
@@ -112,36 +112,36 @@ inline void CheckProblem(const train::ProblemSpec& problem) {
   HION_FUZZ_CHECK(known, "accepted an unknown system \"" + problem.system + "\"");
 }
 
-inline void CheckNetworks(const train::ProblemSpec& problem, const train::NetworkSpec& state,
-                          const train::NetworkSpec& costate) {
-  HION_FUZZ_CHECK(train::StateGeneratorParams(problem, state) > 0, "state network: no count");
-  HION_FUZZ_CHECK(train::CostateGeneratorParams(problem, costate) > 0,
+inline void CheckNetworks(const model::ProblemSpec& problem, const model::NetworkSpec& state,
+                          const model::NetworkSpec& costate) {
+  HION_FUZZ_CHECK(model::StateGeneratorParams(problem, state) > 0, "state network: no count");
+  HION_FUZZ_CHECK(model::CostateGeneratorParams(problem, costate) > 0,
                   "co-state network: no count");
 }
 
-inline void CheckConfig(const train::TrainingConfig& config) {
+inline void CheckConfig(const model::TrainingConfig& config) {
   CheckProblem(config.problem);
   CheckNetworks(config.problem, config.state_network, config.costate_network);
-  const train::ResidualWeights& w = config.weights;
+  const model::ResidualWeights& w = config.weights;
   for (const double v : {w.terminal_state, w.costate, w.terminal_costate, w.stationarity})
     HION_FUZZ_CHECK(Finite(v) && v >= 0, "residual_weights");
   HION_FUZZ_CHECK(!config.schedule.empty(), "empty schedule");
-  for (const train::StageSpec& s : config.schedule) {
-    HION_FUZZ_CHECK(s.rounds >= 1 && s.rounds <= train::kMaxRounds, "rounds");
-    HION_FUZZ_CHECK(s.iterations >= 1 && s.iterations <= train::kMaxIterations, "iterations");
-    HION_FUZZ_CHECK(s.points >= 1 && s.points <= train::kMaxPoints, "points");
+  for (const model::StageSpec& s : config.schedule) {
+    HION_FUZZ_CHECK(s.rounds >= 1 && s.rounds <= model::kMaxRounds, "rounds");
+    HION_FUZZ_CHECK(s.iterations >= 1 && s.iterations <= model::kMaxIterations, "iterations");
+    HION_FUZZ_CHECK(s.points >= 1 && s.points <= model::kMaxPoints, "points");
     HION_FUZZ_CHECK(s.time_power >= 1 && s.time_power <= 10, "time_power");
   }
-  HION_FUZZ_CHECK(config.threads >= 1 && config.threads <= train::kMaxThreads, "threads");
+  HION_FUZZ_CHECK(config.threads >= 1 && config.threads <= model::kMaxThreads, "threads");
   HION_FUZZ_CHECK(Finite(config.checkpoint_seconds) && config.checkpoint_seconds > 0,
                   "checkpoint_seconds");
 }
 
-inline void CheckWeightsFile(const train::WeightsFile& w) {
+inline void CheckWeightsFile(const model::WeightsFile& w) {
   CheckProblem(w.problem);
   CheckConfig(w.provenance.config);
-  const int state = train::StateGeneratorParams(w.problem, w.state_network);
-  const int costate = train::CostateGeneratorParams(w.problem, w.costate_network);
+  const int state = model::StateGeneratorParams(w.problem, w.state_network);
+  const int costate = model::CostateGeneratorParams(w.problem, w.costate_network);
   HION_FUZZ_CHECK(state > 0 && w.state_params.size() == static_cast<std::size_t>(state),
                   "state_generator.params: " + std::to_string(w.state_params.size()) +
                       " numbers for a count of " + std::to_string(state));
@@ -151,14 +151,14 @@ inline void CheckWeightsFile(const train::WeightsFile& w) {
   for (const double v : w.costate_params) HION_FUZZ_CHECK(Finite(v), "co-state param not finite");
   HION_FUZZ_CHECK(w.problem.system == w.provenance.config.problem.system,
                   "provenance names another system");
-  const auto same_net = [](const train::NetworkSpec& a, const train::NetworkSpec& b) {
+  const auto same_net = [](const model::NetworkSpec& a, const model::NetworkSpec& b) {
     return a.width == b.width && a.depth == b.depth && a.blocks == b.blocks;
   };
   HION_FUZZ_CHECK(same_net(w.state_network, w.provenance.config.state_network) &&
                       same_net(w.costate_network, w.provenance.config.costate_network),
                   "provenance records other architectures");
   HION_FUZZ_CHECK(w.provenance.iterations >= 0, "iterations < 0");
-  const train::ResidualReport& r = w.provenance.residuals;
+  const model::ResidualReport& r = w.provenance.residuals;
   for (const double v : {r.terminal_state, r.costate, r.terminal_costate, r.stationarity})
     HION_FUZZ_CHECK(Finite(v) && v >= 0, "residuals");
 }
@@ -176,12 +176,12 @@ inline bool Same(const std::vector<double>& a, const std::vector<double>& b) {
   return true;
 }
 
-inline bool Same(const train::Distribution& a, const train::Distribution& b) {
+inline bool Same(const model::Distribution& a, const model::Distribution& b) {
   return a.kind == b.kind && SameBits(a.a, b.a) && SameBits(a.b, b.b);
 }
 
-inline bool Same(const std::vector<train::Distribution>& a,
-                 const std::vector<train::Distribution>& b) {
+inline bool Same(const std::vector<model::Distribution>& a,
+                 const std::vector<model::Distribution>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (!Same(a[i], b[i])) return false;
@@ -189,7 +189,7 @@ inline bool Same(const std::vector<train::Distribution>& a,
   return true;
 }
 
-inline bool Same(const train::ProblemSpec& a, const train::ProblemSpec& b) {
+inline bool Same(const model::ProblemSpec& a, const model::ProblemSpec& b) {
   if (a.system != b.system || a.constants.size() != b.constants.size()) return false;
   for (auto i = a.constants.begin(), j = b.constants.begin(); i != a.constants.end(); ++i, ++j) {
     if (i->first != j->first || !SameBits(i->second, j->second)) return false;
@@ -201,19 +201,19 @@ inline bool Same(const train::ProblemSpec& a, const train::ProblemSpec& b) {
          Same(a.sampling.reference_noise, b.sampling.reference_noise);
 }
 
-inline bool Same(const train::NetworkSpec& a, const train::NetworkSpec& b) {
+inline bool Same(const model::NetworkSpec& a, const model::NetworkSpec& b) {
   return a.width == b.width && a.depth == b.depth && a.blocks == b.blocks;
 }
 
-inline bool Same(const train::TrainingConfig& a, const train::TrainingConfig& b) {
+inline bool Same(const model::TrainingConfig& a, const model::TrainingConfig& b) {
   if (a.schedule.size() != b.schedule.size()) return false;
   for (std::size_t i = 0; i < a.schedule.size(); ++i) {
-    const train::StageSpec &s = a.schedule[i], &t = b.schedule[i];
+    const model::StageSpec &s = a.schedule[i], &t = b.schedule[i];
     if (s.solver != t.solver || s.rounds != t.rounds || s.iterations != t.iterations ||
         s.points != t.points || !SameBits(s.time_power, t.time_power))
       return false;
   }
-  const train::ResidualWeights &w = a.weights, &v = b.weights;
+  const model::ResidualWeights &w = a.weights, &v = b.weights;
   return Same(a.problem, b.problem) && Same(a.state_network, b.state_network) &&
          Same(a.costate_network, b.costate_network) &&
          SameBits(w.terminal_state, v.terminal_state) && SameBits(w.costate, v.costate) &&
@@ -222,8 +222,8 @@ inline bool Same(const train::TrainingConfig& a, const train::TrainingConfig& b)
          SameBits(a.checkpoint_seconds, b.checkpoint_seconds);
 }
 
-inline bool Same(const train::WeightsFile& a, const train::WeightsFile& b) {
-  const train::Provenance &p = a.provenance, &q = b.provenance;
+inline bool Same(const model::WeightsFile& a, const model::WeightsFile& b) {
+  const model::Provenance &p = a.provenance, &q = b.provenance;
   return Same(a.problem, b.problem) && Same(a.state_network, b.state_network) &&
          Same(a.costate_network, b.costate_network) && Same(a.state_params, b.state_params) &&
          Same(a.costate_params, b.costate_params) && Same(p.config, q.config) &&
@@ -323,22 +323,22 @@ std::string Uncovered(const Json& written, const Json& given, const std::string&
 inline bool CheckJsonText(const std::string& text, Json* document) {
   Json j = Json::array({"untouched"});
   std::string error;
-  if (!train::ParseJsonText(text, &j, &error)) {
+  if (!model::ParseJsonText(text, &j, &error)) {
     HION_FUZZ_CHECK(!error.empty(), "ParseJsonText failed without a message");
     HION_FUZZ_CHECK(SameJson(j, Json::array({"untouched"})),
                     "a failed ParseJsonText changed its output to " + j.dump());
     return false;
   }
   std::string formatted;
-  HION_FUZZ_CHECK(train::FormatJson(j, &formatted, &error),
+  HION_FUZZ_CHECK(model::FormatJson(j, &formatted, &error),
                   "a parsed document does not format: " + error);
   HION_FUZZ_CHECK(!formatted.empty() && formatted.back() == '\n', "no final newline");
   Json again;
-  HION_FUZZ_CHECK(train::ParseJsonText(formatted, &again, &error),
+  HION_FUZZ_CHECK(model::ParseJsonText(formatted, &again, &error),
                   "FormatJson's output does not parse: " + error + "\n" + formatted);
   HION_FUZZ_CHECK(SameJson(j, again), "formatted text reads back differently:\n" + formatted);
   std::string twice;
-  HION_FUZZ_CHECK(train::FormatJson(again, &twice, &error), error);
+  HION_FUZZ_CHECK(model::FormatJson(again, &twice, &error), error);
   HION_FUZZ_CHECK(twice == formatted, "formatting is not a fixed point");
   *document = std::move(j);
   return true;
@@ -378,14 +378,14 @@ void CheckWriteReadWrite(const Json& document, const T& value, Parse parse, ToJs
   const std::string lost = Uncovered(written, document, "", WriterOmits);
   HION_FUZZ_CHECK(lost.empty(), "the writer does not say what the file said: " + lost);
   std::string text;
-  HION_FUZZ_CHECK(train::FormatJson(written, &text, &error), "cannot format: " + error);
+  HION_FUZZ_CHECK(model::FormatJson(written, &text, &error), "cannot format: " + error);
   Json reread;
-  HION_FUZZ_CHECK(train::ParseJsonText(text, &reread, &error), "written text: " + error);
+  HION_FUZZ_CHECK(model::ParseJsonText(text, &reread, &error), "written text: " + error);
   T back;
   HION_FUZZ_CHECK(parse(reread, &back, &error), "the written text is rejected: " + error + "\n" + text);
   HION_FUZZ_CHECK(Same(value, back), "write -> read changes the value:\n" + text);
   std::string again;
-  HION_FUZZ_CHECK(train::FormatJson(to_json(back), &again, &error), error);
+  HION_FUZZ_CHECK(model::FormatJson(to_json(back), &again, &error), error);
   HION_FUZZ_CHECK(again == text, "write -> read -> write changes the bytes");
 }
 

@@ -1,4 +1,4 @@
-// Fuzz target: the training-config reader (hion-config; trainer/include/hion/train/json_io.h),
+// Fuzz target: the training-config reader (hion-config; model/include/hion/model/formats.h),
 // from text as LoadTrainingConfig() reads it: ParseJsonText, then ParseTrainingConfig.
 //
 // Invariants besides "no crash, no sanitizer report" (fuzz_common.h): the JSON layer round-trips
@@ -14,11 +14,11 @@ namespace {
 using namespace hion;
 using hion::fuzz::Json;
 
-train::TrainingConfig Sentinel() {
-  train::TrainingConfig c;
+model::TrainingConfig Sentinel() {
+  model::TrainingConfig c;
   c.problem.system = "(sentinel)";
   c.seed = 0x5eed;
-  c.schedule.assign(3, train::StageSpec{});
+  c.schedule.assign(3, model::StageSpec{});
   return c;
 }
 
@@ -28,12 +28,12 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
   Json document;
   if (!fuzz::CheckJsonText(fuzz::Text(data, size), &document)) return 0;
 
-  train::TrainingConfig config;
+  model::TrainingConfig config;
   std::string error;
-  if (!fuzz::ReadOrCheckRejection(document, train::ParseTrainingConfig, Sentinel(), &config, &error))
+  if (!fuzz::ReadOrCheckRejection(document, model::ParseTrainingConfig, Sentinel(), &config, &error))
     return 0;
   fuzz::CheckConfig(config);
-  fuzz::CheckWriteReadWrite(document, config, train::ParseTrainingConfig,
-                            train::TrainingConfigToJson);
+  fuzz::CheckWriteReadWrite(document, config, model::ParseTrainingConfig,
+                            model::TrainingConfigToJson);
   return 0;
 }

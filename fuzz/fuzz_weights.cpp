@@ -1,4 +1,4 @@
-// Fuzz target: the weights-file reader (hion-weights; trainer/include/hion/train/json_io.h),
+// Fuzz target: the weights-file reader (hion-weights; model/include/hion/model/formats.h),
 // from text as LoadWeightsFile() reads it: ParseJsonText, then ParseWeightsFile.
 //
 // Invariants besides "no crash, no sanitizer report" (fuzz_common.h): the JSON layer round-trips
@@ -16,8 +16,8 @@ namespace {
 using namespace hion;
 using hion::fuzz::Json;
 
-train::WeightsFile Sentinel() {
-  train::WeightsFile w;
+model::WeightsFile Sentinel() {
+  model::WeightsFile w;
   w.problem.system = "(sentinel)";
   w.state_params = {1.0, -2.0};
   w.provenance.parent = "(sentinel)";
@@ -30,20 +30,20 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
   Json document;
   if (!fuzz::CheckJsonText(fuzz::Text(data, size), &document)) return 0;
 
-  train::WeightsFile weights;
+  model::WeightsFile weights;
   std::string error;
-  if (!fuzz::ReadOrCheckRejection(document, train::ParseWeightsFile, Sentinel(), &weights, &error))
+  if (!fuzz::ReadOrCheckRejection(document, model::ParseWeightsFile, Sentinel(), &weights, &error))
     return 0;
   fuzz::CheckWeightsFile(weights);
 
   // The provenance config is a config: the config reader agrees.
-  train::TrainingConfig config;
-  HION_FUZZ_CHECK(train::ParseTrainingConfig(document.at("provenance").at("config"), &config,
+  model::TrainingConfig config;
+  HION_FUZZ_CHECK(model::ParseTrainingConfig(document.at("provenance").at("config"), &config,
                                              &error),
                   "provenance.config is rejected as a config: " + error);
   HION_FUZZ_CHECK(fuzz::Same(config, weights.provenance.config),
                   "the two readers read provenance.config differently");
 
-  fuzz::CheckWriteReadWrite(document, weights, train::ParseWeightsFile, train::WeightsFileToJson);
+  fuzz::CheckWriteReadWrite(document, weights, model::ParseWeightsFile, model::WeightsFileToJson);
   return 0;
 }

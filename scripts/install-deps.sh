@@ -9,7 +9,7 @@
 set -euo pipefail
 
 core=(g++ clang cmake ninja-build pkg-config libeigen3-dev libceres-dev nlohmann-json3-dev
-      libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox)
+      libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3)
 cross=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm)
 
 want=("${core[@]}")

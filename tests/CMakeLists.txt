@@ -16,11 +16,11 @@ endfunction()
 hion_add_test(taylor_test Ceres::ceres)
 hion_add_test(tmano_test Ceres::ceres)
 hion_add_test(mlp_test Ceres::ceres)
-hion_add_test(hamiltonian_test Ceres::ceres)
+hion_add_test(hamiltonian_test hion::ocp)
 hion_add_test(receding_controller_test)
 hion_add_test(pmp_cost_test hion::trainer)
-hion_add_test(direct_transcription_test hion::trainer)
-hion_add_test(json_io_test hion::trainer GTest::gmock)
+hion_add_test(direct_transcription_test hion::ocp)
+hion_add_test(json_io_test hion::model GTest::gmock)
 hion_add_test(trainer_test hion::trainer)
 hion_add_test(evaluation_test hion::trainer)
 add_test(NAME hion_train_cli_same_bytes
@@ -30,7 +30,7 @@ add_test(NAME hion_train_cli_same_bytes
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_train_twice
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_train_twice.cmake)
 hion_add_test(shipped_weights_test hion::trainer)
-hion_add_test(hil_test hion::trainer)
+hion_add_test(hil_test hion::model)
 target_link_libraries(hil_test PRIVATE hion::sim)
 hion_add_controller(hil_vdp_compare_controller WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json
                     SCALAR float NAMESPACE vdp_compare HEADER vdp_compare_controller.hpp)
@@ -38,7 +38,7 @@ target_link_libraries(hil_test PRIVATE hil_vdp_compare_controller)
 foreach(t hil_test shipped_weights_test)
   target_compile_definitions(${t} PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
 endforeach()
-hion_add_test(no_heap_test Ceres::ceres)
+hion_add_test(no_heap_test hion::ocp)
 # The benchmarks' FLOP counter (header-only; bench/ itself is not built by default).
 hion_add_test(flop_counter_test)
 target_include_directories(flop_counter_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/include)
@@ -51,11 +51,6 @@ set(HION_STRICT_FLAGS -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror
 add_library(runtime_headers_strict OBJECT runtime_headers_strict.cpp)
 target_link_libraries(runtime_headers_strict PRIVATE hion::runtime)
 target_compile_options(runtime_headers_strict PRIVATE ${HION_STRICT_FLAGS})
-if(HION_WITH_CERES)
-  target_compile_definitions(runtime_headers_strict PRIVATE HION_STRICT_WITH_CERES)
-  target_include_directories(runtime_headers_strict SYSTEM PRIVATE
-    $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
-endif()
 
 # The same translation unit through clang++, when installed (Debian's clang package).
 find_program(HION_CLANGXX NAMES clang++ clang++-14)
@@ -63,15 +58,6 @@ if(HION_CLANGXX)
   get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
   set(_clang_args -std=c++17 -fsyntax-only ${HION_STRICT_FLAGS}
       -I${PROJECT_SOURCE_DIR}/runtime/include -isystem ${_eigen_inc})
-  if(HION_WITH_CERES)
-    get_target_property(_ceres_inc Ceres::ceres INTERFACE_INCLUDE_DIRECTORIES)
-    foreach(dir IN LISTS _ceres_inc)
-      if(NOT dir STREQUAL "/usr/include")  # a system dir as -isystem breaks #include_next
-        list(APPEND _clang_args -isystem ${dir})
-      endif()
-    endforeach()
-    list(APPEND _clang_args -DHION_STRICT_WITH_CERES)
-  endif()
   add_test(NAME runtime_headers_strict_clang
            COMMAND ${HION_CLANGXX} ${_clang_args} ${CMAKE_CURRENT_SOURCE_DIR}/runtime_headers_strict.cpp)
 else()
@@ -93,13 +79,13 @@ hion_add_test(pinc_test hion::pinc hion::sim)
 target_compile_definitions(pinc_test PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
 
 # Baselines of the paper's Table 1 (baselines/): ideal NMPC and SLMPC against their oracles.
-hion_add_test(baselines_test hion::baselines)
+hion_add_test(baselines_test hion::baselines hion::sim hion::model)
 target_compile_definitions(baselines_test PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
 
 # hion-sim (sim/, docs/experiments.md): the scenario reader's rejections, the tool's outputs
 # against independent checks (trapezoid J from the CSV, the double integrator's closed form).
 if(TARGET hion-sim)
-  hion_add_test(hion_sim_test hion::sim_scenarios)
+  hion_add_test(hion_sim_test hion::experiments)
   add_dependencies(hion_sim_test hion-sim)
   target_compile_definitions(hion_sim_test PRIVATE
     HION_SIM_EXE="$<TARGET_FILE:hion-sim>"
@@ -109,8 +95,8 @@ if(TARGET hion-sim)
 endif()
 
 # The comparison of Table 1, shortened (tests/data/scenarios/comparison-short.json).
-if(TARGET hion::sim_scenarios)
-  hion_add_test(comparison_test hion::sim_scenarios)
+if(TARGET hion::experiments)
+  hion_add_test(comparison_test hion::experiments)
   target_compile_definitions(comparison_test PRIVATE
     HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HION_SCENARIO_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/scenarios")
@@ -119,8 +105,8 @@ endif()
 # Fault-injection HIL (issue #6; sim/include/hion/sim/faults.h): the comparison scenario under
 # sensor noise, delay, dropouts, jitter, actuator saturation and NaN bursts; the sensor model
 # against a coasting plant; the "faults" scenario block; the training box of the "hion" kind.
-if(TARGET hion::sim_scenarios)
-  hion_add_test(fault_hil_test hion::sim_scenarios)
+if(TARGET hion::experiments)
+  hion_add_test(fault_hil_test hion::experiments)
   target_compile_definitions(fault_hil_test PRIVATE
     HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HION_SCENARIO_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/scenarios")
@@ -130,3 +116,14 @@ endif()
 # docs/rejected-inputs.md): one test per case (label `rejected`), training that diverges, and
 # training killed with SIGKILL and resumed to the same bytes.
 add_subdirectory(rejected)
+
+# The library layering of docs/architecture.md: every include and every internal:: name used by
+# a library is its own or one of a library below it (tests/architecture/check_layers.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME architecture_layers
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py
+                   ${PROJECT_SOURCE_DIR})
+else()
+  message(STATUS "python3 not found: architecture_layers is not registered")
+endif()

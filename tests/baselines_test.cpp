@@ -26,9 +26,9 @@
 #include "hion/sim/closed_loop.h"
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
-#include "hion/train/direct_transcription.h"
-#include "hion/train/json_io.h"
-#include "hion/train/setup.h"
+#include "hion/ocp/direct_transcription.h"
+#include "hion/model/formats.h"
+#include "hion/model/setup.h"
 
 namespace hion::baselines {
 namespace {
@@ -40,12 +40,12 @@ using VdpSlmpc = Slmpc<VanDerPol, SecondOrderCost>;
 
 /// The comparison scenario's cost, built from weights/vdp-compare.json as the HIL tests do.
 SecondOrderCost ComparisonCost() {
-  train::WeightsFile w;
+  model::WeightsFile w;
   std::string error;
-  EXPECT_TRUE(train::LoadWeightsFile(std::string(HION_WEIGHTS_DIR) + "/vdp-compare.json", &w,
+  EXPECT_TRUE(model::LoadWeightsFile(std::string(HION_WEIGHTS_DIR) + "/vdp-compare.json", &w,
                                      &error))
       << error;
-  train::Setup<VanDerPol> setup;
+  model::Setup<VanDerPol> setup;
   EXPECT_TRUE(setup.Build(w.problem, w.state_network, w.costate_network, &error)) << error;
   EXPECT_DOUBLE_EQ(w.problem.horizon, 2.5);
   return setup.cost;
@@ -83,13 +83,13 @@ State SimulateMoves(const System& system, const Cost& cost, double x_r, const St
   return x;
 }
 
-train::TranscriptionResult<2, 1> ColdSolve(const VanDerPol& system, const SecondOrderCost& cost,
+ocp::TranscriptionResult<2, 1> ColdSolve(const VanDerPol& system, const SecondOrderCost& cost,
                                            const IdealNmpcOptions& o, const State& x_o,
                                            double x_r) {
-  train::TranscriptionOptions t = o.transcription;
+  ocp::TranscriptionOptions t = o.transcription;
   t.intervals = o.intervals;
   t.substeps = o.substeps;
-  return train::DirectTranscription<VanDerPol, SecondOrderCost>(system, cost, t)
+  return ocp::DirectTranscription<VanDerPol, SecondOrderCost>(system, cost, t)
       .Solve(x_o, {x_r}, o.horizon);
 }
 
@@ -446,7 +446,7 @@ TEST(ZeroOrderHoldTest, MatchesFineIntegrationOfTheAffineModel) {
 TEST(LineariseTest, JetsMatchCentralDifferencesAndTheCostIsExact) {
   const VanDerPol vdp{1.3};
   const SecondOrderCost cost = TrackingAndSpeedCost();
-  const train::LagrangianResiduals<SecondOrderCost> terms(cost);
+  const ocp::LagrangianResiduals<SecondOrderCost> terms(cost);
   const State x = {0.7, -0.4};
   const Control u = {0.9};
   const auto m = Linearise(vdp, terms, 0.0, x, u, {0.25});
@@ -517,11 +517,11 @@ TEST(SlmpcTest, DoubleIntegratorPlanIsTheZeroOrderHoldOptimum) {
 
   // Oracle 1: the direct transcription on the same five-move grid (exact for this plant: RK4
   // integrates its quadratic-in-time states and Simpson-like stages its quadratic cost).
-  train::TranscriptionOptions t;
+  ocp::TranscriptionOptions t;
   t.intervals = 5;
   t.substeps = 4;
   const auto dt_solution =
-      train::DirectTranscription<DoubleIntegrator, SecondOrderCost>(plant, cost, t)
+      ocp::DirectTranscription<DoubleIntegrator, SecondOrderCost>(plant, cost, t)
           .Solve(x_o, {x_r}, 2.5);
   ASSERT_TRUE(dt_solution.converged);
   for (int k = 0; k < 5; ++k) EXPECT_NEAR(moves[k], dt_solution.controls[k][0], 1e-8) << k;

@@ -63,8 +63,8 @@
 #include "hion/systems/van_der_pol.h"
 #include "hion/tmano.h"
 #include "hion/train/collocation.h"
-#include "hion/train/json_io.h"
-#include "hion/train/systems.h"
+#include "hion/model/formats.h"
+#include "hion/model/systems.h"
 
 namespace hion {
 namespace {
@@ -74,13 +74,13 @@ using ::testing::HasSubstr;
 
 const std::string kFixtures = HION_CODEGEN_FIXTURES;
 
-train::WeightsFile LoadPath(const std::string& path) {
-  train::WeightsFile w;
+model::WeightsFile LoadPath(const std::string& path) {
+  model::WeightsFile w;
   std::string error;
-  EXPECT_TRUE(train::LoadWeightsFile(path, &w, &error)) << error;
+  EXPECT_TRUE(model::LoadWeightsFile(path, &w, &error)) << error;
   return w;
 }
-train::WeightsFile Load(const std::string& name) { return LoadPath(kFixtures + "/" + name); }
+model::WeightsFile Load(const std::string& name) { return LoadPath(kFixtures + "/" + name); }
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -98,7 +98,7 @@ std::string ReadText(const std::string& path) {
     static constexpr int kR = R;                                           \
     static constexpr double kFloatTolerance = float_tolerance;             \
     static constexpr const char* kSource = source;                         \
-    static train::WeightsFile Weights() {                                  \
+    static model::WeightsFile Weights() {                                  \
       const std::string s = source;                                        \
       return s == "jerk"     ? codegen_test::JerkWeights()                 \
              : s == "planar" ? codegen_test::PlanarWeights()               \
@@ -143,9 +143,9 @@ struct Oracle {
   static constexpr int P = System::kPrimitives, N = System::kStates, R = Case::kR;
   using Model = TMano<System, R, Eigen::Dynamic>;
 
-  explicit Oracle(const train::WeightsFile& w) {
+  explicit Oracle(const model::WeightsFile& w) {
     System system;
-    train::ApplyConstants(w.problem.constants, &system);
+    model::ApplyConstants(w.problem.constants, &system);
     ReferencedStates<R> referenced;
     for (int j = 0; j < R; ++j) referenced[j] = w.problem.cost.referenced[static_cast<std::size_t>(j)];
     std::array<bool, P> invariant;
@@ -157,7 +157,7 @@ struct Oracle {
                                                    w.costate_network.depth,
                                                    w.costate_network.blocks),
                   invariant);
-    params = hion::train::FlatParams(w);
+    params = hion::model::FlatParams(w);
     params_float.assign(params.begin(), params.end());
     params_long.assign(params.begin(), params.end());
   }
@@ -279,7 +279,7 @@ class GeneratedModelTest : public ::testing::Test {
 
   GeneratedModelTest() : weights_(Case::Weights()), oracle_(weights_) {}
 
-  train::WeightsFile weights_;
+  model::WeightsFile weights_;
   Oracle<Case> oracle_;
 };
 
@@ -396,7 +396,7 @@ TYPED_TEST(GeneratedModelTest, MetadataDescribesTheWeightsFile) {
   using Gen = typename TestFixture::Gen;
   using Scalar = typename TestFixture::Scalar;
   using System = typename Case::Sys;
-  const train::ProblemSpec& problem = this->weights_.problem;
+  const model::ProblemSpec& problem = this->weights_.problem;
   // The generated namespace's metadata, reached through the Model's namespace-level peers.
   EXPECT_EQ(Gen::kPrimitives, System::kPrimitives);
   EXPECT_EQ(Gen::kOrder, System::kOrder);
@@ -429,7 +429,7 @@ TYPED_TEST(GeneratedModelTest, PlanGivesTheStateAndControlOfEvaluate) {
 // The generated Model is a Planner for hion::RecedingController: the same closed loop as with
 // the template model (a firmware-style loop on the double integrator, q'' = u).
 TEST(GeneratedPlanner, RunsTheRecedingControllerLikeTheTemplateModel) {
-  const train::WeightsFile w = Load("di.json");
+  const model::WeightsFile w = Load("di.json");
   using Case = DiK4Costate;
   const Oracle<Case> oracle(w);
   using TemplatePlanner = TManoPlanner<Oracle<Case>::Model, double>;
@@ -460,7 +460,7 @@ TEST(GeneratedPlanner, RunsTheRecedingControllerLikeTheTemplateModel) {
 // Metadata of one header in detail (namespace-level constants).
 
 TEST(GeneratedMetadata, PendulumHeaderCarriesTheFilesProblem) {
-  const train::WeightsFile w = Load("pend.json");
+  const model::WeightsFile w = Load("pend.json");
   namespace g = cg_pend_k2_costate;
   EXPECT_STREQ(g::kSystemName, "damped_pendulum");
   EXPECT_EQ(g::kHorizon, w.problem.horizon);

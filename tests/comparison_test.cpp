@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "hion/sim/experiment.h"
-#include "hion/sim/scenario.h"
+#include "hion/experiments/experiment.h"
+#include "hion/experiments/scenario.h"
 
-namespace hion::sim {
+namespace hion::experiments {
 namespace {
 
 // The calculus-of-variations infimum of one reference step e with L = e² + e'²/10 over a horizon
@@ -74,4 +74,4 @@ TEST_F(ComparisonTest, HionAgainstTheBaselines) {
 }
 
 }  // namespace
-}  // namespace hion::sim
+}  // namespace hion::experiments

@@ -1,4 +1,4 @@
-// Tests of the direct-transcription oracle (trainer/include/hion/train/direct_transcription.h)
+// Tests of the direct-transcription oracle (ocp/include/hion/ocp/direct_transcription.h)
 // against closed-form optima:
 //
 //  * double integrator, L = u²/2 + q'² — a regular LQ problem whose PMP solution is derived
@@ -7,7 +7,7 @@
 //    approached as the control grid is refined;
 //
 // plus input validation, non-convergence reporting, warm starts and determinism.
-#include "hion/train/direct_transcription.h"
+#include "hion/ocp/direct_transcription.h"
 
 #include <cmath>
 #include <cstdio>
@@ -21,7 +21,7 @@
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
 
-namespace hion::train {
+namespace hion::ocp {
 namespace {
 
 using State = StateVector<double, 2>;
@@ -447,4 +447,4 @@ TEST(DirectTranscription, IsDeterministic) {
 }
 
 }  // namespace
-}  // namespace hion::train
+}  // namespace hion::ocp

@@ -7,13 +7,13 @@
 
 #include "hion/cost.h"
 #include "hion/systems/van_der_pol.h"
-#include "hion/train/direct_transcription.h"
+#include "hion/ocp/direct_transcription.h"
 #include "hion/train/evaluation.h"
 
 namespace hion::train {
 namespace {
 
-CostSpec Spec(const SecondOrderCost& c) {
+model::CostSpec Spec(const SecondOrderCost& c) {
   return {{c.referenced[0]}, {c.state_weight[0], c.state_weight[1]}, {c.error_weight[0]},
           {c.control_weight[0]}};
 }
@@ -21,10 +21,10 @@ CostSpec Spec(const SecondOrderCost& c) {
 // J* of the oracle decreases towards the limit like 1/N (tests/direct_transcription_test.cpp);
 // at N = 400 it is within 1.5 % of it and above it.
 TEST(CalculusOfVariationsLimitTest, OracleApproachesTheLimitFromAbove) {
-  TranscriptionOptions options;
+  ocp::TranscriptionOptions options;
   options.intervals = 400;
   for (const SecondOrderCost& cost : {SpeedCost(0.7), TrackingAndSpeedCost()}) {
-    const DirectTranscription<VanDerPol, SecondOrderCost> oracle(VanDerPol{}, cost, options);
+    const ocp::DirectTranscription<VanDerPol, SecondOrderCost> oracle(VanDerPol{}, cost, options);
     const auto solution = oracle.Solve({1.5, -0.5}, {-1.0}, 2.5);
     ASSERT_TRUE(solution.converged) << solution.message;
     const auto limit = CalculusOfVariationsLimit(Spec(cost), 1, 2, 1.5, -1.0, 2.5);

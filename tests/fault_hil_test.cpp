@@ -34,14 +34,14 @@
 #include <nlohmann/json.hpp>
 
 #include "hion/cost.h"
-#include "hion/sim/controller_kinds.h"
-#include "hion/sim/experiment.h"
+#include "hion/experiments/controller_kinds.h"
+#include "hion/experiments/experiment.h"
 #include "hion/sim/faults.h"
-#include "hion/sim/scenario.h"
+#include "hion/experiments/scenario.h"
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
 
-namespace hion::sim {
+namespace hion::experiments {
 namespace {
 
 using Json = nlohmann::json;
@@ -75,8 +75,8 @@ ControllerBuild<VanDerPol> BuildHion(const RunSpec& run = ComparisonRun()) {
   return MakeHion<VanDerPol>(context);
 }
 
-LoopOptions<1> ComparisonOptions() {
-  LoopOptions<1> options;
+sim::LoopOptions<1> ComparisonOptions() {
+  sim::LoopOptions<1> options;
   options.duration = 20.0;
   options.tick = 1e-3;
   options.plant_substeps = 10;
@@ -85,18 +85,18 @@ LoopOptions<1> ComparisonOptions() {
   return options;
 }
 
-using ComparisonResult = FaultyLoopResult<2, 1, 1>;
+using ComparisonResult = sim::FaultyLoopResult<2, 1, 1>;
 
 /// The comparison scenario with a fresh controller under `faults`.
-ComparisonResult RunComparison(const FaultSpec& faults) {
+ComparisonResult RunComparison(const sim::FaultSpec& faults) {
   ControllerBuild<VanDerPol> build = BuildHion();
-  return SimulateWithFaults(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0},
+  return sim::SimulateWithFaults(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0},
                             ComparisonOptions(), faults);
 }
 
 /// The fault-free run, once.
 const ComparisonResult& Baseline() {
-  static const ComparisonResult baseline = RunComparison(FaultSpec());
+  static const ComparisonResult baseline = RunComparison(sim::FaultSpec());
   return baseline;
 }
 
@@ -123,8 +123,8 @@ TEST(FaultHilTest, FaultFreeBaselineTracks) {
 // nothing of their own.
 TEST(FaultHilTest, InertFaultsReproduceThePlainLoopExactly) {
   ControllerBuild<VanDerPol> build = BuildHion();
-  const auto plain = SimulateLoop(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0}, ComparisonOptions());
-  FaultSpec inert;
+  const auto plain = sim::SimulateLoop(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0}, ComparisonOptions());
+  sim::FaultSpec inert;
   inert.saturation = 1e9;
   ASSERT_TRUE(inert.Any());
   const auto faulty = RunComparison(inert);
@@ -142,7 +142,7 @@ TEST(FaultHilTest, InertFaultsReproduceThePlainLoopExactly) {
 /// One fault case of the comparison scenario and its measured bounds.
 struct FaultCase {
   std::string name;
-  FaultSpec faults;
+  sim::FaultSpec faults;
   /// Reference steps (and the end, 20 s) before which |x₀ − x_r| must be ≤ recovery_bound.
   std::vector<double> recovered_before;
   double recovery_bound;
@@ -152,9 +152,9 @@ struct FaultCase {
 
 std::ostream& operator<<(std::ostream& os, const FaultCase& c) { return os << c.name; }
 
-FaultSpec Spec(double noise, double delay, double dropout, double jitter, double saturation,
+sim::FaultSpec Spec(double noise, double delay, double dropout, double jitter, double saturation,
                double nan_from = 0.0, double nan_until = 0.0) {
-  FaultSpec s;
+  sim::FaultSpec s;
   s.noise_sigma = noise;
   s.delay = delay;
   s.dropout = dropout;
@@ -165,12 +165,12 @@ FaultSpec Spec(double noise, double delay, double dropout, double jitter, double
   return s;
 }
 
-FaultSpec Arrival(FaultSpec s) {
-  s.delay_stamp = DelayStamp::kArrival;
+sim::FaultSpec Arrival(sim::FaultSpec s) {
+  s.delay_stamp = sim::DelayStamp::kArrival;
   return s;
 }
 
-FaultSpec Window(FaultSpec s, double from, double until) {
+sim::FaultSpec Window(sim::FaultSpec s, double from, double until) {
   s.active_from = from;
   s.active_until = until;
   return s;
@@ -235,9 +235,9 @@ TEST(FaultHilTest, RebasedLateObservationsRemoveTheDelayPenalty) {
   run.controller["late_observations"] = "rebase";
   for (const double delay : {0.01, 0.05}) {
     ControllerBuild<VanDerPol> build = BuildHion(run);
-    FaultSpec faults;
+    sim::FaultSpec faults;
     faults.delay = delay;
-    const auto result = SimulateWithFaults(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0},
+    const auto result = sim::SimulateWithFaults(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0},
                                            ComparisonOptions(), faults);
     ASSERT_TRUE(result.loop.finite) << delay;
     EXPECT_LE(result.loop.cost, 1.01 * Baseline().loop.cost) << delay;
@@ -260,7 +260,7 @@ TEST(FaultHilTest, RebasedLateObservationsRemoveTheDelayPenalty) {
 TEST(FaultHilTest, SaturationAwareReplanningBoundsTheActuatorLimitPenalty) {
   struct Case {
     double limit;
-    FaultSpec faults;
+    sim::FaultSpec faults;
     double cost_ratio, tracking_ratio, recovery_bound;
   };
   const Case cases[] = {
@@ -276,7 +276,7 @@ TEST(FaultHilTest, SaturationAwareReplanningBoundsTheActuatorLimitPenalty) {
     run.controller["saturated_commands"] = "replan-from-model";
     run.controller["late_observations"] = "rebase";
     ControllerBuild<VanDerPol> build = BuildHion(run);
-    const auto result = SimulateWithFaults(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0},
+    const auto result = sim::SimulateWithFaults(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0},
                                            ComparisonOptions(), c.faults);
     const auto& r = result.loop;
     for (const auto& s : r.trace) ASSERT_TRUE(std::isfinite(s.u[0])) << "t = " << s.t;
@@ -336,7 +336,7 @@ INSTANTIATE_TEST_SUITE_P(ComparisonScenario, FaultCaseTest, ::testing::ValuesIn(
 // NaN readings reach the controller, which rejects each of them (kStatusRejectedObservation) and
 // keeps commanding finitely from the last valid plan; the others are accepted.
 TEST(FaultHilTest, NanBurstIsRejectedObservationByObservation) {
-  const FaultSpec faults = Spec(0, 0, 0, 0, kInf, 5.2, 7.2);  // samples at 5.5, 6.0, 6.5, 7.0
+  const sim::FaultSpec faults = Spec(0, 0, 0, 0, kInf, 5.2, 7.2);  // samples at 5.5, 6.0, 6.5, 7.0
   const auto result = RunComparison(faults);
   int rejected = 0;
   for (const auto& s : result.loop.trace) {
@@ -371,10 +371,10 @@ TEST(FaultHilTest, SaturationIsAppliedOnThePlantSide) {
 // Same spec, same run; another seed, another realisation. Each fault has its own random stream:
 // the dropout pattern does not change when noise and jitter are switched on.
 TEST(FaultHilTest, SeededStreamsAreDeterministicAndIndependent) {
-  const FaultSpec noisy = Spec(0.02, 0, 0.2, 0, kInf);
+  const sim::FaultSpec noisy = Spec(0.02, 0, 0.2, 0, kInf);
   const auto a = RunComparison(noisy), b = RunComparison(noisy);
   EXPECT_EQ(a.loop.cost, b.loop.cost);
-  FaultSpec other = noisy;
+  sim::FaultSpec other = noisy;
   other.seed = 2;
   EXPECT_NE(RunComparison(other).loop.cost, a.loop.cost);
   const auto dropout_only = RunComparison(Spec(0, 0, 0.2, 0, kInf));
@@ -415,19 +415,19 @@ struct RecordingController {
 
 struct Coasting {
   RecordingController controller;
-  FaultyLoopResult<2, 1, 1> result;
+  sim::FaultyLoopResult<2, 1, 1> result;
 };
 
-Coasting Coast(const FaultSpec& faults, double duration = 10.0, int sample_ticks = 100) {
+Coasting Coast(const sim::FaultSpec& faults, double duration = 10.0, int sample_ticks = 100) {
   Coasting c;
-  LoopOptions<1> options;
+  sim::LoopOptions<1> options;
   options.duration = duration;
   options.sample_ticks = sample_ticks;
   options.plant_substeps = 1;
   options.references = {{0.0, {0.0}}};
   QuadraticCost<2, 1, 1> cost;
   cost.referenced[0] = 0;
-  c.result = SimulateWithFaults(DoubleIntegrator{}, cost, c.controller, {0.0, 1.0}, options, faults);
+  c.result = sim::SimulateWithFaults(DoubleIntegrator{}, cost, c.controller, {0.0, 1.0}, options, faults);
   return c;
 }
 
@@ -440,8 +440,8 @@ std::vector<double> ArrivalTimes(const Coasting& c) {
 }
 
 TEST(FaultySensorTest, DelayDeliversTheStateMeasuredEarlierWithItsStamp) {
-  for (const DelayStamp stamp : {DelayStamp::kMeasurement, DelayStamp::kArrival}) {
-    FaultSpec faults;
+  for (const sim::DelayStamp stamp : {sim::DelayStamp::kMeasurement, sim::DelayStamp::kArrival}) {
+    sim::FaultSpec faults;
     faults.delay = 0.05;
     faults.delay_stamp = stamp;
     const Coasting c = Coast(faults);
@@ -452,7 +452,7 @@ TEST(FaultySensorTest, DelayDeliversTheStateMeasuredEarlierWithItsStamp) {
       EXPECT_NEAR(arrival, 0.1 * n, 1e-9);  // delivered on the nominal schedule
       const double measured_at = std::max(0.0, arrival - 0.05);  // nothing older than t = 0
       EXPECT_NEAR(c.controller.observations[n].x[0], measured_at, 1e-9) << n;
-      EXPECT_NEAR(c.controller.observations[n].stamp, stamp == DelayStamp::kMeasurement ? measured_at : arrival,
+      EXPECT_NEAR(c.controller.observations[n].stamp, stamp == sim::DelayStamp::kMeasurement ? measured_at : arrival,
                   1e-12) << n;
     }
     EXPECT_EQ(c.result.counts.delayed, 100);
@@ -460,7 +460,7 @@ TEST(FaultySensorTest, DelayDeliversTheStateMeasuredEarlierWithItsStamp) {
 }
 
 TEST(FaultySensorTest, JitteredObservationsAreTakenWithinTheJitterAndStampedTruly) {
-  FaultSpec faults;
+  sim::FaultSpec faults;
   faults.jitter = 0.02;  // ±20 ticks around every 100
   const Coasting c = Coast(faults, 10.05);  // the last one, due at 10 s ± 0.02, arrives in the run
   const auto arrivals = ArrivalTimes(c);
@@ -477,7 +477,7 @@ TEST(FaultySensorTest, JitteredObservationsAreTakenWithinTheJitterAndStampedTrul
 }
 
 TEST(FaultySensorTest, DropoutLosesTheGivenFraction) {
-  FaultSpec faults;
+  sim::FaultSpec faults;
   faults.dropout = 0.2;
   const Coasting c = Coast(faults, 200.0, 50);  // 4001 scheduled observations
   const double n = c.result.counts.scheduled;
@@ -489,7 +489,7 @@ TEST(FaultySensorTest, DropoutLosesTheGivenFraction) {
 }
 
 TEST(FaultySensorTest, NoiseHasTheGivenDeviation) {
-  FaultSpec faults;
+  sim::FaultSpec faults;
   faults.noise_sigma = 0.05;
   const Coasting c = Coast(faults, 200.0, 50);
   double sum = 0.0, sum2 = 0.0;
@@ -509,7 +509,7 @@ TEST(FaultySensorTest, NoiseHasTheGivenDeviation) {
 }
 
 TEST(FaultySensorTest, NanBurstCoversTheMeasurementsInItsInterval) {
-  FaultSpec faults;
+  sim::FaultSpec faults;
   faults.nan_from = 2.0;
   faults.nan_until = 3.0;
   faults.delay = 0.05;  // by measurement time: the arrivals 2.05 .. 3.0 (exclusive of 2.0 and 3.05)
@@ -525,7 +525,7 @@ TEST(FaultySensorTest, NanBurstCoversTheMeasurementsInItsInterval) {
 }
 
 TEST(FaultySensorTest, FaultsApplyOnlyInTheirWindow) {
-  FaultSpec faults;
+  sim::FaultSpec faults;
   faults.noise_sigma = 0.1;
   faults.active_from = 2.0;
   faults.active_until = 4.0;
@@ -544,9 +544,9 @@ TEST(FaultySensorTest, FaultsApplyOnlyInTheirWindow) {
 // Out-of-distribution observations: the training box of the weights file reaches the controller.
 
 TEST(TrainingBoxTest, IntervalsFromTheTrainingDistributions) {
-  EXPECT_EQ(TrainingInterval(true, -5.0, 5.0), std::make_pair(-5.0, 5.0));
-  EXPECT_EQ(TrainingInterval(false, 1.0, 0.5), std::make_pair(1.0 - 4 * 0.5, 1.0 + 4 * 0.5));
-  EXPECT_EQ(TrainingInterval(false, 0.0, 1.0, 3.0), std::make_pair(-3.0, 3.0));
+  EXPECT_EQ(sim::TrainingInterval(true, -5.0, 5.0), std::make_pair(-5.0, 5.0));
+  EXPECT_EQ(sim::TrainingInterval(false, 1.0, 0.5), std::make_pair(1.0 - 4 * 0.5, 1.0 + 4 * 0.5));
+  EXPECT_EQ(sim::TrainingInterval(false, 0.0, 1.0, 3.0), std::make_pair(-3.0, 3.0));
 }
 
 // vdp-compare was trained on x_o ~ (uniform [−5, 5], normal (0, 1)): box [−5, 5] × [−4, 4].
@@ -653,10 +653,10 @@ TEST(FaultScenarioTest, HionSimRecordsFaultsAndOutOfDistributionObservations) {
   RunSpec run = scenario.runs.at(1);
   ASSERT_TRUE(run.faults.has_value());
   ControllerBuild<VanDerPol> build = BuildHion(run);
-  LoopOptions<1> loop = ComparisonOptions();
+  sim::LoopOptions<1> loop = ComparisonOptions();
   loop.duration = run.duration;
   loop.references.resize(2);
-  const auto direct = SimulateWithFaults(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0}, loop, *run.faults);
+  const auto direct = sim::SimulateWithFaults(VanDerPol{}, *build.cost, *build.controller, {1.0, 0.0}, loop, *run.faults);
   EXPECT_EQ(combined.at("J").get<double>(), direct.loop.cost);
   const Json& counts = combined.at("faults").at("counts");
   EXPECT_EQ(counts.at("nan"), direct.counts.nan);
@@ -677,4 +677,4 @@ TEST(FaultScenarioTest, HionSimRecordsFaultsAndOutOfDistributionObservations) {
 }
 
 }  // namespace
-}  // namespace hion::sim
+}  // namespace hion::experiments

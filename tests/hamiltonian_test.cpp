@@ -8,13 +8,13 @@
 #include <ceres/jet.h>
 
 #include "hion/cost.h"
-#include "hion/hamiltonian.h"
+#include "hion/ocp/hamiltonian.h"
 #include "hion/systems/damped_pendulum.h"
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
 #include "test_support.h"
 
-namespace hion {
+namespace hion::ocp {
 namespace {
 
 using testing::RelativeError;
@@ -120,4 +120,4 @@ TEST(QuadraticCostTest, PaperCostsEvaluateTheirFormulas) {
 }
 
 }  // namespace
-}  // namespace hion
+}  // namespace hion::ocp

@@ -9,8 +9,8 @@
 
 #include "hion/receding_controller.h"
 #include "hion/sim/closed_loop.h"
-#include "hion/train/json_io.h"
-#include "hion/train/setup.h"
+#include "hion/model/formats.h"
+#include "hion/model/setup.h"
 #include "vdp_compare_controller.hpp"  // generated (float) from weights/vdp-compare.json
 
 namespace hion {
@@ -18,7 +18,7 @@ namespace {
 
 template <class System>
 struct LoadedModel {
-  using Setup = train::Setup<System>;
+  using Setup = model::Setup<System>;
   Setup setup;
   std::vector<double> params;
   double horizon = 0.0;
@@ -27,13 +27,13 @@ struct LoadedModel {
 template <class System>
 LoadedModel<System> Load(const std::string& name) {
   LoadedModel<System> m;
-  train::WeightsFile w;
+  model::WeightsFile w;
   std::string error;
-  EXPECT_TRUE(train::LoadWeightsFile(std::string(HION_WEIGHTS_DIR) + "/" + name + ".json", &w, &error))
+  EXPECT_TRUE(model::LoadWeightsFile(std::string(HION_WEIGHTS_DIR) + "/" + name + ".json", &w, &error))
       << error;
   EXPECT_EQ(w.problem.system, System::kName);
   EXPECT_TRUE(m.setup.Build(w.problem, w.state_network, w.costate_network, &error)) << error;
-  m.params = train::FlatParams(w);
+  m.params = model::FlatParams(w);
   m.horizon = w.problem.horizon;
   return m;
 }

@@ -13,10 +13,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hion/sim/experiment.h"
-#include "hion/sim/scenario.h"
+#include "hion/experiments/experiment.h"
+#include "hion/experiments/scenario.h"
 
-namespace hion::sim {
+namespace hion::experiments {
 namespace {
 
 namespace fs = std::filesystem;
@@ -336,4 +336,4 @@ TEST(HionSimToolTest, OpenLoopOptimumMatchesTheClosedForm) {
 }
 
 }  // namespace
-}  // namespace hion::sim
+}  // namespace hion::experiments

@@ -1,9 +1,9 @@
-// Tests of the training-config and weights-file formats (trainer/include/hion/train/json_io.h).
+// Tests of the training-config and weights-file formats (model/include/hion/model/formats.h).
 //
 // Oracles: bit patterns for number round trips, byte equality for re-serialisation, the
 // runtime's fixed-size TMano generator types for parameter counts, the file system itself for
 // the atomic write, and docs/formats.md, whose examples must be accepted as they are.
-#include "hion/train/json_io.h"
+#include "hion/model/formats.h"
 
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -33,7 +33,7 @@
 #include "hion/systems/van_der_pol.h"
 #include "hion/tmano.h"
 
-namespace hion::train {
+namespace hion::model {
 namespace {
 
 using Json = nlohmann::json;
@@ -1228,4 +1228,4 @@ TEST(JsonIoDocumentation, ExamplesAreValid) {
 }
 
 }  // namespace
-}  // namespace hion::train
+}  // namespace hion::model

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "hion/cost.h"
-#include "hion/hamiltonian.h"
+#include "hion/ocp/hamiltonian.h"
 #include "hion/receding_controller.h"
 #include "hion/systems/damped_pendulum.h"
 #include "hion/systems/double_integrator.h"
@@ -141,7 +141,7 @@ TYPED_TEST(NoHeapTest, HamiltonianGradientsAllocateNothing) {
   const SecondOrderCost cost = TrackingAndSpeedCost();
   double sink = 0.0;
   EXPECT_EQ(AllocationsDuring([&] {
-              const auto g = HamiltonianGradients(system, cost, 0.0, {1.0, 2.0}, {0.5}, {0.1},
+              const auto g = ocp::HamiltonianGradients(system, cost, 0.0, {1.0, 2.0}, {0.5}, {0.1},
                                                   {0.3, 0.4});
               sink += g.dx[0] + g.du[0];
             }),

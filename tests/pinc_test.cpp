@@ -154,12 +154,12 @@ TEST(PincTrainingTest, TinyRunLowersTheLossTenfoldAndIsDeterministic) {
   config.domain.state = {{-2.0, 2.0}, {-4.0, 4.0}};
   config.domain.control = {{-8.0, 8.0}};
   config.network = {8, 1, 1};
-  train::StageSpec lbfgs, lm;
-  lbfgs.solver = train::StageSpec::Solver::kLbfgs;
+  model::StageSpec lbfgs, lm;
+  lbfgs.solver = model::StageSpec::Solver::kLbfgs;
   lbfgs.rounds = 1;
   lbfgs.iterations = 60;
   lbfgs.points = 300;
-  lm.solver = train::StageSpec::Solver::kLevenbergMarquardt;
+  lm.solver = model::StageSpec::Solver::kLevenbergMarquardt;
   lm.rounds = 3;
   lm.iterations = 8;
   lm.points = 300;

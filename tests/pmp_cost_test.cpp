@@ -9,7 +9,7 @@
 #include "hion/cost.h"
 #include "hion/train/collocation.h"
 #include "hion/train/pmp_cost.h"
-#include "hion/train/systems.h"
+#include "hion/model/systems.h"
 #include "test_support.h"
 
 namespace hion::train {
@@ -20,13 +20,13 @@ class PmpCostTest : public ::testing::Test {};
 using Systems = ::testing::Types<DoubleIntegrator, VanDerPol, DampedPendulum>;
 TYPED_TEST_SUITE(PmpCostTest, Systems);
 
-ProblemSpec PaperProblem(const std::string& system, double horizon) {
-  ProblemSpec p;
+model::ProblemSpec PaperProblem(const std::string& system, double horizon) {
+  model::ProblemSpec p;
   p.system = system;
   p.horizon = horizon;
   p.cost.referenced = {0};
-  p.sampling.observed = {{Distribution::Kind::kUniform, -5, 5}, {Distribution::Kind::kNormal, 0, 1}};
-  p.sampling.reference_noise = {{Distribution::Kind::kNormal, 0, 1}};
+  p.sampling.observed = {{model::Distribution::Kind::kUniform, -5, 5}, {model::Distribution::Kind::kNormal, 0, 1}};
+  p.sampling.reference_noise = {{model::Distribution::Kind::kNormal, 0, 1}};
   return p;
 }
 
@@ -37,9 +37,9 @@ TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracle) {
                     typename Model::CostateGenerator(6, 1, 1));
   const auto params = testing::RandomParams(model, 21);
   const SecondOrderCost cost = TrackingAndSpeedCost();
-  const ProblemSpec problem = PaperProblem(TypeParam::kName, 2.5);
+  const model::ProblemSpec problem = PaperProblem(TypeParam::kName, 2.5);
   const auto points = DrawCollocationPoints<2, 1>(problem, 8, 5);
-  ResidualWeights weights;
+  model::ResidualWeights weights;
   weights.stationarity = 0.5;
   const PmpScales scales = PmpScales::For<Model>(weights, 8);
   PmpCostFunction<Model, SecondOrderCost> fast(&model, &cost, scales, problem.horizon, points);
@@ -81,7 +81,7 @@ TYPED_TEST(PmpCostTest, ShardEvaluationConcatenatesPoints) {
   const auto params = testing::RandomParams(model, 3);
   const SecondOrderCost cost = SpeedCost(1.0);
   const auto points = DrawCollocationPoints<2, 1>(PaperProblem(TypeParam::kName, 5.0), 3, 9);
-  const PmpScales scales = PmpScales::For<Model>(ResidualWeights{}, 3);
+  const PmpScales scales = PmpScales::For<Model>(model::ResidualWeights{}, 3);
   PmpCostFunction<Model, SecondOrderCost> shard(&model, &cost, scales, 5.0, points);
   constexpr int S = PmpLayout<Model>::kResiduals;
   ASSERT_EQ(shard.num_residuals(), 3 * S);

@@ -11,9 +11,6 @@
 #include "hion/systems/van_der_pol.h"
 #include "hion/taylor.h"
 #include "hion/tmano.h"
-#ifdef HION_STRICT_WITH_CERES
-#include "hion/hamiltonian.h"
-#endif
 
 namespace {
 
@@ -32,11 +29,6 @@ T Exercise(const T* params) {
   controller.Observe({T(1), T(0)}, T(0));
   std::array<T, 1> u;
   if (controller.Command(T(3), &u) & hion::kStatusBeyondHorizon) sum += u[0];
-#ifdef HION_STRICT_WITH_CERES
-  const auto g = hion::HamiltonianGradients(System{}, hion::TrackingAndSpeedCost(), T(0),
-                                            {T(1), T(0)}, {T(0)}, {T(1)}, {T(1), T(1)});
-  sum += g.du[0];
-#endif
   return sum;
 }
 

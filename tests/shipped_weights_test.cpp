@@ -6,7 +6,7 @@
 #include <string>
 
 #include "hion/train/evaluation.h"
-#include "hion/train/json_io.h"
+#include "hion/model/formats.h"
 
 namespace hion::train {
 namespace {
@@ -20,9 +20,9 @@ class ShippedWeightsTest : public ::testing::TestWithParam<Shipped> {};
 
 TEST_P(ShippedWeightsTest, MeetsItsBars) {
   const Shipped s = GetParam();
-  WeightsFile weights;
+  model::WeightsFile weights;
   std::string error;
-  ASSERT_TRUE(LoadWeightsFile(std::string(HION_WEIGHTS_DIR) + "/" + s.name + ".json", &weights, &error))
+  ASSERT_TRUE(model::LoadWeightsFile(std::string(HION_WEIGHTS_DIR) + "/" + s.name + ".json", &weights, &error))
       << error;
   EvaluationOptions options;
   options.samples = 40;

@@ -9,14 +9,14 @@
 #include <vector>
 
 #include "hion/train/collocation.h"
-#include "hion/train/json_io.h"
+#include "hion/model/formats.h"
 #include "hion/train/trainer.h"
 
 namespace hion::train {
 namespace {
 
-TrainingConfig TinyConfig() {
-  TrainingConfig c;
+model::TrainingConfig TinyConfig() {
+  model::TrainingConfig c;
   c.problem.system = "double_integrator";
   c.problem.horizon = 2.0;
   c.problem.cost.referenced = {0};
@@ -24,31 +24,31 @@ TrainingConfig TinyConfig() {
   c.problem.cost.error_weight = {0.0};
   c.problem.cost.control_weight = {0.5};
   c.problem.invariant = {true};
-  c.problem.sampling.observed = {{Distribution::Kind::kUniform, -5, 5},
-                                 {Distribution::Kind::kNormal, 0, 1}};
-  c.problem.sampling.reference_noise = {{Distribution::Kind::kNormal, 0, 1}};
+  c.problem.sampling.observed = {{model::Distribution::Kind::kUniform, -5, 5},
+                                 {model::Distribution::Kind::kNormal, 0, 1}};
+  c.problem.sampling.reference_noise = {{model::Distribution::Kind::kNormal, 0, 1}};
   c.state_network = {8, 1, 1};
   c.costate_network = {8, 1, 1};
-  c.schedule = {{StageSpec::Solver::kLbfgs, 1, 60, 200},
-                {StageSpec::Solver::kLevenbergMarquardt, 3, 8, 200}};
+  c.schedule = {{model::StageSpec::Solver::kLbfgs, 1, 60, 200},
+                {model::StageSpec::Solver::kLevenbergMarquardt, 3, 8, 200}};
   c.seed = 7;
   c.threads = 2;
   return c;
 }
 
-std::string Bytes(const WeightsFile& w) {
+std::string Bytes(const model::WeightsFile& w) {
   std::string text, error;
-  EXPECT_TRUE(FormatJson(WeightsFileToJson(w), &text, &error)) << error;
+  EXPECT_TRUE(model::FormatJson(model::WeightsFileToJson(w), &text, &error)) << error;
   return text;
 }
 
 struct TrainingRun {
-  WeightsFile weights;
+  model::WeightsFile weights;
   double first_cost = -1.0, last_cost = -1.0;
   std::vector<TrainingState> checkpoints;
 };
 
-TrainingRun RunTraining(const TrainingConfig& config, TrainingState state) {
+TrainingRun RunTraining(const model::TrainingConfig& config, TrainingState state) {
   TrainingRun run;
   TrainingObserver observer;
   observer.on_progress = [&](const TrainingProgress& p) {
@@ -64,7 +64,7 @@ TrainingRun RunTraining(const TrainingConfig& config, TrainingState state) {
 // time_power p draws t̂ = t_f U^p: its CDF is (t / t_f)^(1/p), checked empirically (the
 // Kolmogorov–Smirnov 99.9 % bound at n = 20000 is 0.014); p = 1 is the uniform draw itself.
 TEST(CollocationTest, TimePowerConcentratesPointsNearZero) {
-  const ProblemSpec problem = TinyConfig().problem;
+  const model::ProblemSpec problem = TinyConfig().problem;
   const int n = 20000;
   const auto points = DrawCollocationPoints<2, 1>(problem, n, 11, 2.0);
   for (const double t : {0.01, 0.1, 0.5, 1.0, 1.5}) {
@@ -72,13 +72,13 @@ TEST(CollocationTest, TimePowerConcentratesPointsNearZero) {
                                        [&](const auto& p) { return p.t_hat <= t; });
     EXPECT_NEAR(below / n, std::sqrt(t / problem.horizon), 0.014) << t;
   }
-  Sampler sampler(11);
+  model::Sampler sampler(11);
   const auto uniform = DrawCollocationPoints<2, 1>(problem, 1, 11, 1.0);
   EXPECT_EQ(uniform[0].t_hat, sampler.Uniform(0.0, problem.horizon));
 }
 
 TEST(TrainerTest, TinyConfigReducesTheLossAndIsDeterministic) {
-  TrainingConfig config = TinyConfig();
+  model::TrainingConfig config = TinyConfig();
   config.checkpoint_seconds = 1e-9;  // checkpoint after every round
   TrainingState start;
   std::string error;
@@ -102,9 +102,9 @@ TEST(TrainerTest, TinyConfigReducesTheLossAndIsDeterministic) {
 }
 
 TEST(TrainerTest, OneThreadGivesTheSameBytesAsTwo) {
-  TrainingConfig config = TinyConfig();
-  config.schedule = {{StageSpec::Solver::kLbfgs, 1, 10, 100},
-                     {StageSpec::Solver::kLevenbergMarquardt, 1, 3, 100}};
+  model::TrainingConfig config = TinyConfig();
+  config.schedule = {{model::StageSpec::Solver::kLbfgs, 1, 10, 100},
+                     {model::StageSpec::Solver::kLevenbergMarquardt, 1, 3, 100}};
   TrainingState start;
   std::string error;
   ASSERT_TRUE(InitialParams(config, &start.params, &error)) << error;
@@ -117,10 +117,10 @@ TEST(TrainerTest, OneThreadGivesTheSameBytesAsTwo) {
 }
 
 TEST(TrainerTest, RejectsWeightsThatDoNotFitTheArchitecture) {
-  TrainingConfig config = TinyConfig();
+  model::TrainingConfig config = TinyConfig();
   TrainingState state;
   state.params.assign(10, 0.0);
-  WeightsFile out;
+  model::WeightsFile out;
   std::string error;
   EXPECT_FALSE(hion::train::Train(config, state, "", {}, &out, &error));
   EXPECT_NE(error.find("expected"), std::string::npos) << error;
@@ -131,7 +131,7 @@ TEST(TrainerTest, RejectsWeightsThatDoNotFitTheArchitecture) {
 // which hion_train_cli_diverges runs through the tool). Train() fails naming the round, leaves
 // `out` alone, and was asked to checkpoint only the five finite rounds before it.
 TEST(TrainerTest, DivergenceStopsWithAnErrorAndCheckpointsOnlyFiniteRounds) {
-  TrainingConfig c;
+  model::TrainingConfig c;
   c.problem.system = "van_der_pol";
   c.problem.constants = {{"mu", 1.0}};
   c.problem.horizon = 2.0;
@@ -140,12 +140,12 @@ TEST(TrainerTest, DivergenceStopsWithAnErrorAndCheckpointsOnlyFiniteRounds) {
   c.problem.cost.error_weight = {1.0};
   c.problem.cost.control_weight = {0.5};
   c.problem.invariant = {false};
-  c.problem.sampling.observed = {{Distribution::Kind::kNormal, 0, 3e38},
-                                 {Distribution::Kind::kNormal, 0, 1}};
-  c.problem.sampling.reference_noise = {{Distribution::Kind::kNormal, 0, 1}};
+  c.problem.sampling.observed = {{model::Distribution::Kind::kNormal, 0, 3e38},
+                                 {model::Distribution::Kind::kNormal, 0, 1}};
+  c.problem.sampling.reference_noise = {{model::Distribution::Kind::kNormal, 0, 1}};
   c.state_network = {4, 1, 0};
   c.costate_network = {4, 1, 0};
-  c.schedule = {{StageSpec::Solver::kLbfgs, 6, 3, 20}};
+  c.schedule = {{model::StageSpec::Solver::kLbfgs, 6, 3, 20}};
   c.seed = 10;
   c.checkpoint_seconds = 1e-9;
   TrainingState start;
@@ -154,7 +154,7 @@ TEST(TrainerTest, DivergenceStopsWithAnErrorAndCheckpointsOnlyFiniteRounds) {
   std::vector<TrainingState> checkpoints;
   TrainingObserver observer;
   observer.on_checkpoint = [&](const TrainingState& s) { checkpoints.push_back(s); };
-  WeightsFile out;
+  model::WeightsFile out;
   out.provenance.parent = "untouched";
   EXPECT_FALSE(hion::train::Train(c, start, "", observer, &out, &error));
   EXPECT_EQ(error.rfind("training diverged (", 0), 0u) << error;
@@ -171,15 +171,15 @@ TEST(TrainerTest, DivergenceStopsWithAnErrorAndCheckpointsOnlyFiniteRounds) {
 // A schedule the machine cannot hold is refused before anything is allocated for it: LM's
 // dense normal matrix for half a million parameters is 2 TB.
 TEST(TrainerTest, RefusesAScheduleLargerThanTheMachine) {
-  TrainingConfig config = TinyConfig();
+  model::TrainingConfig config = TinyConfig();
   config.state_network = {1000, 2, 1};
-  config.schedule = {{StageSpec::Solver::kLevenbergMarquardt, 1, 1, 10}};
+  config.schedule = {{model::StageSpec::Solver::kLevenbergMarquardt, 1, 1, 10}};
   std::string error;
   EXPECT_FALSE(CheckTrainingMemory(config, &error));
   EXPECT_EQ(error.rfind("schedule[0]: needs about ", 0), 0u) << error;
   EXPECT_NE(error.find("normal matrix of Levenberg-Marquardt"), std::string::npos) << error;
   TrainingState state;  // Train() checks before it looks at the weights
-  WeightsFile out;
+  model::WeightsFile out;
   EXPECT_FALSE(hion::train::Train(config, state, "", {}, &out, &error));
   EXPECT_EQ(error.rfind("schedule[0]: needs about ", 0), 0u) << error;
   EXPECT_TRUE(CheckTrainingMemory(TinyConfig(), &error)) << error;

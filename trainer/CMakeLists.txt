@@ -1,9 +1,10 @@
-# hion::trainer — offline training on Ceres Solver (host only).
-find_package(nlohmann_json 3.11 REQUIRED)
-add_library(hion_trainer STATIC src/trainer.cpp src/json_io.cpp src/checkpoint.cpp src/evaluation.cpp)
+# hion::trainer — offline training on Ceres Solver (host only): PMP residuals, collocation, the
+# reverse pass, the schedule of solves, checkpoints, held-out evaluation; hion-train and
+# hion-evaluate.
+add_library(hion_trainer STATIC src/trainer.cpp src/checkpoint.cpp src/evaluation.cpp)
 add_library(hion::trainer ALIAS hion_trainer)
 target_include_directories(hion_trainer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hion_trainer PUBLIC hion::runtime Ceres::ceres nlohmann_json::nlohmann_json)
+target_link_libraries(hion_trainer PUBLIC hion::model hion::ocp Ceres::ceres)
 target_compile_options(hion_trainer PRIVATE -Wall -Wextra)
 
 add_executable(hion-train tools/hion_train.cpp)

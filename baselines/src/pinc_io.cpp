@@ -1,6 +1,6 @@
 // Hion baselines — PINC configs and weights files (docs/formats.md, section "PINC").
 //
-// Strict like trainer/src/json_io.cpp: one format string and version, no unknown fields, sizes
+// Strict like model/src/formats.cpp: one format string and version, no unknown fields, sizes
 // checked against the named system, the first problem reported with its JSON path. Text goes
 // through hion::train::ParseJsonText (duplicate keys, overflow, trailing content) and
 // hion::train::FormatJson (deterministic layout).
@@ -20,8 +20,8 @@
 #include <nlohmann/json.hpp>
 
 #include "hion/baselines/pinc.h"
-#include "hion/train/json_io.h"
-#include "hion/train/systems.h"
+#include "hion/model/formats.h"
+#include "hion/model/systems.h"
 
 namespace hion::baselines {
 namespace {
@@ -139,7 +139,7 @@ void CheckHeader(const Json& top, const char* format) {
     std::string hint;
     if (f == kPincWeightsFormat) hint = " (this is a PINC weights file, not a PINC config)";
     if (f == kPincConfigFormat) hint = " (this is a PINC config, not a PINC weights file)";
-    if (f == train::kConfigFormat || f == train::kWeightsFormat)
+    if (f == model::kConfigFormat || f == model::kWeightsFormat)
       hint = " (this is a T-mano file; PINC files are read by hion-train-pinc and LoadPincModel)";
     Fail("format", std::string("expected \"") + format + "\"; found \"" + f + "\"" + hint);
   }
@@ -152,13 +152,13 @@ void CheckHeader(const Json& top, const char* format) {
 /// State and control counts of a system name; fails on unknown names.
 void SystemSizes(const std::string& name, const std::string& path, int* n, int* m,
                  std::map<std::string, double>* defaults) {
-  const bool known = train::DispatchSystem(name, [&](auto system) {
+  const bool known = model::DispatchSystem(name, [&](auto system) {
     *n = decltype(system)::kStates;
     *m = decltype(system)::kControls;
-    *defaults = train::DefaultConstants(system);
+    *defaults = model::DefaultConstants(system);
   });
   if (!known)
-    Fail(path, "unknown system \"" + name + "\" (known: " + Join(train::SystemNames()) + ")");
+    Fail(path, "unknown system \"" + name + "\" (known: " + Join(model::SystemNames()) + ")");
 }
 
 std::vector<PincInterval> Intervals(const Json& j, const std::string& path, int count,
@@ -186,7 +186,7 @@ struct ModelHeader {
   std::map<std::string, double> constants;
   double window = 0.5;
   PincDomain domain;
-  train::NetworkSpec network;
+  model::NetworkSpec network;
   int states = 0, controls = 0;
 };
 
@@ -221,22 +221,22 @@ ModelHeader ReadModelHeader(const Json& top, const std::string& path) {
   const std::string np = FieldPath(path, "network");
   const Json& n = Object(Required(top, path, "network"), np, {"width", "depth", "blocks"});
   h.network.width = static_cast<int>(Integer(Required(n, np, "width"), FieldPath(np, "width"),
-                                             train::kMinWidth, train::kMaxWidth));
+                                             model::kMinWidth, model::kMaxWidth));
   h.network.depth = static_cast<int>(Integer(Required(n, np, "depth"), FieldPath(np, "depth"),
-                                             train::kMinDepth, train::kMaxDepth));
+                                             model::kMinDepth, model::kMaxDepth));
   h.network.blocks = static_cast<int>(Integer(Required(n, np, "blocks"), FieldPath(np, "blocks"),
-                                              train::kMinBlocks, train::kMaxBlocks));
+                                              model::kMinBlocks, model::kMaxBlocks));
   const std::int64_t w = h.network.width, e = w / 2, in = 1 + h.states + h.controls;
   const std::int64_t count = (in * w + w) + h.network.blocks * h.network.depth * (w * w + w) +
                              (w * e + e) + (e * h.states + h.states);
-  if (count > train::kMaxNetworkParams)
+  if (count > model::kMaxNetworkParams)
     Fail(np, "gives " + std::to_string(count) + " parameters; at most " +
-                 std::to_string(train::kMaxNetworkParams) + " are supported");
+                 std::to_string(model::kMaxNetworkParams) + " are supported");
   return h;
 }
 
 Json HeaderToJson(const std::string& system, const std::map<std::string, double>& constants,
-                  double window, const PincDomain& domain, const train::NetworkSpec& network) {
+                  double window, const PincDomain& domain, const model::NetworkSpec& network) {
   Json j = Json::object();
   j["system"] = system;
   j["constants"] = Json::object();
@@ -270,23 +270,23 @@ PincTrainingConfig ReadConfig(const Json& top, const std::string& path) {
   for (std::size_t i = 0; i < s.size(); ++i) {
     const std::string p = ElementPath(sp, i);
     const Json& st = Object(s[i], p, {"solver", "rounds", "iterations", "points"});
-    train::StageSpec stage;
+    model::StageSpec stage;
     const std::string solver = String(Required(st, p, "solver"), FieldPath(p, "solver"));
-    if (solver == "lbfgs") stage.solver = train::StageSpec::Solver::kLbfgs;
-    else if (solver == "lm") stage.solver = train::StageSpec::Solver::kLevenbergMarquardt;
+    if (solver == "lbfgs") stage.solver = model::StageSpec::Solver::kLbfgs;
+    else if (solver == "lm") stage.solver = model::StageSpec::Solver::kLevenbergMarquardt;
     else Fail(FieldPath(p, "solver"), "unknown solver \"" + solver + "\" (known: lbfgs, lm)");
     stage.rounds = static_cast<int>(
-        Integer(Required(st, p, "rounds"), FieldPath(p, "rounds"), 1, train::kMaxRounds));
+        Integer(Required(st, p, "rounds"), FieldPath(p, "rounds"), 1, model::kMaxRounds));
     stage.iterations = static_cast<int>(Integer(Required(st, p, "iterations"),
-                                                FieldPath(p, "iterations"), 1, train::kMaxIterations));
+                                                FieldPath(p, "iterations"), 1, model::kMaxIterations));
     stage.points = static_cast<int>(
-        Integer(Required(st, p, "points"), FieldPath(p, "points"), 1, train::kMaxPoints));
+        Integer(Required(st, p, "points"), FieldPath(p, "points"), 1, model::kMaxPoints));
     c.schedule.push_back(stage);
   }
   c.seed = static_cast<std::uint64_t>(Integer(Required(top, path, "seed"), FieldPath(path, "seed"),
                                               0, std::numeric_limits<long long>::max()));
   if (const auto it = top.find("threads"); it != top.end())
-    c.threads = static_cast<int>(Integer(*it, FieldPath(path, "threads"), 1, train::kMaxThreads));
+    c.threads = static_cast<int>(Integer(*it, FieldPath(path, "threads"), 1, model::kMaxThreads));
   return c;
 }
 
@@ -298,7 +298,7 @@ Json ConfigToJson(const PincTrainingConfig& c, bool top_level) {
   }
   j["schedule"] = Json::array();
   for (const auto& s : c.schedule)
-    j["schedule"].push_back({{"solver", s.solver == train::StageSpec::Solver::kLbfgs ? "lbfgs" : "lm"},
+    j["schedule"].push_back({{"solver", s.solver == model::StageSpec::Solver::kLbfgs ? "lbfgs" : "lm"},
                              {"rounds", s.rounds},
                              {"iterations", s.iterations},
                              {"points", s.points}});
@@ -362,7 +362,7 @@ PincWeightsFile ReadWeights(const Json& top) {
                           {"samples", "seed", "windows", "window_rms", "window_max", "rollout_rms",
                            "rollout_max"});
   PincAccuracy& a = w.provenance.held_out;
-  a.samples = static_cast<int>(Integer(Required(ho, hp, "samples"), hp + ".samples", 0, train::kMaxPoints));
+  a.samples = static_cast<int>(Integer(Required(ho, hp, "samples"), hp + ".samples", 0, model::kMaxPoints));
   a.seed = static_cast<std::uint64_t>(Integer(Required(ho, hp, "seed"), hp + ".seed", 0,
                                               std::numeric_limits<long long>::max()));
   a.windows = static_cast<int>(Integer(Required(ho, hp, "windows"), hp + ".windows", 1, 1000));
@@ -416,7 +416,7 @@ bool ReadText(const std::string& path, std::string* text, std::string* error) {
 bool ParsePincTrainingConfig(const std::string& text, PincTrainingConfig* config,
                              std::string* error) {
   Json j;
-  if (!train::ParseJsonText(text, &j, error)) return false;
+  if (!model::ParseJsonText(text, &j, error)) return false;
   PincTrainingConfig c;
   if (!ReportErrors(error, [&] { c = ReadConfig(j, ""); })) return false;
   *config = std::move(c);
@@ -439,7 +439,7 @@ bool LoadPincWeightsFile(const std::string& path, PincWeightsFile* weights, std:
   if (!ReadText(path, &text, error)) return false;
   Json j;
   PincWeightsFile w;
-  if (!train::ParseJsonText(text, &j, &why) || !ReportErrors(&why, [&] { w = ReadWeights(j); })) {
+  if (!model::ParseJsonText(text, &j, &why) || !ReportErrors(&why, [&] { w = ReadWeights(j); })) {
     if (error) *error = path + ": " + why;
     return false;
   }
@@ -458,7 +458,7 @@ bool PincTrainingConfigToText(const PincTrainingConfig& config, std::string* tex
                               std::string* error) {
   return ReportErrors(error, [&] {
     std::string why;
-    if (!train::FormatJson(ConfigToJson(config, true), text, &why)) throw InvalidDocument{why};
+    if (!model::FormatJson(ConfigToJson(config, true), text, &why)) throw InvalidDocument{why};
   });
 }
 
@@ -467,7 +467,7 @@ bool PincWeightsFileToText(const PincWeightsFile& weights, std::string* text, st
     const Json j = WeightsToJson(weights);
     ReadWeights(j);  // never write what the reader would reject (NaN, wrong counts, ...)
     std::string why;
-    if (!train::FormatJson(j, text, &why)) throw InvalidDocument{why};
+    if (!model::FormatJson(j, text, &why)) throw InvalidDocument{why};
   });
 }
 
@@ -478,7 +478,7 @@ bool SavePincWeightsFile(const std::string& path, const PincWeightsFile& weights
     if (error) *error = path + ": not saved: " + why;
     return false;
   }
-  return train::WriteFileAtomically(path, text, error);
+  return model::WriteFileAtomically(path, text, error);
 }
 
 }  // namespace hion::baselines

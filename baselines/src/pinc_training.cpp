@@ -17,7 +17,7 @@
 #include "hion/baselines/pinc.h"
 #include "hion/initialization.h"
 #include "hion/train/collocation.h"
-#include "hion/train/systems.h"
+#include "hion/model/systems.h"
 
 namespace hion::baselines {
 namespace {
@@ -35,7 +35,7 @@ std::uint64_t HeldOutSeed(std::uint64_t seed) { return (seed ^ 0x5eed) & 0x7ffff
 template <int N, int M>
 std::vector<PincSample<N, M>> DrawSamples(const PincDomain& domain, double window, int count,
                                           std::uint64_t seed) {
-  train::Sampler sampler(seed);
+  model::Sampler sampler(seed);
   std::vector<PincSample<N, M>> samples(static_cast<std::size_t>(count));
   for (auto& s : samples) {
     s.t = sampler.Uniform(0.0, window);
@@ -76,14 +76,14 @@ bool TrainSystem(const System& system, const PincTrainingConfig& config,
   constexpr int N = System::kStates, M = System::kControls;
   const PincNetwork<N, M> network(*model);
   model->params.assign(static_cast<std::size_t>(network.num_params()), 0.0);
-  InitializeUniform(network.net(), train::SplitMix64(config.seed), model->params.data());
+  InitializeUniform(network.net(), model::SplitMix64(config.seed), model->params.data());
   (void)system;
   double radius = 1e4;  // Ceres' default initial trust-region radius
   const auto start = Clock::now();
   std::vector<PincSample<N, M>> samples;
   *total_iterations = 0;
   for (int stage = 0; stage < static_cast<int>(config.schedule.size()); ++stage) {
-    const train::StageSpec& spec = config.schedule[stage];
+    const model::StageSpec& spec = config.schedule[stage];
     for (int round = 0; round < spec.rounds; ++round) {
       samples = DrawSamples<N, M>(config.domain, config.window, spec.points,
                                   train::RoundSeed(config.seed, stage, round));
@@ -106,7 +106,7 @@ bool TrainSystem(const System& system, const PincTrainingConfig& config,
       options.parameter_tolerance = 0.0;
       options.logging_type = ceres::SILENT;
       options.update_state_every_iteration = true;
-      const bool lm = spec.solver == train::StageSpec::Solver::kLevenbergMarquardt;
+      const bool lm = spec.solver == model::StageSpec::Solver::kLevenbergMarquardt;
       if (!lm) {
         options.minimizer_type = ceres::LINE_SEARCH;
         options.line_search_direction_type = ceres::LBFGS;
@@ -205,7 +205,7 @@ void EvaluateSystem(const System& system, const PincModel& model, int samples, s
                     int windows, PincAccuracy* a) {
   constexpr int N = System::kStates, M = System::kControls;
   const PincNetwork<N, M> network(model);
-  train::Sampler sampler(seed);
+  model::Sampler sampler(seed);
   std::vector<double> sq1(N, 0.0), sq5(N, 0.0);
   a->samples = samples;
   a->seed = seed;
@@ -280,7 +280,7 @@ bool CheckPincModel(const PincModel& model, int states, int controls, std::strin
                 std::to_string(model.domain.control.size()) + " controls; the system has " +
                 std::to_string(states) + " and " + std::to_string(controls));
   bool system_matches = false;
-  const bool known = train::DispatchSystem(model.system, [&](auto system) {
+  const bool known = model::DispatchSystem(model.system, [&](auto system) {
     system_matches = decltype(system)::kStates == states && decltype(system)::kControls == controls;
   });
   if (!known) return fail("unknown system '" + model.system + "'");
@@ -314,9 +314,9 @@ bool TrainPinc(const PincTrainingConfig& config,
   PincWeightsFile w;
   w.model = ModelOf(config);
   bool ok = false;
-  const bool known = train::DispatchSystem(config.system, [&](auto system) {
+  const bool known = model::DispatchSystem(config.system, [&](auto system) {
     using System = decltype(system);
-    train::ApplyConstants(config.constants, &system);
+    model::ApplyConstants(config.constants, &system);
     if (static_cast<int>(config.domain.state.size()) != System::kStates ||
         static_cast<int>(config.domain.control.size()) != System::kControls) {
       why = "domain: sizes do not match system '" + config.system + "'";
@@ -342,7 +342,7 @@ bool TrainPinc(const PincTrainingConfig& config,
 bool InitialPincParams(const PincTrainingConfig& config, std::vector<double>* params,
                        std::string* error) {
   PincModel model = ModelOf(config);
-  const bool known = train::DispatchSystem(config.system, [&](auto system) {
+  const bool known = model::DispatchSystem(config.system, [&](auto system) {
     using System = decltype(system);
     constexpr int N = System::kStates, M = System::kControls;
     if (static_cast<int>(model.domain.state.size()) != N ||
@@ -350,7 +350,7 @@ bool InitialPincParams(const PincTrainingConfig& config, std::vector<double>* pa
       return;
     const PincNetwork<N, M> network(model);
     params->assign(static_cast<std::size_t>(network.num_params()), 0.0);
-    InitializeUniform(network.net(), train::SplitMix64(config.seed), params->data());
+    InitializeUniform(network.net(), model::SplitMix64(config.seed), params->data());
   });
   if (!known || params->empty()) {
     if (error) *error = "config does not describe a known system with matching sizes";
@@ -362,10 +362,10 @@ bool InitialPincParams(const PincTrainingConfig& config, std::vector<double>* pa
 bool EvaluatePinc(const PincModel& model, int samples, std::uint64_t seed, int windows,
                   PincAccuracy* accuracy, std::string* error) {
   bool ok = false;
-  const bool known = train::DispatchSystem(model.system, [&](auto system) {
+  const bool known = model::DispatchSystem(model.system, [&](auto system) {
     using System = decltype(system);
     if (!CheckPincModel(model, System::kStates, System::kControls, error)) return;
-    train::ApplyConstants(model.constants, &system);
+    model::ApplyConstants(model.constants, &system);
     EvaluateSystem(system, model, samples, seed, windows, accuracy);
     ok = true;
   });

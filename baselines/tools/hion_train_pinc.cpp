@@ -14,7 +14,7 @@
 #include <string>
 
 #include "hion/baselines/pinc.h"
-#include "hion/train/json_io.h"
+#include "hion/model/formats.h"
 
 namespace {
 
@@ -73,14 +73,14 @@ int Main(int argc, char** argv) {
   }
   if (config_path.empty()) return Usage("no config given");
   if (out_path.empty()) return Usage("no output given (-o OUT.json)");
-  if (hion::train::SamePath(out_path, config_path))
+  if (hion::model::SamePath(out_path, config_path))
     return Usage("-o " + out_path + " would overwrite the config " + config_path);
 
   std::string error;
   PincTrainingConfig config;
   if (!LoadPincTrainingConfig(config_path, &config, &error)) return Fail(error);
   // Before the training, not after it.
-  if (!hion::train::CheckOutputPath(out_path, &error)) return Fail(error);
+  if (!hion::model::CheckOutputPath(out_path, &error)) return Fail(error);
   const auto start = std::chrono::steady_clock::now();
   std::function<void(const PincProgress&)> progress;
   if (!quiet) {

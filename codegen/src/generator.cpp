@@ -25,7 +25,7 @@
 #include <set>
 #include <sstream>
 
-#include "hion/train/systems.h"
+#include "hion/model/systems.h"
 
 namespace hion::codegen {
 namespace {
@@ -690,7 +690,7 @@ struct Layer {
   std::vector<double> bias;
 };
 
-std::vector<Layer> SliceLayers(const train::NetworkSpec& net, int in, int out,
+std::vector<Layer> SliceLayers(const model::NetworkSpec& net, int in, int out,
                                const std::vector<double>& params) {
   std::vector<std::pair<int, int>> shapes;
   const int w = net.width, e = net.width / 2;
@@ -716,7 +716,7 @@ std::vector<Layer> SliceLayers(const train::NetworkSpec& net, int in, int out,
   return layers;
 }
 
-long long ParamCount(const train::NetworkSpec& net, int in, int out) {
+long long ParamCount(const model::NetworkSpec& net, int in, int out) {
   const long long w = net.width, e = net.width / 2;
   return (in * w + w) + static_cast<long long>(net.blocks) * net.depth * (w * w + w) +
          (w * e + e) + (e * out + out);
@@ -727,7 +727,7 @@ long long ParamCount(const train::NetworkSpec& net, int in, int out) {
 
 class HeaderWriter {
  public:
-  HeaderWriter(const train::WeightsFile& weights, const SystemModel& system,
+  HeaderWriter(const model::WeightsFile& weights, const SystemModel& system,
                const Options& options)
       : w_(weights), sys_(system), opt_(options) {
     p_ = system.primitives;
@@ -833,7 +833,7 @@ class HeaderWriter {
 
   // ---- header comment and includes ----------------------------------------------------------
 
-  std::string NetworkSummary(const train::NetworkSpec& net, int in, int out) const {
+  std::string NetworkSummary(const model::NetworkSpec& net, int in, int out) const {
     const std::string w = Str(net.width);
     std::string s = Str(in) + " -> " + w;
     if (net.blocks > 0)
@@ -942,7 +942,7 @@ namespace )" + opt_.name_space + " {\n\n";
   }
 
   void Metadata() {
-    const train::ProblemSpec& problem = w_.problem;
+    const model::ProblemSpec& problem = w_.problem;
     out_ += "// ---- what the model is ---------------------------------------------------------\n\n";
     out_ += "inline constexpr char kSystemName[] = \"" + EscapeString(sys_.name) + "\";\n";
     out_ += "inline constexpr Scalar kHorizon = " + Lit(problem.horizon) + ";  ///< t_f, s (" +
@@ -987,11 +987,11 @@ namespace )" + opt_.name_space + " {\n\n";
     out_ += "/// Where training drew inputs from: x_o[i] ~ kObserved[i], x_r[j] = x_o[kReferencedStates[j]]\n"
             "/// + kReferenceNoise[j]; uniform on [a, b) or normal with mean a and deviation b.\n";
     out_ += "struct Distribution {\n  bool uniform;\n  double a;\n  double b;\n};\n";
-    const auto distributions = [&](const std::vector<train::Distribution>& ds) {
+    const auto distributions = [&](const std::vector<model::Distribution>& ds) {
       std::string s;
       for (std::size_t i = 0; i < ds.size(); ++i)
         s += std::string(i ? ", " : "") + "{" +
-             (ds[i].kind == train::Distribution::Kind::kUniform ? "true" : "false") + ", " +
+             (ds[i].kind == model::Distribution::Kind::kUniform ? "true" : "false") + ", " +
              DoubleLiteral(ds[i].a) + ", " + DoubleLiteral(ds[i].b) + "}";
       return s;
     };
@@ -1006,7 +1006,7 @@ namespace )" + opt_.name_space + " {\n\n";
     out_ += "inline constexpr char kGeneratorVersion[] = \"" + std::string(kGeneratorVersion) +
             "\";\n";
     out_ += "inline constexpr int kTrainingIterations = " + Str(w_.provenance.iterations) + ";\n";
-    const auto arch = [&](const char* name, const train::NetworkSpec& net, int in, int out) {
+    const auto arch = [&](const char* name, const model::NetworkSpec& net, int in, int out) {
       out_ += std::string("/// ") + name + ": width, depth, blocks, parameters.\n";
       out_ += std::string("inline constexpr std::array<int, 4> k") + name + "Network{{" +
               Str(net.width) + ", " + Str(net.depth) + ", " + Str(net.blocks) + ", " +
@@ -1358,7 +1358,7 @@ struct Output {
             Wrap(items, "    ") + "};\n";
   }
 
-  void Network(const std::string& prefix, const std::string& title, const train::NetworkSpec& net,
+  void Network(const std::string& prefix, const std::string& title, const model::NetworkSpec& net,
                int in, int out, const std::vector<double>& params, int coefficients,
                bool time_input) {
     const std::vector<Layer> layers = SliceLayers(net, in, out, params);
@@ -1533,7 +1533,7 @@ struct Output {
   }
 
   void EvaluateFunction() {
-    const train::ProblemSpec& problem = w_.problem;
+    const model::ProblemSpec& problem = w_.problem;
     std::string& o = out_;
     o += "/// Evaluates the model at elapsed time t_hat (s since the observation x_o) towards the\n"
          "/// reference x_r; see the file comment. No heap, no exceptions; NaN in, NaN out.\n";
@@ -1807,7 +1807,7 @@ struct Model {
 )";
   }
 
-  const train::WeightsFile& w_;
+  const model::WeightsFile& w_;
   const SystemModel& sys_;
   const Options& opt_;
   int p_ = 0, k_ = 0, n_ = 0, m_ = 0, r_ = 0;
@@ -1891,11 +1891,11 @@ bool ValidateNamespace(const std::string& name, std::string* error) {
   return true;
 }
 
-bool GenerateHeader(const train::WeightsFile& weights, const SystemModel& system,
+bool GenerateHeader(const model::WeightsFile& weights, const SystemModel& system,
                     const Options& options, std::string* header, std::string* error) {
   std::string scratch;
   if (error == nullptr) error = &scratch;
-  const train::ProblemSpec& problem = weights.problem;
+  const model::ProblemSpec& problem = weights.problem;
   if (!ValidateNamespace(options.name_space, error)) return false;
   if (problem.system != system.name) {
     *error = "problem.system: the file names \"" + problem.system + "\" but the generator was given " +
@@ -1943,7 +1943,7 @@ bool GenerateHeader(const train::WeightsFile& weights, const SystemModel& system
     *error = "problem.horizon: expected a finite number > 0";
     return false;
   }
-  const auto check_net = [&](const train::NetworkSpec& net, int in, int out,
+  const auto check_net = [&](const model::NetworkSpec& net, int in, int out,
                              const std::vector<double>& params, const std::string& what) {
     if (net.width < 2 || net.depth < 1 || net.blocks < 0 || net.width > 4096 ||
         net.depth > 64 || net.blocks > 64) {
@@ -1992,19 +1992,19 @@ bool GenerateHeader(const train::WeightsFile& weights, const SystemModel& system
   return writer.Write(header, error);
 }
 
-bool GenerateHeader(const train::WeightsFile& weights, const Options& options,
+bool GenerateHeader(const model::WeightsFile& weights, const Options& options,
                     std::string* header, std::string* error) {
   std::string scratch;
   if (error == nullptr) error = &scratch;
   bool ok = false;
-  const bool known = train::DispatchSystem(weights.problem.system, [&](auto system) {
-    train::ApplyConstants(weights.problem.constants, &system);
+  const bool known = model::DispatchSystem(weights.problem.system, [&](auto system) {
+    model::ApplyConstants(weights.problem.constants, &system);
     const SystemModel model = DescribeSystem(system);
     ok = GenerateHeader(weights, model, options, header, error);
   });
   if (!known) {
     std::string names;
-    for (const std::string& s : train::SystemNames()) names += (names.empty() ? "" : ", ") + s;
+    for (const std::string& s : model::SystemNames()) names += (names.empty() ? "" : ", ") + s;
     *error = "problem.system: unknown system \"" + weights.problem.system +
              "\" (the generator knows: " + names + ")";
     return false;

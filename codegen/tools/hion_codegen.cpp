@@ -17,7 +17,7 @@
 #include <string>
 
 #include "hion/codegen/generator.h"
-#include "hion/train/json_io.h"
+#include "hion/model/formats.h"
 
 namespace {
 
@@ -151,8 +151,8 @@ int Main(int argc, char** argv) {
     return Usage("the output '" + output_path + "' is the weights file itself");
 
   std::string error;
-  hion::train::WeightsFile weights;
-  if (!hion::train::LoadWeightsFile(weights_path, &weights, &error)) return Fail(error);
+  hion::model::WeightsFile weights;
+  if (!hion::model::LoadWeightsFile(weights_path, &weights, &error)) return Fail(error);
   std::string bytes;
   if (!ReadBytes(weights_path, &bytes))
     return Fail(weights_path + ": cannot read: " + std::strerror(errno));
@@ -162,7 +162,7 @@ int Main(int argc, char** argv) {
   std::string header;
   if (!hion::codegen::GenerateHeader(weights, options, &header, &error))
     return Fail(weights_path + ": " + error);
-  if (!hion::train::WriteFileAtomically(output_path, header, &error)) return Fail(error);
+  if (!hion::model::WriteFileAtomically(output_path, header, &error)) return Fail(error);
   return 0;
 }
 

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "hion/train/direct_transcription.h"
-#include "hion/train/json_io.h"
-#include "hion/train/setup.h"
+#include "hion/ocp/direct_transcription.h"
+#include "hion/model/formats.h"
+#include "hion/model/setup.h"
 
 namespace {
 
@@ -40,9 +40,9 @@ int Usage(const char* message) {
 }
 
 template <class Setup>
-int PrintPlan(const Setup& setup, const hion::train::WeightsFile& w, const Options& opt) {
+int PrintPlan(const Setup& setup, const hion::model::WeightsFile& w, const Options& opt) {
   const auto& model = *setup.model;
-  const std::vector<double> params = hion::train::FlatParams(w);
+  const std::vector<double> params = hion::model::FlatParams(w);
   const double horizon = w.problem.horizon;
   std::printf("# %s: T-mano plan for %s, horizon %g, %d parameters\n", opt.weights.c_str(),
               w.problem.system.c_str(), horizon, model.num_params());
@@ -72,10 +72,10 @@ int PrintPlan(const Setup& setup, const hion::train::WeightsFile& w, const Optio
   }
   const double j_plan = sum * horizon / (3.0 * n);
   using System = std::decay_t<decltype(model.system())>;
-  hion::train::TranscriptionOptions dt;
+  hion::ocp::TranscriptionOptions dt;
   dt.intervals = 400;
   const auto optimum =
-      hion::train::DirectTranscription<System, typename Setup::Cost>(model.system(), setup.cost, dt)
+      hion::ocp::DirectTranscription<System, typename Setup::Cost>(model.system(), setup.cost, dt)
           .Solve(x_o, x_r, horizon);
   if (optimum.converged)
     std::printf("# open-loop cost of the plan J_h = %.6g; direct-transcription optimum (N = 400) "
@@ -108,9 +108,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(flag, "--steps") && number >= 1 && number <= 1e6) opt.steps = static_cast<int>(number);
     else return Usage("unknown option or value out of range");
   }
-  hion::train::WeightsFile w;
+  hion::model::WeightsFile w;
   std::string error;
-  if (!hion::train::LoadWeightsFile(opt.weights, &w, &error)) {
+  if (!hion::model::LoadWeightsFile(opt.weights, &w, &error)) {
     std::fprintf(stderr, "hion-plan: error: %s\n", error.c_str());
     return 1;
   }
@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   int status = 1;
-  const bool ok = hion::train::WithSetup(w.problem, w.state_network, w.costate_network, &error,
+  const bool ok = hion::model::WithSetup(w.problem, w.state_network, w.costate_network, &error,
                                          [&](const auto& setup) {
                                            status = PrintPlan(setup, w, opt);
                                            return true;

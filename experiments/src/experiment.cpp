@@ -1,5 +1,5 @@
-// Hion — running scenarios. See hion/sim/experiment.h.
-#include "hion/sim/experiment.h"
+// Hion — running scenarios. See hion/experiments/experiment.h.
+#include "hion/experiments/experiment.h"
 
 #include <unistd.h>
 
@@ -14,12 +14,12 @@
 #include <optional>
 
 #include "hion/sim/closed_loop.h"
-#include "hion/sim/controller_kinds.h"
+#include "hion/experiments/controller_kinds.h"
 #include "hion/sim/faults.h"
-#include "hion/train/direct_transcription.h"
+#include "hion/ocp/direct_transcription.h"
 #include "hion/train/evaluation.h"
 
-namespace hion::sim {
+namespace hion::experiments {
 
 std::vector<std::string> ControllerKindNames() {
   std::vector<std::string> names;
@@ -74,8 +74,8 @@ Json PlantJson(const RunSpec& run) {
 }
 
 template <class Cost>
-train::CostSpec SpecOf(const Cost& cost) {
-  train::CostSpec spec;
+model::CostSpec SpecOf(const Cost& cost) {
+  model::CostSpec spec;
   spec.referenced.assign(cost.referenced.begin(), cost.referenced.end());
   spec.state_weight.assign(cost.state_weight.begin(), cost.state_weight.end());
   spec.error_weight.assign(cost.error_weight.begin(), cost.error_weight.end());
@@ -85,7 +85,7 @@ train::CostSpec SpecOf(const Cost& cost) {
 
 template <class Cost>
 Json CostJson(const Cost& cost) {
-  const train::CostSpec s = SpecOf(cost);
+  const model::CostSpec s = SpecOf(cost);
   return {{"referenced", s.referenced}, {"state_weight", s.state_weight},
           {"error_weight", s.error_weight}, {"control_weight", s.control_weight}};
 }
@@ -95,14 +95,14 @@ Json CostJson(const Cost& cost) {
 
 /// metrics.json's "faults": the settings (as read, after defaults) and what they did; null
 /// without a "faults" block.
-Json FaultsJson(const std::optional<FaultSpec>& spec, const FaultCounts& counts) {
+Json FaultsJson(const std::optional<sim::FaultSpec>& spec, const sim::FaultCounts& counts) {
   if (!spec) return nullptr;
   const auto time = [](double t) { return std::isfinite(t) ? Json(t) : Json(nullptr); };
   Json settings = {{"seed", spec->seed},
                    {"active", {spec->active_from, time(spec->active_until)}},
                    {"noise_sigma", spec->noise_sigma},
                    {"delay", spec->delay},
-                   {"delay_stamp", spec->delay_stamp == DelayStamp::kArrival ? "arrival" : "measurement"},
+                   {"delay_stamp", spec->delay_stamp == sim::DelayStamp::kArrival ? "arrival" : "measurement"},
                    {"dropout", spec->dropout},
                    {"jitter", spec->jitter},
                    {"saturation", time(spec->saturation)},
@@ -118,7 +118,7 @@ template <class System>
 std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const RunSpec& run,
                                              const ControllerContext<System>& context) {
   constexpr int N = System::kStates, M = System::kControls;
-  using Cost = typename train::Setup<System>::Cost;
+  using Cost = typename model::Setup<System>::Cost;
   ControllerFactory<System> factory = nullptr;
   for (const auto& kind : ControllerKinds<System>())
     if (kind.first == run.controller_kind) factory = kind.second;
@@ -134,13 +134,13 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
   } else {
     FailAt("cost", "required: controller kind \"" + run.controller_kind + "\" has no cost of its own to measure J with");
   }
-  std::shared_ptr<AnyController<N, M, 1>> controller = std::move(build.controller);
+  std::shared_ptr<sim::AnyController<N, M, 1>> controller = std::move(build.controller);
   const System plant = context.plant;
   const std::string csv_name = CsvName(scenario, run);
   const Json description = build.description;
 
   return [run, plant, cost, cost_source, controller, csv_name, description]() {
-    LoopOptions<1> options;
+    sim::LoopOptions<1> options;
     options.duration = run.duration;
     options.tick = run.tick;
     options.plant_substeps = run.plant_substeps;
@@ -149,8 +149,8 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
     std::array<double, N> x0;
     std::copy(run.initial_state.begin(), run.initial_state.end(), x0.begin());
     const auto started = std::chrono::steady_clock::now();
-    const FaultSpec faults = run.faults.value_or(FaultSpec());
-    const auto faulty = SimulateWithFaults(plant, cost, *controller, x0, options, faults);
+    const sim::FaultSpec faults = run.faults.value_or(sim::FaultSpec());
+    const auto faulty = sim::SimulateWithFaults(plant, cost, *controller, x0, options, faults);
     const auto& r = faulty.loop;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
@@ -225,7 +225,7 @@ template <class System>
 std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSpec& run,
                                            const ControllerContext<System>& context) {
   constexpr int N = System::kStates, M = System::kControls;
-  using Cost = typename train::Setup<System>::Cost;
+  using Cost = typename model::Setup<System>::Cost;
   ObjectFields f(run.controller, "controller");
   f.Known("kind");
   const std::string weights = ReadString(f.Require("weights", "a hion-weights file"), "controller.weights");
@@ -245,9 +245,9 @@ std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSp
     const std::array<double, 1> x_r = {run.references.front().second};
     const auto started = std::chrono::steady_clock::now();
 
-    train::TranscriptionOptions dt_options;
+    ocp::TranscriptionOptions dt_options;
     dt_options.intervals = run.oracle_intervals;
-    const train::DirectTranscription<System, Cost> oracle(plant, cost, dt_options);
+    const ocp::DirectTranscription<System, Cost> oracle(plant, cost, dt_options);
     const auto optimum = oracle.Solve(x_o, x_r, horizon);
 
     const int n = run.grid_intervals + run.grid_intervals % 2;  // even, for Simpson
@@ -273,9 +273,9 @@ std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSp
       l_dt = x_dt;
       u_dt.fill(std::numeric_limits<double>::quiet_NaN());
       if (!optimum.times.empty() && optimum.states.size() == optimum.times.size()) {
-        x_dt = train::internal::InterpolateNodes(optimum.times, optimum.states, t);
+        x_dt = ocp::InterpolateNodes(optimum.times, optimum.states, t);
         if (optimum.costates.size() == optimum.times.size())
-          l_dt = train::internal::InterpolateNodes(optimum.times, optimum.costates, t);
+          l_dt = ocp::InterpolateNodes(optimum.times, optimum.costates, t);
         const std::size_t k = std::min<std::size_t>(
             static_cast<std::size_t>(t / horizon * optimum.controls.size()), optimum.controls.size() - 1);
         u_dt = optimum.controls[k];
@@ -325,9 +325,9 @@ bool PrepareScenario(const Scenario& scenario, const ExperimentOptions& options,
   prepared.scenario = &scenario;
   for (const RunSpec& run : scenario.runs) {
     try {
-      const bool known = train::DispatchSystem(run.system, [&](auto system) {
+      const bool known = model::DispatchSystem(run.system, [&](auto system) {
         using System = decltype(system);
-        train::ApplyConstants(run.plant_constants, &system);
+        model::ApplyConstants(run.plant_constants, &system);
         const ControllerContext<System> context{run, system, scenario.directory, options.repo_directory};
         try {
           prepared.runs.push_back(run.mode == Mode::kClosedLoop ? PrepareClosedLoop(scenario, run, context)
@@ -417,4 +417,4 @@ bool WriteOutputs(const std::string& directory, const Scenario& scenario, const 
   return true;
 }
 
-}  // namespace hion::sim
+}  // namespace hion::experiments

@@ -1,5 +1,5 @@
-// Hion — reading scenario files. See hion/sim/scenario.h and docs/experiments.md.
-#include "hion/sim/scenario.h"
+// Hion — reading scenario files. See hion/experiments/scenario.h and docs/experiments.md.
+#include "hion/experiments/scenario.h"
 
 #include <cmath>
 #include <filesystem>
@@ -10,11 +10,11 @@
 #include <sstream>
 #include <tuple>
 
-#include "hion/sim/json_reader.h"
-#include "hion/train/json_io.h"
-#include "hion/train/systems.h"
+#include "hion/experiments/json_reader.h"
+#include "hion/model/formats.h"
+#include "hion/model/systems.h"
 
-namespace hion::sim {
+namespace hion::experiments {
 namespace {
 
 using Json = nlohmann::json;
@@ -27,7 +27,7 @@ std::string Join(const std::vector<std::string>& items) {
 
 int StatesOf(const std::string& system) {
   int n = -1;
-  train::DispatchSystem(system, [&](auto s) { n = decltype(s)::kStates; });
+  model::DispatchSystem(system, [&](auto s) { n = decltype(s)::kStates; });
   return n;
 }
 
@@ -35,13 +35,13 @@ int StatesOf(const std::string& system) {
 
 // The "cost" block, checked by the trainer's own reader of a problem's cost (so the rules and
 // messages are those of docs/formats.md), with the paths moved to where the block is.
-train::CostSpec ReadCostBlock(const Json& block, const std::string& path, const std::string& system) {
-  const Json config = {{"format", train::kConfigFormat},
-                       {"version", train::kFormatVersion},
+model::CostSpec ReadCostBlock(const Json& block, const std::string& path, const std::string& system) {
+  const Json config = {{"format", model::kConfigFormat},
+                       {"version", model::kFormatVersion},
                        {"problem", {{"system", system}, {"cost", block}}}};
-  train::TrainingConfig parsed;
+  model::TrainingConfig parsed;
   std::string why;
-  if (!train::ParseTrainingConfig(config, &parsed, &why)) {
+  if (!model::ParseTrainingConfig(config, &parsed, &why)) {
     const std::string prefix = "problem.cost";
     if (why.compare(0, prefix.size(), prefix) == 0) throw ScenarioError{path + why.substr(prefix.size())};
     FailAt(path, why);
@@ -77,8 +77,8 @@ std::pair<double, double> ReadInterval(const Json& j, const std::string& path) {
 }
 
 /// The "faults" block of a closed-loop run (docs/experiments.md, Faults), after its timing.
-FaultSpec ReadFaults(const Json& j, const RunSpec& run) {
-  FaultSpec spec;
+sim::FaultSpec ReadFaults(const Json& j, const RunSpec& run) {
+  sim::FaultSpec spec;
   ObjectFields f(j, "faults");
   if (const Json* v = f.Take("seed"))
     spec.seed = static_cast<std::uint64_t>(ReadInteger(*v, "faults.seed", 0, std::int64_t(1) << 53));
@@ -94,7 +94,7 @@ FaultSpec ReadFaults(const Json& j, const RunSpec& run) {
   }
   if (const Json* v = f.Take("delay_stamp")) {
     const std::string stamp = ReadChoice(*v, "faults.delay_stamp", {"measurement", "arrival"});
-    spec.delay_stamp = stamp == "arrival" ? DelayStamp::kArrival : DelayStamp::kMeasurement;
+    spec.delay_stamp = stamp == "arrival" ? sim::DelayStamp::kArrival : sim::DelayStamp::kMeasurement;
   }
   if (const Json* v = f.Take("dropout")) {
     spec.dropout = ReadNumber(*v, "faults.dropout");
@@ -131,10 +131,10 @@ RunSpec ReadRun(const Json& doc) {
 
   {
     ObjectFields plant(f.Require("plant", "it names the system simulated"), "plant");
-    run.system = ReadString(plant.Require("system", "known: " + Join(train::SystemNames())), "plant.system");
+    run.system = ReadString(plant.Require("system", "known: " + Join(model::SystemNames())), "plant.system");
     std::map<std::string, double> defaults;
-    if (!train::DispatchSystem(run.system, [&](auto s) { defaults = train::DefaultConstants(s); }))
-      FailAt("plant.system", "unknown system \"" + run.system + "\" (known: " + Join(train::SystemNames()) + ")");
+    if (!model::DispatchSystem(run.system, [&](auto s) { defaults = model::DefaultConstants(s); }))
+      FailAt("plant.system", "unknown system \"" + run.system + "\" (known: " + Join(model::SystemNames()) + ")");
     if (const Json* c = plant.Take("constants")) {
       if (!c->is_object()) FailAt("plant.constants", "expected an object; found " + DescribeJson(*c));
       for (auto it = c->begin(); it != c->end(); ++it) {
@@ -247,8 +247,8 @@ void ReadScenario(const Json& j, const std::string& default_name, Scenario* out)
   if (format == j.end()) FailAt("format", "required field is missing; expected \"hion-scenario\"");
   if (ReadString(*format, "format") != kScenarioFormat) {
     std::string hint;
-    if (*format == train::kWeightsFormat) hint = " (this is a weights file, not a scenario)";
-    if (*format == train::kConfigFormat) hint = " (this is a training config, not a scenario)";
+    if (*format == model::kWeightsFormat) hint = " (this is a weights file, not a scenario)";
+    if (*format == model::kConfigFormat) hint = " (this is a training config, not a scenario)";
     FailAt("format", "expected \"hion-scenario\"; found " + DescribeJson(*format) + hint);
   }
   const auto version = j.find("version");
@@ -343,7 +343,7 @@ bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {
   }
   nlohmann::json j;
   std::string why;
-  if (!train::ParseJsonText(text, &j, &why)) {
+  if (!model::ParseJsonText(text, &j, &why)) {
     if (error != nullptr) *error = path + ": " + why;
     return false;
   }
@@ -356,4 +356,4 @@ bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {
   return true;
 }
 
-}  // namespace hion::sim
+}  // namespace hion::experiments

@@ -21,8 +21,8 @@
 #include <filesystem>
 #include <string>
 
-#include "hion/sim/experiment.h"
-#include "hion/sim/scenario.h"
+#include "hion/experiments/experiment.h"
+#include "hion/experiments/scenario.h"
 
 namespace {
 
@@ -94,7 +94,7 @@ void PrintRun(const nlohmann::json& m) {
 
 int Main(int argc, char** argv) {
   std::string scenario_path, out_dir;
-  hion::sim::ExperimentOptions options;
+  hion::experiments::ExperimentOptions options;
 #ifdef HION_SOURCE_DIR
   options.repo_directory = HION_SOURCE_DIR;
 #endif
@@ -124,13 +124,13 @@ int Main(int argc, char** argv) {
   if (out_dir.empty() && !check) return Usage("no output directory given (-o OUTDIR)");
 
   std::string error;
-  hion::sim::Scenario scenario;
-  if (!hion::sim::LoadScenario(scenario_path, &scenario, &error)) {
+  hion::experiments::Scenario scenario;
+  if (!hion::experiments::LoadScenario(scenario_path, &scenario, &error)) {
     std::fprintf(stderr, "hion-sim: error: %s\n", error.c_str());
     return 1;
   }
-  hion::sim::PreparedScenario prepared;
-  if (!hion::sim::PrepareScenario(scenario, options, &prepared, &error)) {
+  hion::experiments::PreparedScenario prepared;
+  if (!hion::experiments::PrepareScenario(scenario, options, &prepared, &error)) {
     std::fprintf(stderr, "hion-sim: error: %s: %s\n", scenario_path.c_str(), error.c_str());
     return 1;
   }
@@ -142,12 +142,12 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "hion-sim: error: %s\n", error.c_str());
     return 1;
   }
-  std::vector<hion::sim::RunOutput> outputs;
-  if (!hion::sim::RunScenario(prepared, &outputs, &error)) {
+  std::vector<hion::experiments::RunOutput> outputs;
+  if (!hion::experiments::RunScenario(prepared, &outputs, &error)) {
     std::fprintf(stderr, "hion-sim: error: %s: %s\n", scenario_path.c_str(), error.c_str());
     return 1;
   }
-  if (!hion::sim::WriteOutputs(out_dir, scenario, outputs, &error)) {
+  if (!hion::experiments::WriteOutputs(out_dir, scenario, outputs, &error)) {
     std::fprintf(stderr, "hion-sim: error: %s\n", error.c_str());
     return 1;
   }

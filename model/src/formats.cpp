@@ -1,5 +1,5 @@
-// Hion trainer — reading and writing training configs and weights files (docs/formats.md).
-#include "hion/train/json_io.h"
+// Hion model — reading and writing training configs and weights files (docs/formats.md).
+#include "hion/model/formats.h"
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -22,9 +22,9 @@
 #include "hion/cost.h"
 #include "hion/mlp.h"
 #include "hion/tmano.h"
-#include "hion/train/systems.h"
+#include "hion/model/systems.h"
 
-namespace hion::train {
+namespace hion::model {
 namespace {
 
 using Json = nlohmann::json;
@@ -1395,4 +1395,4 @@ int CostateGeneratorParams(const ProblemSpec& problem, const NetworkSpec& networ
   return count > kMaxNetworkParams ? -1 : static_cast<int>(count);
 }
 
-}  // namespace hion::train
+}  // namespace hion::model

@@ -4,7 +4,7 @@
 
 # ---- weights fixtures: random weights written by the trainer's own writer ----------------------
 add_executable(codegen_make_fixture make_fixture.cpp)
-target_link_libraries(codegen_make_fixture PRIVATE hion::trainer)
+target_link_libraries(codegen_make_fixture PRIVATE hion::model)
 add_executable(codegen_make_exotic make_exotic.cpp)
 target_link_libraries(codegen_make_exotic PRIVATE hion::codegen_library)
 
@@ -81,7 +81,7 @@ add_dependencies(cg_exotic cg_exotic_generate)
 add_executable(codegen_test ${PROJECT_SOURCE_DIR}/tests/codegen_test.cpp)
 target_include_directories(codegen_test PRIVATE ${PROJECT_SOURCE_DIR}/tests
                                                 ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(codegen_test PRIVATE hion::codegen_library GTest::gtest_main GTest::gmock
+target_link_libraries(codegen_test PRIVATE hion::codegen_library hion::trainer GTest::gtest_main GTest::gmock
                                            ${_controllers} cg_exotic)
 target_compile_options(codegen_test PRIVATE -Wall -Wextra)
 target_compile_definitions(codegen_test PRIVATE
@@ -151,8 +151,23 @@ add_test(NAME codegen_consumer_subdirectory
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(codegen_consumer_package codegen_consumer_subdirectory PROPERTIES
                      TIMEOUT 600 RESOURCE_LOCK codegen_consumer)
-# The same through add_subdirectory with the generator built inside the consumer's tree: a full
-# build of the trainer library (minutes on two cores), so only on request.
+# Ceres hidden from CMake and from the compiler (consumer_test.cmake, WITHOUT_CERES): Hion built
+# with HION_WITH_CERES=OFF (runtime, model, codegen, sim, the firmware loop on the host), run and
+# installed, then used through find_package(hion); and a consumer that builds hion-codegen from
+# add_subdirectory(hion).
+add_test(NAME codegen_consumer_package_without_ceres
+         COMMAND ${CMAKE_COMMAND} ${_consumer_args} -DMODE=package -DWITHOUT_CERES=ON
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_package_without_ceres
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+add_test(NAME codegen_consumer_subdirectory_without_ceres
+         COMMAND ${CMAKE_COMMAND} ${_consumer_args} -DMODE=subdirectory -DWITHOUT_CERES=ON
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory_without_ceres
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(codegen_consumer_package_without_ceres
+                     codegen_consumer_subdirectory_without_ceres PROPERTIES
+                     TIMEOUT 1200 RESOURCE_LOCK codegen_consumer)
+# The same through add_subdirectory with the generator built inside the consumer's tree, with
+# Ceres present (the default configuration of Hion), only on request.
 option(HION_CODEGEN_FULL_CONSUMER_TEST
        "Register codegen_consumer_subdirectory_build (builds hion-codegen inside a consumer)" OFF)
 if(HION_CODEGEN_FULL_CONSUMER_TEST)

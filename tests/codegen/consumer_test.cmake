@@ -3,12 +3,19 @@
 #
 #   cmake -DMODE=package|subdirectory -DWORK_DIR=... -DHION_SOURCE_DIR=... -DHION_BINARY_DIR=...
 #         -DCONSUMER_SOURCE_DIR=... -DWEIGHTS_A=... -DWEIGHTS_B=... -DCMAKE_GENERATOR=...
-#         -DCXX=... [-DGENERATOR=<hion-codegen>] -P consumer_test.cmake
+#         -DCXX=... [-DGENERATOR=<hion-codegen>] [-DWITHOUT_CERES=ON] -P consumer_test.cmake
 #
 # MODE=package installs the Hion build tree (HION_BINARY_DIR, already built) into a prefix and
 # uses find_package(hion). MODE=subdirectory uses add_subdirectory(HION_SOURCE_DIR); with
 # GENERATOR it runs that hion-codegen (HION_CODEGEN_EXECUTABLE, as a cross build would),
 # without it the consumer builds hion-codegen itself.
+#
+# WITHOUT_CERES=ON: Ceres is hidden — find_package(Ceres) is disabled and every Ceres header the
+# sources could include is replaced by one that stops the compiler (an -isystem folder searched
+# before /usr/include) — and Hion is configured with HION_WITH_CERES=OFF. MODE=package then first
+# builds that Ceres-free Hion itself (runtime, model, codegen, sim, the firmware example's host
+# closed loop, which it runs) and installs it; MODE=subdirectory builds hion-codegen inside the
+# consumer. Prints how long configuring and building took.
 cmake_minimum_required(VERSION 3.25)
 
 function(run)
@@ -25,10 +32,52 @@ file(MAKE_DIRECTORY "${WORK_DIR}")
 set(weights "${WORK_DIR}/weights.json")
 file(COPY_FILE "${WEIGHTS_A}" "${weights}")
 
+set(hidden_ceres)
+if(WITHOUT_CERES)
+  foreach(name ceres.h jet.h types.h problem.h solver.h cost_function.h autodiff_cost_function.h
+               dynamic_autodiff_cost_function.h sized_cost_function.h loss_function.h
+               iteration_callback.h manifold.h rotation.h version.h)
+    file(WRITE "${WORK_DIR}/hidden-ceres/ceres/${name}"
+         "#error \"Ceres is hidden in this test: nothing built here may include <ceres/${name}>\"\n")
+  endforeach()
+  set(hidden_ceres -DHION_WITH_CERES=OFF -DCMAKE_DISABLE_FIND_PACKAGE_Ceres=ON
+      "-DCMAKE_CXX_FLAGS=-isystem ${WORK_DIR}/hidden-ceres")
+endif()
+if(WITHOUT_CERES)
+  set(hidden_label ", Ceres hidden")
+endif()
+string(TIMESTAMP started "%s")
+
 set(configure "${CMAKE_COMMAND}" -S "${CONSUMER_SOURCE_DIR}" -B "${WORK_DIR}/build"
     -G "${CMAKE_GENERATOR}" -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release
-    -DHION_CONSUMER_MODE=${MODE} "-DWEIGHTS=${weights}")
-if(MODE STREQUAL "package")
+    -DHION_CONSUMER_MODE=${MODE} "-DWEIGHTS=${weights}" ${hidden_ceres})
+if(MODE STREQUAL "package" AND WITHOUT_CERES)
+  # Hion itself without Ceres: configure, build everything it then has, run its closed loop.
+  run("${CMAKE_COMMAND}" -S "${HION_SOURCE_DIR}" -B "${WORK_DIR}/hion-build" -G "${CMAKE_GENERATOR}"
+      -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release -DHION_BUILD_TESTS=OFF
+      -DHION_BUILD_BENCHMARKS=OFF -DHION_BUILD_EXAMPLES=ON ${hidden_ceres})
+  run("${CMAKE_COMMAND}" --build "${WORK_DIR}/hion-build" -j2)
+  foreach(program hion-codegen codegen/hion-codegen)
+    if(EXISTS "${WORK_DIR}/hion-build/${program}")
+      set(built_codegen "${WORK_DIR}/hion-build/${program}")
+    endif()
+  endforeach()
+  if(NOT built_codegen)
+    message(FATAL_ERROR "the Ceres-free build did not build hion-codegen")
+  endif()
+  run("${WORK_DIR}/hion-build/examples/firmware/hion-firmware-host-500")
+  string(REGEX MATCH "[^\n]*\n?$" last_line "${run_output}")
+  message(STATUS "Ceres-free closed loop (hion-firmware-host-500): ${last_line}")
+  string(TIMESTAMP built "%s")
+  math(EXPR seconds "${built} - ${started}")
+  message(STATUS "Hion without Ceres: configure + build + closed loop ${seconds} s")
+  run("${CMAKE_COMMAND}" --install "${WORK_DIR}/hion-build" --prefix "${WORK_DIR}/prefix")
+  if(NOT EXISTS "${WORK_DIR}/prefix/bin/hion-codegen")
+    message(FATAL_ERROR "cmake --install did not install bin/hion-codegen")
+  endif()
+  list(APPEND configure "-DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix")
+  string(TIMESTAMP started "%s")
+elseif(MODE STREQUAL "package")
   run("${CMAKE_COMMAND}" --install "${HION_BINARY_DIR}" --prefix "${WORK_DIR}/prefix")
   if(NOT EXISTS "${WORK_DIR}/prefix/bin/hion-codegen")
     message(FATAL_ERROR "cmake --install did not install bin/hion-codegen")
@@ -42,6 +91,9 @@ else()
 endif()
 run(${configure})
 run("${CMAKE_COMMAND}" --build "${WORK_DIR}/build" -j2)
+string(TIMESTAMP built "%s")
+math(EXPR seconds "${built} - ${started}")
+message(STATUS "consumer (${MODE}${hidden_label}): configure + build ${seconds} s")
 run("${WORK_DIR}/build/consumer")
 set(first "${run_output}")
 message(STATUS "consumer (${MODE}), first weights: ${first}")

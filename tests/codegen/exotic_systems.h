@@ -16,7 +16,7 @@
 #include "hion/initialization.h"
 #include "hion/system.h"
 #include "hion/tmano.h"
-#include "hion/train/spec.h"
+#include "hion/model/spec.h"
 
 namespace hion::codegen_test {
 
@@ -106,9 +106,9 @@ struct PlanarTestSystem {
 
 /// The in-memory weights file of a test system (random weights, fixed seed).
 template <class System, int R>
-train::WeightsFile ExoticWeights(const std::array<int, R>& referenced) {
+model::WeightsFile ExoticWeights(const std::array<int, R>& referenced) {
   constexpr int N = System::kStates, M = System::kControls, P = System::kPrimitives;
-  train::WeightsFile w;
+  model::WeightsFile w;
   w.problem.system = System::kName;
   System system;
   system.VisitConstants([&](const char* name, double& value) { w.problem.constants[name] = value; });
@@ -119,19 +119,19 @@ train::WeightsFile ExoticWeights(const std::array<int, R>& referenced) {
   w.problem.horizon = 1.5;
   for (int i = 0; i < P; ++i) w.problem.invariant.push_back(System::kInvariant[i]);
   for (int i = 0; i < N; ++i) {
-    train::Distribution d;
+    model::Distribution d;
     if (i < P) {
-      d.kind = train::Distribution::Kind::kUniform;
+      d.kind = model::Distribution::Kind::kUniform;
       d.a = -5;
       d.b = 5;
     } else {
-      d.kind = train::Distribution::Kind::kNormal;
+      d.kind = model::Distribution::Kind::kNormal;
       d.a = 0;
       d.b = 1;
     }
     w.problem.sampling.observed.push_back(d);
   }
-  w.problem.sampling.reference_noise.assign(R, train::Distribution{train::Distribution::Kind::kNormal, 0, 1});
+  w.problem.sampling.reference_noise.assign(R, model::Distribution{model::Distribution::Kind::kNormal, 0, 1});
   w.state_network = {9, 2, 1};
   w.costate_network = {6, 1, 2};
   using Model = TMano<System, R, Eigen::Dynamic>;
@@ -149,9 +149,9 @@ train::WeightsFile ExoticWeights(const std::array<int, R>& referenced) {
   return w;
 }
 
-inline train::WeightsFile JerkWeights() { return ExoticWeights<JerkTestSystem, 1>({0}); }
+inline model::WeightsFile JerkWeights() { return ExoticWeights<JerkTestSystem, 1>({0}); }
 /// References: q_1 (invariant, so the reference is shifted too) and q_0'.
-inline train::WeightsFile PlanarWeights() { return ExoticWeights<PlanarTestSystem, 2>({1, 2}); }
+inline model::WeightsFile PlanarWeights() { return ExoticWeights<PlanarTestSystem, 2>({1, 2}); }
 
 }  // namespace hion::codegen_test
 

@@ -9,7 +9,7 @@
 
 #include "exotic_systems.h"
 #include "hion/codegen/generator.h"
-#include "hion/train/json_io.h"
+#include "hion/model/formats.h"
 
 int main(int argc, char** argv) {
   using namespace hion;
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   } else {
     error = "unknown test system " + system;
   }
-  if (!ok || !train::WriteFileAtomically(argv[2], header, &error)) {
+  if (!ok || !model::WriteFileAtomically(argv[2], header, &error)) {
     std::fprintf(stderr, "codegen_make_exotic: %s\n", error.c_str());
     return 1;
   }

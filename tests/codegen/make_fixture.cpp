@@ -10,11 +10,11 @@
 #include <string>
 
 #include "hion/initialization.h"
-#include "hion/train/json_io.h"
-#include "hion/train/setup.h"
-#include "hion/train/systems.h"
+#include "hion/model/formats.h"
+#include "hion/model/setup.h"
+#include "hion/model/systems.h"
 
-using namespace hion::train;
+using namespace hion;
 
 int main(int argc, char** argv) {
   if (argc != 10) {
@@ -24,12 +24,12 @@ int main(int argc, char** argv) {
   const std::string out = argv[1], system = argv[2];
   const auto seed = std::strtoull(argv[3], nullptr, 10);
   const auto arg = [&](int i) { return std::atoi(argv[i]); };
-  WeightsFile w;
-  ProblemSpec& p = w.problem;
+  hion::model::WeightsFile w;
+  hion::model::ProblemSpec& p = w.problem;
   p.system = system;
   p.cost.referenced = {0};
-  p.sampling.observed = {{Distribution::Kind::kUniform, -5, 5}, {Distribution::Kind::kNormal, 0, 1}};
-  p.sampling.reference_noise = {{Distribution::Kind::kNormal, 0, 1}};
+  p.sampling.observed = {{hion::model::Distribution::Kind::kUniform, -5, 5}, {hion::model::Distribution::Kind::kNormal, 0, 1}};
+  p.sampling.reference_noise = {{hion::model::Distribution::Kind::kNormal, 0, 1}};
   if (system == "double_integrator") {
     p.cost.state_weight = {0, 1};
     p.cost.error_weight = {0};
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   w.state_network = {arg(4), arg(5), arg(6)};
   w.costate_network = {arg(7), arg(8), arg(9)};
   std::string error;
-  const bool ok = WithSetup(p, w.state_network, w.costate_network, &error, [&](auto& setup) {
+  const bool ok = hion::model::WithSetup(p, w.state_network, w.costate_network, &error, [&](auto& setup) {
     const auto& model = *setup.model;
     w.state_params.resize(static_cast<std::size_t>(model.state_generator().num_params()));
     w.costate_params.resize(static_cast<std::size_t>(model.costate_generator().num_params()));
@@ -69,13 +69,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "codegen_make_fixture: %s\n", error.c_str());
     return 1;
   }
-  TrainingConfig& c = w.provenance.config;
+  hion::model::TrainingConfig& c = w.provenance.config;
   c.problem = p;
   c.state_network = w.state_network;
   c.costate_network = w.costate_network;
-  c.schedule = {StageSpec{}};
+  c.schedule = {hion::model::StageSpec{}};
   c.seed = seed;
-  if (!SaveWeightsFile(out, w, &error)) {
+  if (!hion::model::SaveWeightsFile(out, w, &error)) {
     std::fprintf(stderr, "codegen_make_fixture: %s\n", error.c_str());
     return 1;
   }

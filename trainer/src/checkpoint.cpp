@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hion/train/json_io.h"
+#include "hion/model/formats.h"
 
 namespace hion::train {
 
@@ -24,8 +24,8 @@ bool SaveCheckpoint(const std::string& path, const Checkpoint& c, std::string* e
   }
   nlohmann::json j;
   j["format"] = kCheckpointFormat;
-  j["version"] = kFormatVersion;
-  j["config"] = TrainingConfigToJson(c.config);
+  j["version"] = model::kFormatVersion;
+  j["config"] = model::TrainingConfigToJson(c.config);
   j["parent"] = c.parent;
   j["state"] = {{"stage", c.state.stage},
                 {"round", c.state.round},
@@ -34,8 +34,8 @@ bool SaveCheckpoint(const std::string& path, const Checkpoint& c, std::string* e
                 {"seconds", c.state.seconds}};
   j["params"] = c.state.params;
   std::string text;
-  if (!FormatJson(j, &text, error)) return false;
-  return WriteFileAtomically(path, text, error);
+  if (!model::FormatJson(j, &text, error)) return false;
+  return model::WriteFileAtomically(path, text, error);
 }
 
 bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error) {
@@ -61,7 +61,7 @@ bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error
     }
   }
   nlohmann::json j;
-  if (!ParseJsonText(text, &j, error)) {
+  if (!model::ParseJsonText(text, &j, error)) {
     *error = path + ": " + *error;
     return false;
   }
@@ -73,10 +73,10 @@ bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error
   if (!j.contains("format") || j["format"] != kCheckpointFormat)
     return fail("format: expected \"hion-checkpoint\"; found " +
                 (j.contains("format") ? j["format"].dump() : std::string("no format field")));
-  if (!j.contains("version") || j["version"] != kFormatVersion)
-    return fail("version: unsupported (this build reads version " + std::to_string(kFormatVersion) + ")");
+  if (!j.contains("version") || j["version"] != model::kFormatVersion)
+    return fail("version: unsupported (this build reads version " + std::to_string(model::kFormatVersion) + ")");
   Checkpoint c;
-  if (!j.contains("config") || !ParseTrainingConfig(j["config"], &c.config, error))
+  if (!j.contains("config") || !model::ParseTrainingConfig(j["config"], &c.config, error))
     return fail("config: " + (j.contains("config") ? *error : std::string("missing")));
   if (!j.contains("parent") || !j["parent"].is_string()) return fail("parent: expected a string");
   c.parent = j["parent"].get<std::string>();

@@ -5,8 +5,9 @@
 #include <cmath>
 #include <limits>
 
-#include "hion/train/direct_transcription.h"
-#include "hion/train/setup.h"
+#include "hion/ocp/direct_transcription.h"
+#include "hion/model/setup.h"
+#include "hion/train/collocation.h"
 #include "hion/train/trainer.h"
 
 namespace hion::train {
@@ -30,7 +31,7 @@ Quantiles ComputeQuantiles(std::vector<double> values) {
   return q;
 }
 
-std::optional<double> CalculusOfVariationsLimit(const CostSpec& cost, int primitives, int order,
+std::optional<double> CalculusOfVariationsLimit(const model::CostSpec& cost, int primitives, int order,
                                                 double q0, double r, double horizon) {
   if (primitives != 1 || order != 2 || cost.state_weight.size() != 2 ||
       cost.error_weight.size() != 1 || cost.referenced != std::vector<int>{0})
@@ -44,25 +45,25 @@ std::optional<double> CalculusOfVariationsLimit(const CostSpec& cost, int primit
   return e0 * e0 * std::sqrt(a * b) / std::tanh(std::sqrt(b / a) * horizon);
 }
 
-bool EvaluateWeights(const WeightsFile& weights, const EvaluationOptions& options,
+bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions& options,
                      Evaluation* out, std::string* error) {
   Evaluation result;
-  const bool ok = WithSetup(
+  const bool ok = model::WithSetup(
       weights.problem, weights.state_network, weights.costate_network, error,
       [&](const auto& setup) {
         using S = std::decay_t<decltype(setup)>;
         using Model = typename S::Model;
         using System = std::decay_t<decltype(setup.model->system())>;
         const Model& model = *setup.model;
-        const std::vector<double> params = FlatParams(weights);
+        const std::vector<double> params = model::FlatParams(weights);
         if (static_cast<int>(params.size()) != model.num_params()) {
           *error = "weights: parameter count does not match the architecture";
           return false;
         }
         const double horizon = weights.problem.horizon;
-        TranscriptionOptions dt_options;
+        ocp::TranscriptionOptions dt_options;
         dt_options.intervals = options.oracle_intervals;
-        const DirectTranscription<System, typename S::Cost> oracle(model.system(), setup.cost,
+        const ocp::DirectTranscription<System, typename S::Cost> oracle(model.system(), setup.cost,
                                                                     dt_options);
         const auto points = DrawCollocationPoints<S::N, 1>(weights.problem, options.samples,
                                                            options.seed);

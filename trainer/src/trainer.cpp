@@ -19,8 +19,8 @@
 #include "hion/tmano.h"
 #include "hion/train/collocation.h"
 #include "hion/train/pmp_cost.h"
-#include "hion/train/setup.h"
-#include "hion/train/systems.h"
+#include "hion/model/setup.h"
+#include "hion/model/systems.h"
 
 namespace hion::train {
 namespace {
@@ -34,8 +34,8 @@ double SecondsSince(Clock::time_point start) {
 
 /// RMS of each residual group (unscaled) of `params` on `points`.
 template <class S>
-ResidualReport GroupReport(const S& setup, double horizon,
-                           const std::vector<typename S::Point>& points, const double* params) {
+model::ResidualReport GroupReport(const S& setup, double horizon,
+                           const std::vector<CollocationPoint<S::N, 1>>& points, const double* params) {
   using Model = typename S::Model;
   using L = PmpLayout<Model>;
   const PmpScales unit{1.0, 1.0, 1.0, 1.0};
@@ -76,8 +76,8 @@ class ProgressCallback final : public ceres::IterationCallback {
 };
 
 template <class S>
-bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* state,
-                 const TrainingObserver& observer, ResidualReport* final_report,
+bool RunSchedule(const S& setup, const model::TrainingConfig& config, TrainingState* state,
+                 const TrainingObserver& observer, model::ResidualReport* final_report,
                  std::string* error) {
   using Model = typename S::Model;
   const Model& model = *setup.model;
@@ -95,10 +95,10 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
     long overall_n = solver_iterations[0] + solver_iterations[1];
     double seconds = 0.0;
     for (int s = stage; s < static_cast<int>(config.schedule.size()); ++s) {
-      const StageSpec& spec = config.schedule[s];
+      const model::StageSpec& spec = config.schedule[s];
       long left = static_cast<long>(spec.rounds) * spec.iterations;
       if (s == stage) left -= static_cast<long>(round) * spec.iterations + iteration;
-      const int k = spec.solver == StageSpec::Solver::kLbfgs ? 0 : 1;
+      const int k = spec.solver == model::StageSpec::Solver::kLbfgs ? 0 : 1;
       const double rate = solver_iterations[k] > 0 ? solver_seconds[k] / solver_iterations[k]
                           : overall_n > 0           ? overall_s / overall_n
                                                     : 0.0;
@@ -107,9 +107,9 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
     return seconds;
   };
 
-  std::vector<typename S::Point> points;
+  std::vector<CollocationPoint<S::N, 1>> points;
   for (int stage = state->stage; stage < static_cast<int>(config.schedule.size()); ++stage) {
-    const StageSpec& spec = config.schedule[stage];
+    const model::StageSpec& spec = config.schedule[stage];
     for (int round = stage == state->stage ? state->round : 0; round < spec.rounds; ++round) {
       points = DrawCollocationPoints<S::N, 1>(config.problem, spec.points,
                                               RoundSeed(config.seed, stage, round),
@@ -118,7 +118,7 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
       const std::size_t half = points.size() / 2;
       ceres::Problem problem;
       for (int shard = 0; shard < 2; ++shard) {
-        std::vector<typename S::Point> part(points.begin() + (shard == 0 ? 0 : half),
+        std::vector<CollocationPoint<S::N, 1>> part(points.begin() + (shard == 0 ? 0 : half),
                                             shard == 0 ? points.begin() + half : points.end());
         if (part.empty()) continue;
         problem.AddResidualBlock(
@@ -135,7 +135,7 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
       options.parameter_tolerance = 0.0;
       options.logging_type = ceres::SILENT;
       options.update_state_every_iteration = true;
-      if (spec.solver == StageSpec::Solver::kLbfgs) {
+      if (spec.solver == model::StageSpec::Solver::kLbfgs) {
         options.minimizer_type = ceres::LINE_SEARCH;
         options.line_search_direction_type = ceres::LBFGS;
       } else {
@@ -148,7 +148,7 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
         options.max_trust_region_radius = 1e16;
       }
       double radius = state->trust_region_radius;
-      const int solver_kind = spec.solver == StageSpec::Solver::kLbfgs ? 0 : 1;
+      const int solver_kind = spec.solver == model::StageSpec::Solver::kLbfgs ? 0 : 1;
       const auto round_start = Clock::now();
       int iterations_seen = 0;
       double round_seconds_counted = 0.0;
@@ -200,7 +200,7 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
       }
       const int iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
       state->iterations += iterations;
-      if (spec.solver == StageSpec::Solver::kLevenbergMarquardt) state->trust_region_radius = radius;
+      if (spec.solver == model::StageSpec::Solver::kLevenbergMarquardt) state->trust_region_radius = radius;
       state->stage = round + 1 < spec.rounds ? stage : stage + 1;
       state->round = round + 1 < spec.rounds ? round + 1 : 0;
       state->seconds = seconds_before + SecondsSince(start);
@@ -215,7 +215,7 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
   }
   if (points.empty()) {  // resumed after the last round: report on the last round's points
     const int stage = static_cast<int>(config.schedule.size()) - 1;
-    const StageSpec& last = config.schedule[stage];
+    const model::StageSpec& last = config.schedule[stage];
     points = DrawCollocationPoints<S::N, 1>(config.problem, last.points,
                                             RoundSeed(config.seed, stage, last.rounds - 1),
                                             last.time_power);
@@ -226,18 +226,18 @@ bool RunSchedule(const S& setup, const TrainingConfig& config, TrainingState* st
 
 }  // namespace
 
-bool CountParams(const ProblemSpec& problem, const NetworkSpec& state_network,
-                 const NetworkSpec& costate_network, int* state_params, int* costate_params,
+bool CountParams(const model::ProblemSpec& problem, const model::NetworkSpec& state_network,
+                 const model::NetworkSpec& costate_network, int* state_params, int* costate_params,
                  std::string* error) {
-  return WithSetup(problem, state_network, costate_network, error, [&](const auto& setup) {
+  return model::WithSetup(problem, state_network, costate_network, error, [&](const auto& setup) {
     *state_params = setup.model->state_generator().num_params();
     *costate_params = setup.model->costate_generator().num_params();
     return true;
   });
 }
 
-bool CheckTrainingMemory(const TrainingConfig& config, std::string* error) {
-  return WithSetup(config.problem, config.state_network, config.costate_network, error,
+bool CheckTrainingMemory(const model::TrainingConfig& config, std::string* error) {
+  return model::WithSetup(config.problem, config.state_network, config.costate_network, error,
                    [&](const auto& setup) {
     using L = PmpLayout<typename std::decay_t<decltype(setup)>::Model>;
     const double params = setup.model->num_params();
@@ -249,10 +249,10 @@ bool CheckTrainingMemory(const TrainingConfig& config, std::string* error) {
       return std::string(buffer);
     };
     for (std::size_t i = 0; i < config.schedule.size(); ++i) {
-      const StageSpec& stage = config.schedule[i];
+      const model::StageSpec& stage = config.schedule[i];
       // The dense Jacobian of the two residual blocks, and for LM the dense normal matrix;
       // a few copies of the parameter vector.
-      const bool lm = stage.solver == StageSpec::Solver::kLevenbergMarquardt;
+      const bool lm = stage.solver == model::StageSpec::Solver::kLevenbergMarquardt;
       const double jacobian = 8.0 * double(stage.points) * L::kResiduals * params;
       const double normal = lm ? 8.0 * params * params : 0.0;
       const double bytes = jacobian + normal + 8.0 * 16 * params;
@@ -270,26 +270,26 @@ bool CheckTrainingMemory(const TrainingConfig& config, std::string* error) {
   });
 }
 
-bool InitialParams(const TrainingConfig& config, std::vector<double>* params, std::string* error) {
-  return WithSetup(config.problem, config.state_network, config.costate_network, error,
+bool InitialParams(const model::TrainingConfig& config, std::vector<double>* params, std::string* error) {
+  return model::WithSetup(config.problem, config.state_network, config.costate_network, error,
                    [&](const auto& setup) {
                      const auto& model = *setup.model;
                      params->assign(static_cast<std::size_t>(model.num_params()), 0.0);
-                     InitializeUniform(model.state_generator(), SplitMix64(config.seed), params->data());
-                     InitializeUniform(model.costate_generator(), SplitMix64(config.seed + 1),
+                     InitializeUniform(model.state_generator(), model::SplitMix64(config.seed), params->data());
+                     InitializeUniform(model.costate_generator(), model::SplitMix64(config.seed + 1),
                                        params->data() + model.costate_offset());
                      return true;
                    });
 }
 
-bool Train(const TrainingConfig& config, TrainingState state, const std::string& parent,
-           const TrainingObserver& observer, WeightsFile* out, std::string* error) {
+bool Train(const model::TrainingConfig& config, TrainingState state, const std::string& parent,
+           const TrainingObserver& observer, model::WeightsFile* out, std::string* error) {
   if (config.schedule.empty()) {
     *error = "schedule: no stages to run";
     return false;
   }
   if (!CheckTrainingMemory(config, error)) return false;
-  return WithSetup(config.problem, config.state_network, config.costate_network, error,
+  return model::WithSetup(config.problem, config.state_network, config.costate_network, error,
                    [&](const auto& setup) {
                      const auto& model = *setup.model;
                      if (static_cast<int>(state.params.size()) != model.num_params()) {
@@ -302,9 +302,9 @@ bool Train(const TrainingConfig& config, TrainingState state, const std::string&
                        *error = "initial weights: non-finite parameter";
                        return false;
                      }
-                     ResidualReport report;
+                     model::ResidualReport report;
                      if (!RunSchedule(setup, config, &state, observer, &report, error)) return false;
-                     WeightsFile w;
+                     model::WeightsFile w;
                      w.problem = config.problem;
                      w.state_network = config.state_network;
                      w.costate_network = config.costate_network;
@@ -320,13 +320,13 @@ bool Train(const TrainingConfig& config, TrainingState state, const std::string&
                    });
 }
 
-bool EvaluateResiduals(const WeightsFile& weights, const ResidualWeights& /*residual_weights*/,
-                       int points, std::uint64_t seed, ResidualReport* report,
+bool EvaluateResiduals(const model::WeightsFile& weights, const model::ResidualWeights& /*residual_weights*/,
+                       int points, std::uint64_t seed, model::ResidualReport* report,
                        std::string* error) {
-  return WithSetup(weights.problem, weights.state_network, weights.costate_network, error,
+  return model::WithSetup(weights.problem, weights.state_network, weights.costate_network, error,
                    [&](const auto& setup) {
                      using S = std::decay_t<decltype(setup)>;
-                     const std::vector<double> params = FlatParams(weights);
+                     const std::vector<double> params = model::FlatParams(weights);
                      if (static_cast<int>(params.size()) != setup.model->num_params()) {
                        *error = "weights: parameter count does not match the architecture";
                        return false;

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hion/train/evaluation.h"
-#include "hion/train/json_io.h"
+#include "hion/model/formats.h"
 
 namespace {
 using namespace hion::train;
@@ -67,16 +67,16 @@ int Main(int argc, char** argv) {
     }
   }
   if (weights_path.empty()) return Usage("no weights file given");
-  if (!json_path.empty() && SamePath(json_path, weights_path))
+  if (!json_path.empty() && hion::model::SamePath(json_path, weights_path))
     return Usage("--json " + json_path + " would overwrite the weights file " + weights_path);
   std::string error;
-  WeightsFile weights;
-  if (!LoadWeightsFile(weights_path, &weights, &error)) {
+  hion::model::WeightsFile weights;
+  if (!hion::model::LoadWeightsFile(weights_path, &weights, &error)) {
     std::fprintf(stderr, "hion-evaluate: error: %s\n", error.c_str());
     return 1;
   }
   // Before the evaluation, not after it.
-  if (!json_path.empty() && !CheckOutputPath(json_path, &error)) {
+  if (!json_path.empty() && !hion::model::CheckOutputPath(json_path, &error)) {
     std::fprintf(stderr, "hion-evaluate: error: %s\n", error.c_str());
     return 1;
   }
@@ -116,7 +116,7 @@ int Main(int argc, char** argv) {
           {"costate", e.residuals.costate},
           {"terminal_costate", e.residuals.terminal_costate},
           {"stationarity", e.residuals.stationarity}}}};
-    if (!WriteFileAtomically(json_path, j.dump(2) + "\n", &error)) {
+    if (!hion::model::WriteFileAtomically(json_path, j.dump(2) + "\n", &error)) {
       std::fprintf(stderr, "hion-evaluate: error: %s\n", error.c_str());
       return 1;
     }

@@ -16,7 +16,7 @@
 #include <utility>
 
 #include "hion/train/checkpoint.h"
-#include "hion/train/json_io.h"
+#include "hion/model/formats.h"
 #include "hion/train/trainer.h"
 
 namespace {
@@ -89,47 +89,47 @@ int Main(int argc, char** argv) {
       {"the --resume checkpoint", &resume_path}};
   for (const auto& [name, path] : inputs) {
     if (path->empty()) continue;
-    if (SamePath(out_path, *path))
+    if (hion::model::SamePath(out_path, *path))
       return Usage("-o " + out_path + " would overwrite " + name + " " + *path);
-    if (path != &resume_path && SamePath(checkpoint_path, *path))
+    if (path != &resume_path && hion::model::SamePath(checkpoint_path, *path))
       return Usage("the checkpoint " + checkpoint_path + " would overwrite " + name + " " + *path);
   }
-  if (SamePath(out_path, checkpoint_path))
+  if (hion::model::SamePath(out_path, checkpoint_path))
     return Usage("-o and --checkpoint name the same file (" + out_path + ")");
 
   std::string error;
-  TrainingConfig config;
-  if (!LoadTrainingConfig(config_path, &config, &error)) return Fail(error);
+  hion::model::TrainingConfig config;
+  if (!hion::model::LoadTrainingConfig(config_path, &config, &error)) return Fail(error);
 
   TrainingState state;
   std::string parent;
   if (!resume_path.empty()) {
     Checkpoint c;
     if (!LoadCheckpoint(resume_path, &c, &error)) return Fail(error);
-    if (TrainingConfigToJson(c.config) != TrainingConfigToJson(config))
+    if (hion::model::TrainingConfigToJson(c.config) != hion::model::TrainingConfigToJson(config))
       return Fail(resume_path + ": the checkpoint was made with a different config than " + config_path);
     state = c.state;
     parent = c.parent;
   } else if (!init_path.empty()) {
-    WeightsFile init;
-    if (!LoadWeightsFile(init_path, &init, &error)) return Fail(error);
+    hion::model::WeightsFile init;
+    if (!hion::model::LoadWeightsFile(init_path, &init, &error)) return Fail(error);
     if (init.problem.system != config.problem.system)
       return Fail("--init: weights are for system '" + init.problem.system + "', the config trains '" +
                   config.problem.system + "'");
-    auto same = [](const NetworkSpec& a, const NetworkSpec& b) {
+    auto same = [](const hion::model::NetworkSpec& a, const hion::model::NetworkSpec& b) {
       return a.width == b.width && a.depth == b.depth && a.blocks == b.blocks;
     };
     if (!same(init.state_network, config.state_network) ||
         !same(init.costate_network, config.costate_network))
       return Fail("--init: the weights' network architecture differs from the config's");
-    state.params = FlatParams(init);
+    state.params = hion::model::FlatParams(init);
     parent = init_path;
   } else if (!CheckTrainingMemory(config, &error) ||
              !InitialParams(config, &state.params, &error)) {
     return Fail(config_path + ": " + error);
   }
   // Before the work, not after it: a missing directory or a directory at -o fails now.
-  if (!CheckOutputPath(out_path, &error) || !CheckOutputPath(checkpoint_path, &error))
+  if (!hion::model::CheckOutputPath(out_path, &error) || !hion::model::CheckOutputPath(checkpoint_path, &error))
     return Fail(error);
 
   TrainingObserver observer;
@@ -155,17 +155,17 @@ int Main(int argc, char** argv) {
     }
   };
 
-  WeightsFile weights;
+  hion::model::WeightsFile weights;
   if (!Train(config, state, parent, observer, &weights, &error)) {
     // Checkpoints are written only after rounds that stayed finite, so the last one is good.
     const bool have_checkpoint =
-        checkpoint_written || (!resume_path.empty() && SamePath(resume_path, checkpoint_path));
+        checkpoint_written || (!resume_path.empty() && hion::model::SamePath(resume_path, checkpoint_path));
     return Fail(error + "; no weights written" +
                 (checkpoint_failed    ? std::string()
                  : have_checkpoint    ? "; the last good checkpoint " + checkpoint_path + " is intact"
                                       : std::string("; no checkpoint was written")));
   }
-  if (!SaveWeightsFile(out_path, weights, &error)) return Fail(error);
+  if (!hion::model::SaveWeightsFile(out_path, weights, &error)) return Fail(error);
   std::remove(checkpoint_path.c_str());
   const auto& r = weights.provenance.residuals;
   std::fprintf(stderr,

@@ -10,7 +10,7 @@
 // — the two-point boundary-value problem Hion's T-mano model is trained to solve (same L, same
 // terminal condition, same horizon), so the comparison differs only in how it is solved.
 //
-// Method. hion::train::DirectTranscription (trainer/include/hion/train/direct_transcription.h):
+// Method. hion::train::DirectTranscription (ocp/include/hion/ocp/direct_transcription.h):
 // multiple shooting on t̂_k = k T/K, k = 0..K, with the control piecewise constant,
 //
 //   u(t̂) = u_k  for t̂ ∈ [t̂_k, t̂_{k+1}),
@@ -55,7 +55,7 @@
 #include <utility>
 
 #include "hion/baselines/receding_baseline.h"
-#include "hion/train/direct_transcription.h"
+#include "hion/ocp/direct_transcription.h"
 
 namespace hion::baselines {
 
@@ -73,7 +73,7 @@ struct IdealNmpcOptions {
   bool warm_start = true;
   /// Everything else of the transcription (tolerances, penalties, iteration limits, linear
   /// solver, threads). Its `intervals` and `substeps` are replaced by the two fields above.
-  train::TranscriptionOptions transcription;
+  ocp::TranscriptionOptions transcription;
 };
 
 /// Ideal NMPC with the interface of hion::RecedingController (see the file comment).
@@ -96,7 +96,7 @@ class IdealNmpc
   using typename Base::Plan;
   using typename Base::Reference;
   using typename Base::State;
-  using Transcription = train::DirectTranscription<System, Cost>;
+  using Transcription = ocp::DirectTranscription<System, Cost>;
   using Solution = typename Transcription::Result;
 
   IdealNmpc(const System& model, const Cost& cost, const IdealNmpcOptions& options)
@@ -116,14 +116,14 @@ class IdealNmpc
       costate->fill(std::numeric_limits<double>::quiet_NaN());
       return kStatusNoPlan;
     }
-    *costate = train::internal::InterpolateNodes(accepted_.times, accepted_.costates,
+    *costate = ocp::InterpolateNodes(accepted_.times, accepted_.costates,
                                                  std::max(0.0, t - this->plan().start));
     return kStatusOk;
   }
 
  private:
-  static train::TranscriptionOptions TranscriptionFor(const IdealNmpcOptions& options) {
-    train::TranscriptionOptions o = options.transcription;
+  static ocp::TranscriptionOptions TranscriptionFor(const IdealNmpcOptions& options) {
+    ocp::TranscriptionOptions o = options.transcription;
     o.intervals = options.intervals;
     o.substeps = options.substeps;
     return o;
@@ -137,7 +137,7 @@ class IdealNmpc
     const typename Transcription::Guess* guess = nullptr;
     if (options_.warm_start && previous != nullptr && accepted_.converged &&
         static_cast<int>(accepted_.controls.size()) == intervals) {
-      shifted = train::ShiftedGuess(accepted_, t_o - previous->start, intervals);
+      shifted = ocp::ShiftedGuess(accepted_, t_o - previous->start, intervals);
       if (static_cast<int>(shifted.controls.size()) == intervals) guess = &shifted;
     }
     last_ = solver_.Solve(x_o, x_r, options_.horizon, guess);

@@ -58,7 +58,7 @@
 #include "hion/system.h"
 #include "hion/taylor.h"
 #include "hion/train/mlp_reverse.h"
-#include "hion/train/spec.h"
+#include "hion/model/spec.h"
 
 namespace hion::baselines {
 
@@ -89,7 +89,7 @@ struct PincModel {
   std::map<std::string, double> constants;  ///< the system's constants it was trained for
   double window = 0.5;                      ///< T_s
   PincDomain domain;
-  train::NetworkSpec network;               ///< width, depth, blocks of the hion::Mlp
+  model::NetworkSpec network;               ///< width, depth, blocks of the hion::Mlp
   std::vector<double> params;               ///< flat layout of runtime/include/hion/mlp.h
 };
 
@@ -210,9 +210,9 @@ struct PincTrainingConfig {
   std::map<std::string, double> constants;  ///< all of the system's constants, after defaults
   double window = 0.5;
   PincDomain domain;
-  train::NetworkSpec network{32, 2, 1};
+  model::NetworkSpec network{32, 2, 1};
   /// Stages of Ceres solves; `points` collocation points (t, x, u) are redrawn every round.
-  std::vector<train::StageSpec> schedule;
+  std::vector<model::StageSpec> schedule;
   std::uint64_t seed = 1;
   int threads = 2;
 };

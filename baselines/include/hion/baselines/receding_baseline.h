@@ -48,7 +48,7 @@
 
 #include "hion/receding_controller.h"  // hion::ControllerStatus
 #include "hion/system.h"
-#include "hion/train/direct_transcription.h"  // train::internal::IntegrateInterval (RK4)
+#include "hion/ocp/direct_transcription.h"  // ocp::IntegrateInterval (RK4)
 
 namespace hion::baselines {
 
@@ -167,7 +167,7 @@ struct ZeroOrderHoldPlan {
     const double rest = s - step * static_cast<double>(k);
     if (k == moves.size() || rest <= 1e-12 * step) return nodes[k];
     const int n = std::max(1, static_cast<int>(std::ceil(steps_per_interval * rest / step - 1e-9)));
-    return train::internal::IntegrateInterval(model, step * static_cast<double>(k), rest, n,
+    return ocp::IntegrateInterval(model, step * static_cast<double>(k), rest, n,
                                               nodes[k], moves[k], [](double, double, const State&) {});
   }
 

@@ -82,7 +82,7 @@
 #include "hion/baselines/receding_baseline.h"
 #include "hion/scalar.h"
 #include "hion/system.h"
-#include "hion/train/direct_transcription.h"  // train::LagrangianResiduals, RK4
+#include "hion/ocp/direct_transcription.h"  // train::LagrangianResiduals, RK4
 
 namespace hion::baselines {
 
@@ -144,7 +144,7 @@ struct ZeroOrderHoldModel {
 /// ceres::Jet (see the file comment for the formulas).
 template <class System, class Cost>
 AffineModel<System::kStates, System::kControls> Linearise(
-    const System& model, const train::LagrangianResiduals<Cost>& terms, double t,
+    const System& model, const ocp::LagrangianResiduals<Cost>& terms, double t,
     const StateVector<double, System::kStates>& x, const ControlVector<double, System::kControls>& u,
     const ReferenceVector<double, Cost::kReferenced>& x_r) {
   constexpr int N = System::kStates, M = System::kControls, R = Cost::kReferenced;
@@ -269,9 +269,9 @@ class Slmpc : public internal::RecedingBaseline<Slmpc<System, Cost>, System::kSt
       const auto stage = [&](double weight, double t, const State& y) {
         out.cost += weight * cost_(t, y, x_r, u[k]);
       };
-      x = train::internal::IntegrateInterval(model_, k * dt, dt / 2, half_steps, x, u[k], stage);
+      x = ocp::IntegrateInterval(model_, k * dt, dt / 2, half_steps, x, u[k], stage);
       out.middles.push_back(x);
-      x = train::internal::IntegrateInterval(model_, (k + 0.5) * dt, dt / 2, half_steps, x, u[k],
+      x = ocp::IntegrateInterval(model_, (k + 0.5) * dt, dt / 2, half_steps, x, u[k],
                                              stage);
       out.nodes.push_back(x);
     }
@@ -391,7 +391,7 @@ class Slmpc : public internal::RecedingBaseline<Slmpc<System, Cost>, System::kSt
 
   System model_;
   Cost cost_;
-  train::LagrangianResiduals<Cost> terms_;
+  ocp::LagrangianResiduals<Cost> terms_;
   SlmpcOptions options_;
   int moves_ = 0;
   bool valid_ = false;

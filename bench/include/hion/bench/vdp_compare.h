@@ -14,9 +14,9 @@
 #include "hion/systems/van_der_pol.h"
 #include "hion/tmano.h"
 #include "hion/train/collocation.h"
-#include "hion/train/json_io.h"
-#include "hion/train/spec.h"
-#include "hion/train/systems.h"
+#include "hion/model/formats.h"
+#include "hion/model/spec.h"
+#include "hion/model/systems.h"
 
 #ifndef HION_BENCH_VDP_COMPARE_WEIGHTS
 #error "define HION_BENCH_VDP_COMPARE_WEIGHTS (the path of weights/vdp-compare.json)"
@@ -30,13 +30,13 @@ using VdpInput = train::CollocationPoint<2, 1>;
 
 /// The weights file, the model and its flat parameters in every scalar type the benches use.
 struct VdpCompare {
-  train::WeightsFile file;
+  model::WeightsFile file;
   VdpModel model{VanDerPol{}, {0}, VdpModel::StateGenerator(), VdpModel::CostateGenerator()};
   std::vector<double> params;
 
   /// Reads `path` (default: the shipped file); false with a message if it does not fit VdpModel.
   bool Load(const std::string& path, std::string* error) {
-    if (!train::LoadWeightsFile(path, &file, error)) return false;
+    if (!model::LoadWeightsFile(path, &file, error)) return false;
     const auto& s = file.state_network;
     const auto& c = file.costate_network;
     if (file.problem.system != VanDerPol::kName || s.width != 20 || c.width != 20 ||
@@ -45,12 +45,12 @@ struct VdpCompare {
       return false;
     }
     VanDerPol system;
-    train::ApplyConstants(file.problem.constants, &system);
+    model::ApplyConstants(file.problem.constants, &system);
     std::array<bool, 1> invariant{{file.problem.invariant[0]}};
     model = VdpModel(system, {file.problem.cost.referenced[0]},
                      VdpModel::StateGenerator(s.depth, s.blocks),
                      VdpModel::CostateGenerator(c.depth, c.blocks), invariant);
-    params = train::FlatParams(file);
+    params = model::FlatParams(file);
     if (static_cast<int>(params.size()) != model.num_params()) {
       *error = path + ": parameter count does not match the model";
       return false;

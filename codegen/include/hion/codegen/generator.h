@@ -11,7 +11,7 @@
 //
 // F_u comes from the system header itself: DescribeSystem<System>() runs System::Control<Expr>()
 // on a recording scalar (expression.h) and the generator writes the recorded graph out. Adding a
-// system to the runtime and to trainer/include/hion/train/systems.h is all the generator needs.
+// system to the runtime and to model/include/hion/model/systems.h is all the generator needs.
 //
 // Host only. Nothing here throws but std::bad_alloc; failures are messages in `error`.
 #ifndef HION_CODEGEN_GENERATOR_H_
@@ -25,7 +25,7 @@
 #include "hion/codegen/expression.h"
 #include "hion/scalar.h"
 #include "hion/system.h"
-#include "hion/train/spec.h"
+#include "hion/model/spec.h"
 
 namespace hion::codegen {
 
@@ -88,12 +88,12 @@ SystemModel DescribeSystem(System system) {
 
 /// Writes the header for `weights` (a validated weights file) and `system` (described with the
 /// file's constants). False with a message naming the problem if the options do not fit.
-bool GenerateHeader(const train::WeightsFile& weights, const SystemModel& system,
+bool GenerateHeader(const model::WeightsFile& weights, const SystemModel& system,
                     const Options& options, std::string* header, std::string* error);
 
-/// GenerateHeader() for the system the file names (trainer/include/hion/train/systems.h), with
+/// GenerateHeader() for the system the file names (model/include/hion/model/systems.h), with
 /// the file's constants applied; an unknown system is an error.
-bool GenerateHeader(const train::WeightsFile& weights, const Options& options,
+bool GenerateHeader(const model::WeightsFile& weights, const Options& options,
                     std::string* header, std::string* error);
 
 /// Checks that `name` can name the generated namespace: one identifier or several joined by

@@ -17,8 +17,8 @@
 // docs/experiments.md lists the fields.
 //
 // Host only; needs hion::trainer.
-#ifndef HION_SIM_CONTROLLER_KINDS_H_
-#define HION_SIM_CONTROLLER_KINDS_H_
+#ifndef HION_EXPERIMENTS_CONTROLLER_KINDS_H_
+#define HION_EXPERIMENTS_CONTROLLER_KINDS_H_
 
 #include <cmath>
 #include <filesystem>
@@ -36,13 +36,13 @@
 #include "hion/baselines/slmpc.h"
 #include "hion/sim/any_controller.h"
 #include "hion/sim/hion_controller.h"
-#include "hion/sim/json_reader.h"
-#include "hion/sim/scenario.h"
-#include "hion/train/json_io.h"
-#include "hion/train/setup.h"
-#include "hion/train/systems.h"
+#include "hion/experiments/json_reader.h"
+#include "hion/experiments/scenario.h"
+#include "hion/model/formats.h"
+#include "hion/model/setup.h"
+#include "hion/model/systems.h"
 
-namespace hion::sim {
+namespace hion::experiments {
 
 /// A file a run needs does not exist. With "skip_if_missing" the run is skipped, else it fails.
 struct MissingInput {
@@ -61,8 +61,8 @@ struct ControllerContext {
 /// What a controller kind's factory returns.
 template <class System>
 struct ControllerBuild {
-  using Cost = typename train::Setup<System>::Cost;
-  std::unique_ptr<AnyController<System::kStates, System::kControls, 1>> controller;
+  using Cost = typename model::Setup<System>::Cost;
+  std::unique_ptr<sim::AnyController<System::kStates, System::kControls, 1>> controller;
   /// The Lagrangian the controller optimises: J is measured with it when the scenario has no
   /// "cost" block. Empty if the controller has none (then the scenario must give one).
   std::optional<Cost> cost;
@@ -95,12 +95,12 @@ std::string ResolveInputPath(const ControllerContext<System>& context, const std
 /// A Hion weights file, loaded and built for System.
 template <class System>
 struct LoadedWeights {
-  train::Setup<System> setup;
+  model::Setup<System> setup;
   std::vector<double> params;
   double horizon = 0.0;
   std::string path;  ///< as resolved
   /// problem.sampling.observed: where training drew x_o from (the training box, TrainingInterval).
-  std::vector<train::Distribution> observed;
+  std::vector<model::Distribution> observed;
 };
 
 /// Loads the weights file `name` (field `field`) for the plant's system. Throws MissingInput if it
@@ -110,13 +110,13 @@ LoadedWeights<System> LoadWeightsFor(const ControllerContext<System>& context, c
                                      const std::string& name) {
   LoadedWeights<System> out;
   out.path = ResolveInputPath(context, field, name);
-  train::WeightsFile w;
+  model::WeightsFile w;
   std::string error;
-  if (!train::LoadWeightsFile(out.path, &w, &error)) FailAt(field, error);
+  if (!model::LoadWeightsFile(out.path, &w, &error)) FailAt(field, error);
   if (w.problem.system != System::kName)
     FailAt(field, out.path + " is a controller for " + w.problem.system + "; the plant is " + System::kName);
   if (!out.setup.Build(w.problem, w.state_network, w.costate_network, &error)) FailAt(field, error);
-  out.params = train::FlatParams(w);
+  out.params = model::FlatParams(w);
   out.horizon = w.problem.horizon;
   out.observed = w.problem.sampling.observed;
   return out;
@@ -124,8 +124,8 @@ LoadedWeights<System> LoadWeightsFor(const ControllerContext<System>& context, c
 
 /// The QuadraticCost of a validated cost block (one referenced state).
 template <class System>
-typename train::Setup<System>::Cost CostFromSpec(const train::CostSpec& spec) {
-  typename train::Setup<System>::Cost cost;
+typename model::Setup<System>::Cost CostFromSpec(const model::CostSpec& spec) {
+  typename model::Setup<System>::Cost cost;
   cost.referenced[0] = spec.referenced.at(0);
   for (int i = 0; i < System::kStates; ++i) cost.state_weight[i] = spec.state_weight.at(i);
   cost.error_weight[0] = spec.error_weight.at(0);
@@ -141,13 +141,13 @@ System ModelOf(const ControllerContext<System>& context, ObjectFields* fields) {
   if (const nlohmann::json* c = fields->Take("model_constants")) {
     const std::string path = fields->PathOf("model_constants");
     if (!c->is_object()) FailAt(path, "expected an object; found " + DescribeJson(*c));
-    const auto known = train::DefaultConstants(System{});
+    const auto known = model::DefaultConstants(System{});
     std::map<std::string, double> values;
     for (auto it = c->begin(); it != c->end(); ++it) {
       if (known.count(it.key()) == 0) FailAt(FieldPath(path, it.key()), std::string("unknown constant of ") + System::kName);
       values[it.key()] = ReadNumber(*it, FieldPath(path, it.key()));
     }
-    train::ApplyConstants(values, &model);
+    model::ApplyConstants(values, &model);
   }
   return model;
 }
@@ -156,9 +156,9 @@ System ModelOf(const ControllerContext<System>& context, ObjectFields* fields) {
 /// docs/formats.md) or "cost_from" (a weights file whose problem's cost is taken), else the
 /// scenario's "cost"; "horizon" (s) overrides the horizon of "cost_from". For baselines.
 template <class System>
-std::pair<typename train::Setup<System>::Cost, std::optional<double>> CostOf(
+std::pair<typename model::Setup<System>::Cost, std::optional<double>> CostOf(
     const ControllerContext<System>& context, ObjectFields* fields) {
-  using Cost = typename train::Setup<System>::Cost;
+  using Cost = typename model::Setup<System>::Cost;
   std::optional<Cost> cost;
   std::optional<double> horizon;
   const nlohmann::json* block = fields->Take("cost");
@@ -193,7 +193,7 @@ std::pair<typename train::Setup<System>::Cost, std::optional<double>> CostOf(
 ///   with the weights' own system as plant model) or "clamp".
 template <class System>
 ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
-  using Model = typename train::Setup<System>::Model;
+  using Model = typename model::Setup<System>::Model;
   ObjectFields f(context.run.controller, "controller");
   f.Known("kind");
   const std::string weights = ReadString(f.Require("weights", "a hion-weights file"), "controller.weights");
@@ -223,7 +223,7 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
     saturated = ReadChoice(*v, "controller.saturated_commands", {"clamp", "replan-from-model"});
   f.Finish();
   auto loaded = LoadWeightsFor(context, "controller.weights", weights);
-  typename HionController<Model>::Options options;
+  typename sim::HionController<Model>::Options options;
   options.hold = hold == "midpoint" ? context.run.tick : 0.0;
   options.beyond_horizon = beyond == "hold-end"      ? BeyondHorizon::kHoldEnd
                            : beyond == "extrapolate" ? BeyondHorizon::kExtrapolate
@@ -235,8 +235,8 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   // The training box: observations outside it are flagged kStatusOutOfDistribution.
   nlohmann::json box = nlohmann::json::array();
   for (int i = 0; i < System::kStates; ++i) {
-    const train::Distribution& d = loaded.observed.at(static_cast<std::size_t>(i));
-    const auto [lo, hi] = TrainingInterval(d.kind == train::Distribution::Kind::kUniform, d.a, d.b);
+    const model::Distribution& d = loaded.observed.at(static_cast<std::size_t>(i));
+    const auto [lo, hi] = sim::TrainingInterval(d.kind == model::Distribution::Kind::kUniform, d.a, d.b);
     options.x_min[i] = lo;
     options.x_max[i] = hi;
     box.push_back({lo, hi});
@@ -247,8 +247,8 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
                      {"hold", hold}, {"beyond_horizon", beyond}, {"late_observations", late},
                      {"saturated_commands", saturated},
                      {"training_box", box},
-                     {"training_box_deviations", kTrainingBoxDeviations}};
-  out.controller = std::make_unique<ControllerAdapter<HionController<Model>>>(
+                     {"training_box_deviations", sim::kTrainingBoxDeviations}};
+  out.controller = std::make_unique<sim::ControllerAdapter<sim::HionController<Model>>>(
       *loaded.setup.model, std::move(loaded.params), loaded.horizon, options);
   return out;
 }
@@ -262,7 +262,7 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
 /// the firmware tick), "substeps" (RK4 steps per interval, default 2), "warm_start" (default true).
 template <class System>
 ControllerBuild<System> MakeIdealNmpc(const ControllerContext<System>& context) {
-  using Cost = typename train::Setup<System>::Cost;
+  using Cost = typename model::Setup<System>::Cost;
   ObjectFields f(context.run.controller, "controller");
   f.Known("kind");
   const System model = ModelOf(context, &f);
@@ -282,7 +282,7 @@ ControllerBuild<System> MakeIdealNmpc(const ControllerContext<System>& context) 
   out.description = {{"kind", "ideal-nmpc"}, {"horizon", options.horizon},
                      {"intervals", options.intervals}, {"substeps", options.substeps},
                      {"warm_start", options.warm_start}};
-  out.controller = std::make_unique<ControllerAdapter<baselines::IdealNmpc<System, Cost>>>(
+  out.controller = std::make_unique<sim::ControllerAdapter<baselines::IdealNmpc<System, Cost>>>(
       model, cost, options);
   return out;
 }
@@ -292,7 +292,7 @@ ControllerBuild<System> MakeIdealNmpc(const ControllerContext<System>& context) 
 /// "linearisation_point": "move-start" (default, Zhakatayev et al.) or "move-middle".
 template <class System>
 ControllerBuild<System> MakeSlmpc(const ControllerContext<System>& context) {
-  using Cost = typename train::Setup<System>::Cost;
+  using Cost = typename model::Setup<System>::Cost;
   ObjectFields f(context.run.controller, "controller");
   f.Known("kind");
   const System model = ModelOf(context, &f);
@@ -314,7 +314,7 @@ ControllerBuild<System> MakeSlmpc(const ControllerContext<System>& context) {
   out.description = {{"kind", "slmpc"}, {"horizon", options.horizon},
                      {"move_seconds", options.sample_period}, {"iterations", options.iterations},
                      {"linearisation_point", point}};
-  out.controller = std::make_unique<ControllerAdapter<baselines::Slmpc<System, Cost>>>(
+  out.controller = std::make_unique<sim::ControllerAdapter<baselines::Slmpc<System, Cost>>>(
       model, cost, options);
   return out;
 }
@@ -324,7 +324,7 @@ ControllerBuild<System> MakeSlmpc(const ControllerContext<System>& context) {
 /// system), "terminal_weight" (ρ of the terminal penalty, default 1e4). The horizon is 5 windows.
 template <class System>
 ControllerBuild<System> MakePinc(const ControllerContext<System>& context) {
-  using Cost = typename train::Setup<System>::Cost;
+  using Cost = typename model::Setup<System>::Cost;
   using Mpc = baselines::PincMpc<System, Cost>;
   ObjectFields f(context.run.controller, "controller");
   f.Known("kind");
@@ -349,7 +349,7 @@ ControllerBuild<System> MakePinc(const ControllerContext<System>& context) {
   out.description = {{"kind", "pinc"}, {"model", path}, {"horizon", pinc_horizon},
                      {"window", model.window}, {"moves", Mpc::kMoves},
                      {"terminal_weight", options.terminal_weight}};
-  auto controller = std::make_unique<ControllerAdapter<Mpc>>(model, cost, options);
+  auto controller = std::make_unique<sim::ControllerAdapter<Mpc>>(model, cost, options);
   if (!controller->controller().valid()) FailAt("controller.model", controller->controller().error());
   out.controller = std::move(controller);
   return out;
@@ -370,6 +370,6 @@ std::vector<std::pair<std::string, ControllerFactory<System>>> ControllerKinds()
   };
 }
 
-}  // namespace hion::sim
+}  // namespace hion::experiments
 
-#endif  // HION_SIM_CONTROLLER_KINDS_H_
+#endif  // HION_EXPERIMENTS_CONTROLLER_KINDS_H_

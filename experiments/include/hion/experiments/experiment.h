@@ -1,4 +1,4 @@
-// Hion — running a scenario (hion/sim/scenario.h): closed loops and open-loop plans, their
+// Hion — running a scenario (hion/experiments/scenario.h): closed loops and open-loop plans, their
 // metrics, and the files hion-sim writes.
 //
 //   Scenario scenario;                         // LoadScenario(path, &scenario, &error)
@@ -20,8 +20,8 @@
 // whose states, controls and co-states are overlaid in the CSV; J_lim where a closed form exists.
 //
 // No function here throws; failures are messages.
-#ifndef HION_SIM_EXPERIMENT_H_
-#define HION_SIM_EXPERIMENT_H_
+#ifndef HION_EXPERIMENTS_EXPERIMENT_H_
+#define HION_EXPERIMENTS_EXPERIMENT_H_
 
 #include <functional>
 #include <string>
@@ -29,9 +29,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hion/sim/scenario.h"
+#include "hion/experiments/scenario.h"
 
-namespace hion::sim {
+namespace hion::experiments {
 
 struct ExperimentOptions {
   /// Relative paths not found from the scenario's directory are tried from here (the Hion source
@@ -72,6 +72,6 @@ nlohmann::json MetricsDocument(const Scenario& scenario, const std::vector<RunOu
 bool WriteOutputs(const std::string& directory, const Scenario& scenario,
                   const std::vector<RunOutput>& outputs, std::string* error);
 
-}  // namespace hion::sim
+}  // namespace hion::experiments
 
-#endif  // HION_SIM_EXPERIMENT_H_
+#endif  // HION_EXPERIMENTS_EXPERIMENT_H_

@@ -7,10 +7,10 @@
 //   controller.hold: expected one of "midpoint", "none"; found "mid"
 //
 // Problems are thrown as ScenarioError and caught at the public boundary of the loader and the
-// runner (hion/sim/experiment.h), which report them as messages; nothing here escapes a tool.
+// runner (hion/experiments/experiment.h), which report them as messages; nothing here escapes a tool.
 // Host only.
-#ifndef HION_SIM_JSON_READER_H_
-#define HION_SIM_JSON_READER_H_
+#ifndef HION_EXPERIMENTS_JSON_READER_H_
+#define HION_EXPERIMENTS_JSON_READER_H_
 
 #include <cmath>
 #include <cstdint>
@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace hion::sim {
+namespace hion::experiments {
 
 /// The first problem found in a scenario: `message` starts with the field's path.
 struct ScenarioError {
@@ -173,6 +173,6 @@ inline std::vector<double> ReadNumbers(const nlohmann::json& j, const std::strin
   return out;
 }
 
-}  // namespace hion::sim
+}  // namespace hion::experiments
 
-#endif  // HION_SIM_JSON_READER_H_
+#endif  // HION_EXPERIMENTS_JSON_READER_H_

@@ -9,11 +9,11 @@
 // The reader is strict, as the trainer's are (docs/formats.md): unknown fields and duplicate keys
 // are errors, and the first problem stops it with a message naming the field by its JSON path.
 // Fields that only a controller kind knows (controller.*) are checked when the controller is
-// built (hion/sim/experiment.h, PrepareScenario), before anything runs.
+// built (hion/experiments/experiment.h, PrepareScenario), before anything runs.
 //
 // Host only; needs hion::trainer (system names, cost blocks, JSON parsing).
-#ifndef HION_SIM_SCENARIO_H_
-#define HION_SIM_SCENARIO_H_
+#ifndef HION_EXPERIMENTS_SCENARIO_H_
+#define HION_EXPERIMENTS_SCENARIO_H_
 
 #include <map>
 #include <optional>
@@ -24,9 +24,9 @@
 #include <nlohmann/json.hpp>
 
 #include "hion/sim/faults.h"
-#include "hion/train/spec.h"
+#include "hion/model/spec.h"
 
-namespace hion::sim {
+namespace hion::experiments {
 
 /// Value of the top-level "format" field of a scenario.
 inline constexpr const char* kScenarioFormat = "hion-scenario";
@@ -51,7 +51,7 @@ struct RunSpec {
   std::vector<std::pair<double, double>> references;
   /// "cost" block (docs/formats.md, Cost): the Lagrangian J is measured with and the default
   /// cost of controllers that do not bring their own. Empty: the controller's cost.
-  std::optional<train::CostSpec> cost;
+  std::optional<model::CostSpec> cost;
 
   /// The "controller" object as written (kind plus its own fields, read by the kind's factory).
   nlohmann::json controller;
@@ -65,7 +65,7 @@ struct RunSpec {
   bool every_tick = false;       ///< sampling_period was "every tick"
   /// "faults": sensor and actuator faults applied on the plant's side (hion/sim/faults.h);
   /// empty: none.
-  std::optional<FaultSpec> faults;
+  std::optional<sim::FaultSpec> faults;
 
   // Open loop.
   int grid_intervals = 1000;     ///< the plan is written at grid_intervals + 1 times on [0, t_f]
@@ -87,17 +87,17 @@ bool ParseScenario(const nlohmann::json& document, const std::string& name,
                    const std::string& directory, Scenario* out, std::string* error);
 
 /// Reads a "cost" block (docs/formats.md, Cost) for `system` with the trainer's rules; messages
-/// name fields under `path`. Throws ScenarioError (hion/sim/json_reader.h): for factories.
-train::CostSpec ReadCostBlock(const nlohmann::json& block, const std::string& path,
+/// name fields under `path`. Throws ScenarioError (hion/experiments/json_reader.h): for factories.
+model::CostSpec ReadCostBlock(const nlohmann::json& block, const std::string& path,
                               const std::string& system);
 
-/// The controller kinds this build can run ("hion", ...): hion/sim/controller_kinds.h.
+/// The controller kinds this build can run ("hion", ...): hion/experiments/controller_kinds.h.
 std::vector<std::string> ControllerKindNames();
 
 /// Reads, parses (duplicate keys are errors) and validates a scenario file; messages start with
 /// the path.
 bool LoadScenario(const std::string& path, Scenario* out, std::string* error);
 
-}  // namespace hion::sim
+}  // namespace hion::experiments
 
-#endif  // HION_SIM_SCENARIO_H_
+#endif  // HION_EXPERIMENTS_SCENARIO_H_

@@ -1,4 +1,4 @@
-// Hion trainer — reading and writing training configs and weights files (docs/formats.md).
+// Hion model — reading and writing training configs and weights files (docs/formats.md).
 //
 // The readers are strict. They accept exactly one format string and version, reject unknown
 // fields (a typo must not silently fall back to a default), check every size against the
@@ -15,17 +15,17 @@
 // std::bad_alloc) become messages in `error`, which may be null. A failed Parse/Load leaves
 // `*out` unchanged. The ...ToJson functions only build a document and throw nothing but
 // std::bad_alloc.
-#ifndef HION_TRAIN_JSON_IO_H_
-#define HION_TRAIN_JSON_IO_H_
+#ifndef HION_MODEL_FORMATS_H_
+#define HION_MODEL_FORMATS_H_
 
 #include <cstdint>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
-#include "hion/train/spec.h"
+#include "hion/model/spec.h"
 
-namespace hion::train {
+namespace hion::model {
 
 /// Value of the top-level "format" field of a training config.
 inline constexpr const char* kConfigFormat = "hion-config";
@@ -120,6 +120,6 @@ int StateGeneratorParams(const ProblemSpec& problem, const NetworkSpec& network)
 /// for StateGeneratorParams().
 int CostateGeneratorParams(const ProblemSpec& problem, const NetworkSpec& network);
 
-}  // namespace hion::train
+}  // namespace hion::model
 
-#endif  // HION_TRAIN_JSON_IO_H_
+#endif  // HION_MODEL_FORMATS_H_

@@ -1,8 +1,8 @@
-// Hion trainer — a system's T-mano model and cost, built from the plain specs of a file.
+// Hion model — a system's T-mano model and cost, built from the plain specs of a file.
 //
 // Host-side: the networks have run-time widths (Eigen::Dynamic).
-#ifndef HION_TRAIN_SETUP_H_
-#define HION_TRAIN_SETUP_H_
+#ifndef HION_MODEL_SETUP_H_
+#define HION_MODEL_SETUP_H_
 
 #include <algorithm>
 #include <array>
@@ -11,11 +11,10 @@
 
 #include "hion/cost.h"
 #include "hion/tmano.h"
-#include "hion/train/collocation.h"
-#include "hion/train/spec.h"
-#include "hion/train/systems.h"
+#include "hion/model/spec.h"
+#include "hion/model/systems.h"
 
-namespace hion::train {
+namespace hion::model {
 
 /// A system's model and cost built from the plain specs.
 template <class System>
@@ -23,7 +22,6 @@ struct Setup {
   static constexpr int N = System::kStates, M = System::kControls, P = System::kPrimitives;
   using Model = TMano<System, 1, Eigen::Dynamic>;
   using Cost = QuadraticCost<N, M, 1>;
-  using Point = CollocationPoint<N, 1>;
   std::optional<Model> model;
   Cost cost;
 
@@ -69,6 +67,6 @@ bool WithSetup(const ProblemSpec& problem, const NetworkSpec& state_net,
   return known && ok;
 }
 
-}  // namespace hion::train
+}  // namespace hion::model
 
-#endif  // HION_TRAIN_SETUP_H_
+#endif  // HION_MODEL_SETUP_H_

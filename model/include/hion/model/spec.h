@@ -1,17 +1,17 @@
-// Hion trainer — the plain data of a training config and of a weights file.
+// Hion model — the plain data of a training config and of a weights file.
 //
 // These structs are what the JSON files (docs/formats.md) hold, after validation; json_io.h
 // reads and writes them. Nothing here depends on the system's type: the trainer dispatches on
 // ProblemSpec::system at run time.
-#ifndef HION_TRAIN_SPEC_H_
-#define HION_TRAIN_SPEC_H_
+#ifndef HION_MODEL_SPEC_H_
+#define HION_MODEL_SPEC_H_
 
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
-namespace hion::train {
+namespace hion::model {
 
 /// Version of both file formats written by this build; readers accept exactly this version.
 inline constexpr int kFormatVersion = 1;
@@ -124,6 +124,6 @@ inline std::vector<double> FlatParams(const WeightsFile& w) {
   return params;
 }
 
-}  // namespace hion::train
+}  // namespace hion::model
 
-#endif  // HION_TRAIN_SPEC_H_
+#endif  // HION_MODEL_SPEC_H_

@@ -1,9 +1,9 @@
-// Hion trainer — the systems a config or weights file may name, and dispatch on that name.
+// Hion model — the systems a config or weights file may name, and dispatch on that name.
 //
 // Adding a system to the runtime (one header in runtime/include/hion/systems/) and listing it
 // here is all the trainer, the file readers and the tools need.
-#ifndef HION_TRAIN_SYSTEMS_H_
-#define HION_TRAIN_SYSTEMS_H_
+#ifndef HION_MODEL_SYSTEMS_H_
+#define HION_MODEL_SYSTEMS_H_
 
 #include <map>
 #include <string>
@@ -14,7 +14,7 @@
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
 
-namespace hion::train {
+namespace hion::model {
 
 /// Calls visit(System{}) for every known system type.
 template <class Visitor>
@@ -61,6 +61,6 @@ void ApplyConstants(const std::map<std::string, double>& constants, System* syst
   });
 }
 
-}  // namespace hion::train
+}  // namespace hion::model
 
-#endif  // HION_TRAIN_SYSTEMS_H_
+#endif  // HION_MODEL_SYSTEMS_H_

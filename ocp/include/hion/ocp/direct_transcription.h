@@ -1,4 +1,4 @@
-// Hion trainer — the optimal-control oracle: direct transcription of the fixed-horizon
+// Hion OCP — the optimal-control oracle: direct transcription of the fixed-horizon
 // two-point boundary-value problem, solved with Ceres.
 //
 // Problem. For a System (hion/system.h) and a Lagrangian L (hion/cost.h), horizon t_f > 0,
@@ -53,8 +53,8 @@
 //
 // Host-side (Ceres, heap, std::string). Nothing here is differentiated by hand: a new system or
 // cost needs no code in this file (a non-quadratic cost needs a LagrangianResiduals).
-#ifndef HION_TRAIN_DIRECT_TRANSCRIPTION_H_
-#define HION_TRAIN_DIRECT_TRANSCRIPTION_H_
+#ifndef HION_OCP_DIRECT_TRANSCRIPTION_H_
+#define HION_OCP_DIRECT_TRANSCRIPTION_H_
 
 #include <algorithm>
 #include <array>
@@ -73,7 +73,7 @@
 #include "hion/scalar.h"
 #include "hion/system.h"
 
-namespace hion::train {
+namespace hion::ocp {
 
 /// A Lagrangian written as a sum of squares, L = Σ_i ℓ_i², the form a least-squares solver
 /// minimises. Specialise this for a cost type other than QuadraticCost; the specialisation
@@ -82,7 +82,7 @@ namespace hion::train {
 template <class Cost>
 class LagrangianResiduals {
   static_assert(sizeof(Cost) == 0,
-                "hion::train::LagrangianResiduals has no specialisation for this cost type");
+                "hion::ocp::LagrangianResiduals has no specialisation for this cost type");
 };
 
 /// QuadraticCost as residuals: sqrt(w) x_i, sqrt(w) (x_{referenced[j]} − x_r[j]), sqrt(w) u_c.
@@ -298,8 +298,6 @@ class DirectTranscription {
 // ---------------------------------------------------------------------------------------------
 // Implementation.
 
-namespace internal {
-
 /// Integrates x' = f(t, x, u) over [t0, t0 + h] with `substeps` RK4 steps, u constant, and calls
 /// stage(weight, t, y) at each RK4 stage with the weight that stage's running cost carries in
 /// the RK4 step of the augmented state (dt/6, dt/3, dt/3, dt/6). Returns x(t0 + h).
@@ -335,6 +333,23 @@ StateVector<T, System::kStates> IntegrateInterval(
   return x;
 }
 
+/// Linear interpolation of node values (a TranscriptionResult's states or co-states) at time t,
+/// clamped to the grid.
+template <std::size_t N>
+std::array<double, N> InterpolateNodes(const std::vector<double>& times,
+                                       const std::vector<std::array<double, N>>& values, double t) {
+  if (t <= times.front()) return values.front();
+  if (t >= times.back()) return values.back();
+  const auto upper = std::upper_bound(times.begin(), times.end(), t);
+  const std::size_t k = static_cast<std::size_t>(upper - times.begin()) - 1;
+  const double s = (t - times[k]) / (times[k + 1] - times[k]);
+  std::array<double, N> out;
+  for (std::size_t i = 0; i < N; ++i) out[i] = (1.0 - s) * values[k][i] + s * values[k + 1][i];
+  return out;
+}
+
+namespace internal {
+
 template <std::size_t N>
 double MaxAbsDifference(const std::array<double, N>& a, const std::array<double, N>& b) {
   double m = 0.0;
@@ -348,20 +363,6 @@ bool AllFinite(const Array& a) {
     if (!std::isfinite(v)) return false;
   }
   return true;
-}
-
-/// Linear interpolation of node values at time t (clamped to the grid).
-template <std::size_t N>
-std::array<double, N> InterpolateNodes(const std::vector<double>& times,
-                                       const std::vector<std::array<double, N>>& values, double t) {
-  if (t <= times.front()) return values.front();
-  if (t >= times.back()) return values.back();
-  const auto upper = std::upper_bound(times.begin(), times.end(), t);
-  const std::size_t k = static_cast<std::size_t>(upper - times.begin()) - 1;
-  const double s = (t - times[k]) / (times[k + 1] - times[k]);
-  std::array<double, N> out;
-  for (std::size_t i = 0; i < N; ++i) out[i] = (1.0 - s) * values[k][i] + s * values[k + 1][i];
-  return out;
 }
 
 }  // namespace internal
@@ -394,7 +395,7 @@ class DirectTranscription<System, Cost>::IntervalResidual {
     for (int j = 0; j < kReferenced; ++j) x_r[j] = Constant<T>(x_r_[j]);
     T* cost_terms = residuals + kStates;
     const int num_terms = owner_->terms_.size();
-    const StateVector<T, kStates> end = internal::IntegrateInterval(
+    const StateVector<T, kStates> end = IntegrateInterval(
         owner_->system_, t0_, h_, owner_->options_.substeps, x, u,
         [&](double weight, double t, const StateVector<T, kStates>& y) {
           owner_->terms_(Constant<T>(t), y, x_r, u, cost_terms);
@@ -476,7 +477,7 @@ typename DirectTranscription<System, Cost>::State DirectTranscription<System, Co
     double t0, double h, int substeps, const State& x, const Control& u, const Reference& x_r,
     double* cost) const {
   double sum = 0.0;
-  const State end = internal::IntegrateInterval(
+  const State end = IntegrateInterval(
       system_, t0, h, substeps, x, u, [&](double weight, double t, const State& y) {
         if (cost != nullptr) sum += weight * cost_(t, y, x_r, u);
       });
@@ -738,9 +739,9 @@ TranscriptionGuess<N, M> ShiftedGuess(const TranscriptionResult<N, M>& previous,
   if (!previous.costates.empty()) guess.costates.resize(intervals + 1);
   for (int k = 0; k <= intervals; ++k) {
     const double t = horizon * k / intervals + shift;
-    guess.states[k] = internal::InterpolateNodes(previous.times, previous.states, t);
+    guess.states[k] = InterpolateNodes(previous.times, previous.states, t);
     if (!previous.costates.empty()) {
-      guess.costates[k] = internal::InterpolateNodes(previous.times, previous.costates, t);
+      guess.costates[k] = InterpolateNodes(previous.times, previous.costates, t);
     }
   }
   guess.controls.resize(intervals);
@@ -755,6 +756,6 @@ TranscriptionGuess<N, M> ShiftedGuess(const TranscriptionResult<N, M>& previous,
   return guess;
 }
 
-}  // namespace hion::train
+}  // namespace hion::ocp
 
-#endif  // HION_TRAIN_DIRECT_TRANSCRIPTION_H_
+#endif  // HION_OCP_DIRECT_TRANSCRIPTION_H_

@@ -9,8 +9,8 @@
 //
 // Host-side: needs Ceres' header-only <ceres/jet.h>. Firmware does not include this file.
 // No heap, no exceptions, no RTTI.
-#ifndef HION_HAMILTONIAN_H_
-#define HION_HAMILTONIAN_H_
+#ifndef HION_OCP_HAMILTONIAN_H_
+#define HION_OCP_HAMILTONIAN_H_
 
 #include <array>
 
@@ -18,7 +18,7 @@
 
 #include "hion/system.h"
 
-namespace hion {
+namespace hion::ocp {
 
 /// H = L + lambda^T f at one point.
 template <class System, class Cost, class T>
@@ -66,6 +66,6 @@ HamiltonianGradient<T, System::kStates, System::kControls> HamiltonianGradients(
   return g;
 }
 
-}  // namespace hion
+}  // namespace hion::ocp
 
-#endif  // HION_HAMILTONIAN_H_
+#endif  // HION_OCP_HAMILTONIAN_H_

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "hion/train/spec.h"
+#include "hion/model/spec.h"
 #include "hion/train/trainer.h"
 
 namespace hion::train {
@@ -16,7 +16,7 @@ namespace hion::train {
 inline constexpr const char* kCheckpointFormat = "hion-checkpoint";
 
 struct Checkpoint {
-  TrainingConfig config;
+  model::TrainingConfig config;
   std::string parent;
   TrainingState state;
 };

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "hion/train/spec.h"
+#include "hion/model/spec.h"
 
 namespace hion::train {
 
@@ -49,11 +49,11 @@ struct Evaluation {
   Quantiles limit_ratio;        ///< J_h / J_lim (empty where no limit is known or it is 0)
   Quantiles oracle_limit_ratio; ///< J* / J_lim: how close the oracle's grid is to the limit
   int oracle_failures = 0;
-  ResidualReport residuals;
+  model::ResidualReport residuals;
 };
 
 /// Evaluates a weights file. False with a message if the file does not describe a known setup.
-bool EvaluateWeights(const WeightsFile& weights, const EvaluationOptions& options,
+bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions& options,
                      Evaluation* out, std::string* error);
 
 /// The infimum of J = ∫_0^T L dt over C² paths q with q(0) = q0, q(T) = r and a free initial
@@ -64,7 +64,7 @@ bool EvaluateWeights(const WeightsFile& weights, const EvaluationOptions& option
 ///   a > 0, b > 0:  J = e0^2 sqrt(a b) coth(sqrt(b / a) T)  (e'' = (b/a) e, e = q - r)
 ///   a = 0:         J = 0 (move infinitely fast)
 /// Empty when the cost is not of this form.
-std::optional<double> CalculusOfVariationsLimit(const CostSpec& cost, int primitives, int order,
+std::optional<double> CalculusOfVariationsLimit(const model::CostSpec& cost, int primitives, int order,
                                                 double q0, double r, double horizon);
 
 }  // namespace hion::train

@@ -22,9 +22,9 @@
 #include <array>
 #include <cmath>
 
-#include "hion/hamiltonian.h"
+#include "hion/ocp/hamiltonian.h"
 #include "hion/tmano.h"
-#include "hion/train/spec.h"
+#include "hion/model/spec.h"
 
 namespace hion::train {
 
@@ -53,7 +53,7 @@ struct PmpScales {
   double terminal_costate = 0.0;
 
   template <class Model>
-  static PmpScales For(const ResidualWeights& w, int points) {
+  static PmpScales For(const model::ResidualWeights& w, int points) {
     using L = PmpLayout<Model>;
     auto scale = [points](double weight, int size) {
       return size > 0 ? std::sqrt(weight / (static_cast<double>(size) * points)) : 0.0;
@@ -76,7 +76,7 @@ void PmpResiduals(const Model& model, const Cost& cost, const PmpScales& scales,
   const auto x = at_t.State();
   const auto u = at_t.Control();
   const auto lambda = at_t.Costate();
-  const auto dh = HamiltonianGradients(model.system(), cost, t_hat, x, x_r, u, lambda);
+  const auto dh = ocp::HamiltonianGradients(model.system(), cost, t_hat, x, x_r, u, lambda);
   T* r = residuals;
   for (int i = 0; i < L::kCostate; ++i)
     *r++ = Constant<T>(scales.costate) * (at_t.costate[i].c[1] + dh.dx[i]);

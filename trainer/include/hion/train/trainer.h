@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "hion/train/spec.h"
+#include "hion/model/spec.h"
 
 namespace hion::train {
 
@@ -36,7 +36,7 @@ struct TrainingState {
 struct TrainingProgress {
   int stage = 0, stages = 0, round = 0, rounds = 0, iteration = 0;
   double cost = 0.0;             ///< Ceres cost: half the paper's weighted loss
-  ResidualReport groups;         ///< RMS per residual group (unscaled), when computed
+  model::ResidualReport groups;         ///< RMS per residual group (unscaled), when computed
   bool has_groups = false;
   double elapsed = 0.0;          ///< seconds
   double eta = 0.0;              ///< seconds, from the iterations still scheduled
@@ -53,28 +53,28 @@ struct TrainingObserver {
 };
 
 /// Number of parameters of the state and co-state generators a config describes.
-bool CountParams(const ProblemSpec& problem, const NetworkSpec& state_network,
-                 const NetworkSpec& costate_network, int* state_params, int* costate_params,
+bool CountParams(const model::ProblemSpec& problem, const model::NetworkSpec& state_network,
+                 const model::NetworkSpec& costate_network, int* state_params, int* costate_params,
                  std::string* error);
 
 /// Fails, naming the stage, when a stage of the schedule would need more memory than the machine
 /// has (dense Jacobian, and LM's dense normal matrix: parameters^2 doubles). Train() checks it;
 /// a tool can check before allocating the initial weights.
-bool CheckTrainingMemory(const TrainingConfig& config, std::string* error);
+bool CheckTrainingMemory(const model::TrainingConfig& config, std::string* error);
 
 /// Fresh initial weights for a config (deterministic in config.seed).
-bool InitialParams(const TrainingConfig& config, std::vector<double>* params, std::string* error);
+bool InitialParams(const model::TrainingConfig& config, std::vector<double>* params, std::string* error);
 
 /// Runs the schedule from `state` (fresh: InitialParams, or weights to fine-tune, stage 0) and
 /// fills `out`. Fails with a message, leaving `out` untouched, on divergence (non-finite cost
 /// or weights) or a Ceres failure.
-bool Train(const TrainingConfig& config, TrainingState state, const std::string& parent,
-           const TrainingObserver& observer, WeightsFile* out, std::string* error);
+bool Train(const model::TrainingConfig& config, TrainingState state, const std::string& parent,
+           const TrainingObserver& observer, model::WeightsFile* out, std::string* error);
 
 /// RMS of each residual group of `weights` on `points` fresh collocation points drawn with
 /// `seed` (the held-out check).
-bool EvaluateResiduals(const WeightsFile& weights, const ResidualWeights& residual_weights,
-                       int points, std::uint64_t seed, ResidualReport* report,
+bool EvaluateResiduals(const model::WeightsFile& weights, const model::ResidualWeights& residual_weights,
+                       int points, std::uint64_t seed, model::ResidualReport* report,
                        std::string* error);
 
 }  // namespace hion::train

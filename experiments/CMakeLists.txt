@@ -1,0 +1,13 @@
+# hion::experiments — scenario files, the controller kinds a scenario may name (Hion and the
+# baselines), the runner behind hion-sim and its outputs (docs/experiments.md).
+add_library(hion_experiments STATIC src/scenario.cpp src/experiment.cpp)
+add_library(hion::experiments ALIAS hion_experiments)
+target_include_directories(hion_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hion_experiments PUBLIC hion::sim hion::model hion::baselines hion::pinc
+                                              hion::trainer)
+target_compile_options(hion_experiments PRIVATE -Wall -Wextra)
+
+add_executable(hion-sim tools/hion_sim.cpp)
+target_link_libraries(hion-sim PRIVATE hion::experiments)
+target_compile_definitions(hion-sim PRIVATE HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(hion-sim PRIVATE -Wall -Wextra)
