@@ -48,6 +48,7 @@ if(HION_BUILD_TESTS)
 endif()
 
 add_subdirectory(runtime)
+add_subdirectory(tools)  # hion::cli, the tools' shared command line
 if(HION_WITH_CERES)
   add_subdirectory(trainer)
   add_subdirectory(codegen)
