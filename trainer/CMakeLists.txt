@@ -7,9 +7,9 @@ target_link_libraries(hion_trainer PUBLIC hion::runtime Ceres::ceres nlohmann_js
 target_compile_options(hion_trainer PRIVATE -Wall -Wextra)
 
 add_executable(hion-train tools/hion_train.cpp)
-target_link_libraries(hion-train PRIVATE hion::trainer)
+target_link_libraries(hion-train PRIVATE hion::trainer hion::cli)
 target_compile_options(hion-train PRIVATE -Wall -Wextra)
 
 add_executable(hion-evaluate tools/hion_evaluate.cpp)
-target_link_libraries(hion-evaluate PRIVATE hion::trainer)
+target_link_libraries(hion-evaluate PRIVATE hion::trainer hion::cli)
 target_compile_options(hion-evaluate PRIVATE -Wall -Wextra)

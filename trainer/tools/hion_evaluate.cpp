@@ -4,87 +4,68 @@
 //
 // Prints terminal error, open-loop cost against the direct-transcription optimum (and the
 // closed-form limit where one exists), and the PMP residual RMS. Exit 0 on success, 1 on a bad
-// file, 2 on usage.
+// file, 2 on usage. `hion-evaluate --help` lists the flags.
 #include <cstdio>
-#include <cstdlib>
-#include <exception>
-#include <new>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "hion/cli/cli.h"
 #include "hion/train/evaluation.h"
 #include "hion/train/json_io.h"
 
 namespace {
 using namespace hion::train;
 
-int Usage(const std::string& m) {
-  std::fprintf(stderr,
-               "hion-evaluate: %s\nusage: hion-evaluate WEIGHTS.json [--samples N] [--seed S] "
-               "[--oracle-intervals N] [--json OUT]\n",
-               m.c_str());
-  return 2;
-}
+struct Arguments {
+  std::string weights_path, json_path;
+  EvaluationOptions options;
+};
 
-bool ParseInt(const char* text, long long lo, long long hi, long long* out) {
-  char* end = nullptr;
-  const long long v = std::strtoll(text, &end, 10);
-  if (end == text || *end != '\0' || v < lo || v > hi) return false;
-  *out = v;
-  return true;
+hion::cli::Tool MakeTool(Arguments* a) {
+  hion::cli::ToolInfo info;
+  info.name = "hion-evaluate";
+  info.summary = "Measures a trained controller on held-out samples of its own distribution.";
+  info.description =
+      "Prints the terminal error, the open-loop cost against the direct-transcription optimum "
+      "(and the closed-form limit where one exists) and the PMP residual RMS (docs/training.md).";
+  info.examples = {"hion-evaluate weights/vdp-compare.json",
+                   "hion-evaluate my-controller.json --samples 200 --json evaluation.json"};
+  info.success = "the report was printed (and --json written)";
+  info.failure = "a bad weights file, or the evaluation or the --json output failed";
+  info.reads = {{"hion-weights", kFormatVersion, ""}};
+  // The two checks of the old parser were one message: keep it for both.
+  info.unknown_flag_message = "unknown option or missing value: '{flag}'";
+  info.missing_value_message = "unknown option or missing value: '{flag}'";
+  hion::cli::Tool tool(info);
+  using hion::cli::IntegerIn;
+  const char* const bad = "bad value for {flag}";
+  tool.Add(hion::cli::Positional("WEIGHTS.json", "the weights file to evaluate", &a->weights_path)
+               .Required("no weights file given")
+               .TooMany("more than one weights file given"));
+  tool.Add(hion::cli::Value("--samples", "N", "held-out samples, in [1, 100000]",
+                            IntegerIn(1, 100000, &a->options.samples, bad))
+               .Default(std::to_string(a->options.samples)));
+  tool.Add(hion::cli::Value("--seed", "S", "seed of the held-out samples, in [0, 2^62]",
+                            IntegerIn(0, 1LL << 62, &a->options.seed, bad))
+               .Default(std::to_string(a->options.seed)));
+  tool.Add(hion::cli::Value("--oracle-intervals", "N",
+                            "intervals N of the direct-transcription oracle, in [1, 100000]",
+                            IntegerIn(1, 100000, &a->options.oracle_intervals, bad))
+               .Default(std::to_string(a->options.oracle_intervals)));
+  tool.Add(hion::cli::Value("--json", "OUT", "also write the results as JSON (replaced atomically)",
+                            &a->json_path));
+  return tool;
 }
 
 nlohmann::json QuantilesJson(const Quantiles& q) {
   return {{"median", q.median}, {"p95", q.p95}, {"max", q.max}, {"count", q.count}};
 }
-}  // namespace
 
-int Main(int argc, char** argv) {
-  std::string weights_path, json_path;
-  EvaluationOptions options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    long long v = 0;
-    if ((arg == "--samples" || arg == "--seed" || arg == "--oracle-intervals") && i + 1 < argc) {
-      if (!ParseInt(argv[++i], arg == "--seed" ? 0 : 1, arg == "--seed" ? (1LL << 62) : 100000, &v))
-        return Usage("bad value for " + arg);
-      if (arg == "--samples") options.samples = static_cast<int>(v);
-      else if (arg == "--seed") options.seed = static_cast<std::uint64_t>(v);
-      else options.oracle_intervals = static_cast<int>(v);
-    } else if (arg == "--json" && i + 1 < argc) {
-      json_path = argv[++i];
-    } else if (arg == "-h" || arg == "--help") {
-      std::printf("usage: hion-evaluate WEIGHTS.json [--samples N] [--seed S] "
-                  "[--oracle-intervals N] [--json OUT]\n");
-      return 0;
-    } else if (!arg.empty() && arg[0] == '-') {
-      return Usage("unknown option or missing value: '" + arg + "'");
-    } else if (weights_path.empty()) {
-      weights_path = arg;
-    } else {
-      return Usage("more than one weights file given");
-    }
-  }
-  if (weights_path.empty()) return Usage("no weights file given");
-  if (!json_path.empty() && SamePath(json_path, weights_path))
-    return Usage("--json " + json_path + " would overwrite the weights file " + weights_path);
-  std::string error;
-  WeightsFile weights;
-  if (!LoadWeightsFile(weights_path, &weights, &error)) {
-    std::fprintf(stderr, "hion-evaluate: error: %s\n", error.c_str());
-    return 1;
-  }
-  // Before the evaluation, not after it.
-  if (!json_path.empty() && !CheckOutputPath(json_path, &error)) {
-    std::fprintf(stderr, "hion-evaluate: error: %s\n", error.c_str());
-    return 1;
-  }
-  Evaluation e;
-  if (!EvaluateWeights(weights, options, &e, &error)) {
-    std::fprintf(stderr, "hion-evaluate: error: %s\n", error.c_str());
-    return 1;
-  }
+void PrintReport(const Arguments& a, const WeightsFile& weights, const Evaluation& e) {
+  const EvaluationOptions& options = a.options;
+  const std::string& weights_path = a.weights_path;
   auto line = [](const char* name, const Quantiles& q) {
     if (q.count == 0) std::printf("%-26s n/a\n", name);
     else std::printf("%-26s median %.6g  p95 %.6g  max %.6g  (n=%d)\n", name, q.median, q.p95, q.max, q.count);
@@ -100,37 +81,53 @@ int Main(int argc, char** argv) {
   std::printf("%-26s terminal %.3g  costate %.3g  terminal-costate %.3g  stationarity %.3g\n",
               "PMP residual RMS", e.residuals.terminal_state, e.residuals.costate,
               e.residuals.terminal_costate, e.residuals.stationarity);
-  if (!json_path.empty()) {
-    nlohmann::json j = {
-        {"weights", weights_path},
-        {"samples", options.samples},
-        {"seed", options.seed},
-        {"oracle_intervals", options.oracle_intervals},
-        {"terminal_error", QuantilesJson(e.terminal_error)},
-        {"cost_ratio", QuantilesJson(e.cost_ratio)},
-        {"limit_ratio", QuantilesJson(e.limit_ratio)},
-        {"oracle_limit_ratio", QuantilesJson(e.oracle_limit_ratio)},
-        {"oracle_failures", e.oracle_failures},
-        {"residual_rms",
-         {{"terminal_state", e.residuals.terminal_state},
-          {"costate", e.residuals.costate},
-          {"terminal_costate", e.residuals.terminal_costate},
-          {"stationarity", e.residuals.stationarity}}}};
-    if (!WriteFileAtomically(json_path, j.dump(2) + "\n", &error)) {
-      std::fprintf(stderr, "hion-evaluate: error: %s\n", error.c_str());
-      return 1;
-    }
+}
+
+std::string ReportJson(const Arguments& a, const Evaluation& e) {
+  const EvaluationOptions& options = a.options;
+  const nlohmann::json j = {
+      {"weights", a.weights_path},
+      {"samples", options.samples},
+      {"seed", options.seed},
+      {"oracle_intervals", options.oracle_intervals},
+      {"terminal_error", QuantilesJson(e.terminal_error)},
+      {"cost_ratio", QuantilesJson(e.cost_ratio)},
+      {"limit_ratio", QuantilesJson(e.limit_ratio)},
+      {"oracle_limit_ratio", QuantilesJson(e.oracle_limit_ratio)},
+      {"oracle_failures", e.oracle_failures},
+      {"residual_rms",
+       {{"terminal_state", e.residuals.terminal_state},
+        {"costate", e.residuals.costate},
+        {"terminal_costate", e.residuals.terminal_costate},
+        {"stationarity", e.residuals.stationarity}}}};
+  return j.dump(2) + "\n";
+}
+
+int Main(int argc, char** argv) {
+  Arguments a;
+  const hion::cli::Tool tool = MakeTool(&a);
+  int status = 0;
+  if (!tool.ParseOrExit(argc, argv, &status)) return status;
+  if (!a.json_path.empty()) {
+    const std::vector<hion::cli::NamedInput> inputs = {{"the weights file", a.weights_path}};
+    if (const auto* input = hion::cli::OverwrittenInput(a.json_path, inputs, SamePath))
+      return tool.UsageError(hion::cli::OverwriteMessage("--json", a.json_path, *input));
   }
+  std::string error;
+  WeightsFile weights;
+  if (!LoadWeightsFile(a.weights_path, &weights, &error)) return tool.Fail(error);
+  // Before the evaluation, not after it.
+  if (!hion::cli::CheckOutputs({a.json_path}, CheckOutputPath, &error)) return tool.Fail(error);
+  Evaluation e;
+  if (!EvaluateWeights(weights, a.options, &e, &error)) return tool.Fail(error);
+  PrintReport(a, weights, e);
+  if (!a.json_path.empty() && !WriteFileAtomically(a.json_path, ReportJson(a, e), &error))
+    return tool.Fail(error);
   return 0;
 }
 
+}  // namespace
+
 int main(int argc, char** argv) {
-  try {
-    return Main(argc, argv);
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "hion-evaluate: error: out of memory\n");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hion-evaluate: error: internal error: %s\n", e.what());
-  }
-  return 1;
+  return hion::cli::RunMain("hion-evaluate", [&] { return Main(argc, argv); });
 }

@@ -6,15 +6,13 @@
 // --init fine-tunes existing weights under the config (another cost, constants, horizon or
 // distribution; the architecture must match). Checkpoints go to PATH (default OUT.checkpoint)
 // between rounds; --resume continues one exactly. Progress goes to stderr. Exit status: 0 done,
-// 1 training or I/O failure (no weights written), 2 usage.
+// 1 training or I/O failure (no weights written), 2 usage. `hion-train --help` lists the flags.
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <exception>
-#include <new>
 #include <string>
-#include <utility>
+#include <vector>
 
+#include "hion/cli/cli.h"
 #include "hion/train/checkpoint.h"
 #include "hion/train/json_io.h"
 #include "hion/train/trainer.h"
@@ -23,17 +21,111 @@ namespace {
 
 using namespace hion::train;
 
-constexpr const char* kUsage =
-    "usage: hion-train CONFIG.json -o OUT.json [--init WEIGHTS.json] [--resume CHECKPOINT.json]\n"
-    "                  [--checkpoint PATH] [--quiet]\n";
+struct Arguments {
+  std::string config_path, out_path, init_path, resume_path, checkpoint_path;
+  bool quiet = false;
+};
 
-int Usage(const std::string& message) {
-  std::fprintf(stderr, "hion-train: %s\n%s", message.c_str(), kUsage);
-  return 2;
+hion::cli::Tool MakeTool(Arguments* a) {
+  hion::cli::ToolInfo info;
+  info.name = "hion-train";
+  info.summary = "Fits a T-mano controller to the PMP conditions of a training config.";
+  info.description =
+      "--init fine-tunes existing weights under the config (another cost, constants, horizon or "
+      "distribution; the architecture must match). Checkpoints are written between rounds and "
+      "removed when the weights are written; --resume continues one exactly, to the bytes of an "
+      "uninterrupted run. Progress goes to stderr. Formats: docs/formats.md; training: "
+      "docs/training.md.";
+  info.examples = {"hion-train weights/vdp-compare.config.json -o my-controller.json",
+                   "hion-train changed.config.json -o tuned.json --init my-controller.json",
+                   "hion-train cfg.json -o out.json --resume out.json.checkpoint"};
+  info.success = "the weights were written";
+  info.failure = "a bad input file, or training or I/O failed (no weights written)";
+  info.reads = {{"hion-config", kFormatVersion, ""},
+                {"hion-weights", kFormatVersion, "--init"},
+                {"hion-checkpoint", kFormatVersion, "--resume"}};
+  info.writes = {{"hion-weights", kFormatVersion, ""}, {"hion-checkpoint", kFormatVersion, ""}};
+  hion::cli::Tool tool(info);
+  using hion::cli::Positional, hion::cli::Value, hion::cli::Switch;
+  tool.Add(Positional("CONFIG.json", "the training config", &a->config_path)
+               .Required("no config given")
+               .TooMany("more than one config given ('{previous}', '{value}')"));
+  tool.Add(Value("--output", "OUT.json", "the weights file to write (replaced atomically)", &a->out_path)
+               .Alias("-o")
+               .Required("no output given (-o OUT.json)")
+               .MissingValue("{flag} needs a path"));
+  tool.Add(Value("--init", "WEIGHTS.json", "start from these weights (fine-tuning)", &a->init_path)
+               .MissingValue("--init needs a weights file"));
+  tool.Add(Value("--resume", "CHECKPOINT.json", "continue this checkpoint of the same config",
+                 &a->resume_path)
+               .MissingValue("--resume needs a checkpoint file"));
+  tool.Add(Value("--checkpoint", "PATH", "where checkpoints go between rounds", &a->checkpoint_path)
+               .Default("OUT.json.checkpoint")
+               .MissingValue("--checkpoint needs a path"));
+  tool.Add(Switch("--quiet", "no progress lines", &a->quiet));
+  return tool;
 }
-int Fail(const std::string& message) {
-  std::fprintf(stderr, "hion-train: error: %s\n", message.c_str());
-  return 1;
+
+// The usage errors that need more than one flag; "" when there is none.
+std::string CheckPaths(const Arguments& a) {
+  if (!a.init_path.empty() && !a.resume_path.empty())
+    return "--init and --resume exclude each other (a checkpoint knows its start)";
+  // An output over an input would destroy it (the config, the weights to fine-tune); the
+  // weights over the checkpoint would be deleted with it at the end. The checkpoint may be the
+  // --resume one: it is replaced by its successors.
+  const hion::cli::NamedInput inputs[] = {{"the config", a.config_path},
+                                          {"the --init weights", a.init_path},
+                                          {"the --resume checkpoint", a.resume_path}};
+  for (const hion::cli::NamedInput& input : inputs) {
+    if (input.path.empty()) continue;
+    if (SamePath(a.out_path, input.path)) return hion::cli::OverwriteMessage("-o", a.out_path, input);
+    if (&input != &inputs[2] && SamePath(a.checkpoint_path, input.path))
+      return "the checkpoint " + a.checkpoint_path + " would overwrite " + input.what + " " + input.path;
+  }
+  if (SamePath(a.out_path, a.checkpoint_path))
+    return "-o and --checkpoint name the same file (" + a.out_path + ")";
+  return "";
+}
+
+// Where training starts: a checkpoint, weights to fine-tune, or the config's initial parameters.
+bool LoadStart(const Arguments& a, const TrainingConfig& config, TrainingState* state,
+               std::string* parent, std::string* error) {
+  if (!a.resume_path.empty()) {
+    Checkpoint c;
+    if (!LoadCheckpoint(a.resume_path, &c, error)) return false;
+    if (TrainingConfigToJson(c.config) != TrainingConfigToJson(config)) {
+      *error = a.resume_path + ": the checkpoint was made with a different config than " + a.config_path;
+      return false;
+    }
+    *state = c.state;
+    *parent = c.parent;
+    return true;
+  }
+  if (!a.init_path.empty()) {
+    WeightsFile init;
+    if (!LoadWeightsFile(a.init_path, &init, error)) return false;
+    if (init.problem.system != config.problem.system) {
+      *error = "--init: weights are for system '" + init.problem.system + "', the config trains '" +
+               config.problem.system + "'";
+      return false;
+    }
+    auto same = [](const NetworkSpec& x, const NetworkSpec& y) {
+      return x.width == y.width && x.depth == y.depth && x.blocks == y.blocks;
+    };
+    if (!same(init.state_network, config.state_network) ||
+        !same(init.costate_network, config.costate_network)) {
+      *error = "--init: the weights' network architecture differs from the config's";
+      return false;
+    }
+    state->params = FlatParams(init);
+    *parent = a.init_path;
+    return true;
+  }
+  if (!CheckTrainingMemory(config, error) || !InitialParams(config, &state->params, error)) {
+    *error = a.config_path + ": " + *error;
+    return false;
+  }
+  return true;
 }
 
 std::string Duration(double seconds) {
@@ -44,146 +136,82 @@ std::string Duration(double seconds) {
   return buf;
 }
 
-}  // namespace
+void PrintProgress(const TrainingProgress& p) {
+  if (!p.has_groups) return;
+  std::fprintf(stderr,
+               "[stage %d/%d round %d/%d iter %3d] cost %.3e | rms terminal %.2e costate %.2e "
+               "terminal-costate %.2e stationarity %.2e | %s elapsed, ETA %s\n",
+               p.stage + 1, p.stages, p.round + 1, p.rounds, p.iteration, p.cost,
+               p.groups.terminal_state, p.groups.costate, p.groups.terminal_costate,
+               p.groups.stationarity, Duration(p.elapsed).c_str(), Duration(p.eta).c_str());
+}
 
-int Main(int argc, char** argv) {
-  std::string config_path, out_path, init_path, resume_path, checkpoint_path;
-  bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&](std::string* dst) {
-      if (i + 1 >= argc) return false;
-      *dst = argv[++i];
-      return true;
-    };
-    if (arg == "-o" || arg == "--output") {
-      if (!value(&out_path)) return Usage(arg + " needs a path");
-    } else if (arg == "--init") {
-      if (!value(&init_path)) return Usage("--init needs a weights file");
-    } else if (arg == "--resume") {
-      if (!value(&resume_path)) return Usage("--resume needs a checkpoint file");
-    } else if (arg == "--checkpoint") {
-      if (!value(&checkpoint_path)) return Usage("--checkpoint needs a path");
-    } else if (arg == "--quiet") {
-      quiet = true;
-    } else if (arg == "-h" || arg == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (!arg.empty() && arg[0] == '-') {
-      return Usage("unknown option '" + arg + "'");
-    } else if (config_path.empty()) {
-      config_path = arg;
-    } else {
-      return Usage("more than one config given ('" + config_path + "', '" + arg + "')");
-    }
-  }
-  if (config_path.empty()) return Usage("no config given");
-  if (out_path.empty()) return Usage("no output given (-o OUT.json)");
-  if (!init_path.empty() && !resume_path.empty())
-    return Usage("--init and --resume exclude each other (a checkpoint knows its start)");
-  if (checkpoint_path.empty()) checkpoint_path = out_path + ".checkpoint";
-  // An output over an input would destroy it (the config, the weights to fine-tune); the
-  // weights over the checkpoint would be deleted with it at the end.
-  const std::pair<const char*, const std::string*> inputs[] = {
-      {"the config", &config_path}, {"the --init weights", &init_path},
-      {"the --resume checkpoint", &resume_path}};
-  for (const auto& [name, path] : inputs) {
-    if (path->empty()) continue;
-    if (SamePath(out_path, *path))
-      return Usage("-o " + out_path + " would overwrite " + name + " " + *path);
-    if (path != &resume_path && SamePath(checkpoint_path, *path))
-      return Usage("the checkpoint " + checkpoint_path + " would overwrite " + name + " " + *path);
-  }
-  if (SamePath(out_path, checkpoint_path))
-    return Usage("-o and --checkpoint name the same file (" + out_path + ")");
+// Whether the checkpoints were written, for the message when training fails.
+struct CheckpointLog {
+  bool failed = false, written = false;
+};
 
-  std::string error;
-  TrainingConfig config;
-  if (!LoadTrainingConfig(config_path, &config, &error)) return Fail(error);
-
-  TrainingState state;
-  std::string parent;
-  if (!resume_path.empty()) {
-    Checkpoint c;
-    if (!LoadCheckpoint(resume_path, &c, &error)) return Fail(error);
-    if (TrainingConfigToJson(c.config) != TrainingConfigToJson(config))
-      return Fail(resume_path + ": the checkpoint was made with a different config than " + config_path);
-    state = c.state;
-    parent = c.parent;
-  } else if (!init_path.empty()) {
-    WeightsFile init;
-    if (!LoadWeightsFile(init_path, &init, &error)) return Fail(error);
-    if (init.problem.system != config.problem.system)
-      return Fail("--init: weights are for system '" + init.problem.system + "', the config trains '" +
-                  config.problem.system + "'");
-    auto same = [](const NetworkSpec& a, const NetworkSpec& b) {
-      return a.width == b.width && a.depth == b.depth && a.blocks == b.blocks;
-    };
-    if (!same(init.state_network, config.state_network) ||
-        !same(init.costate_network, config.costate_network))
-      return Fail("--init: the weights' network architecture differs from the config's");
-    state.params = FlatParams(init);
-    parent = init_path;
-  } else if (!CheckTrainingMemory(config, &error) ||
-             !InitialParams(config, &state.params, &error)) {
-    return Fail(config_path + ": " + error);
-  }
-  // Before the work, not after it: a missing directory or a directory at -o fails now.
-  if (!CheckOutputPath(out_path, &error) || !CheckOutputPath(checkpoint_path, &error))
-    return Fail(error);
-
+// Trains from `state` and writes the weights; the checkpoint goes when they are written.
+int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const TrainingConfig& config,
+                  const TrainingState& state, const std::string& parent) {
   TrainingObserver observer;
-  if (!quiet) {
-    observer.on_progress = [](const TrainingProgress& p) {
-      if (!p.has_groups) return;
-      std::fprintf(stderr,
-                   "[stage %d/%d round %d/%d iter %3d] cost %.3e | rms terminal %.2e costate %.2e "
-                   "terminal-costate %.2e stationarity %.2e | %s elapsed, ETA %s\n",
-                   p.stage + 1, p.stages, p.round + 1, p.rounds, p.iteration, p.cost,
-                   p.groups.terminal_state, p.groups.costate, p.groups.terminal_costate,
-                   p.groups.stationarity, Duration(p.elapsed).c_str(), Duration(p.eta).c_str());
-    };
-  }
-  bool checkpoint_failed = false, checkpoint_written = false;
+  if (!a.quiet) observer.on_progress = PrintProgress;
+  CheckpointLog log;
   observer.on_checkpoint = [&](const TrainingState& s) {
     std::string e;
-    if (!SaveCheckpoint(checkpoint_path, {config, parent, s}, &e)) {
-      std::fprintf(stderr, "hion-train: warning: checkpoint not written: %s\n", e.c_str());
-      checkpoint_failed = true;
+    if (!SaveCheckpoint(a.checkpoint_path, {config, parent, s}, &e)) {
+      tool.Warn("checkpoint not written: " + e);
+      log.failed = true;
     } else {
-      checkpoint_written = true;
+      log.written = true;
     }
   };
-
+  std::string error;
   WeightsFile weights;
   if (!Train(config, state, parent, observer, &weights, &error)) {
     // Checkpoints are written only after rounds that stayed finite, so the last one is good.
     const bool have_checkpoint =
-        checkpoint_written || (!resume_path.empty() && SamePath(resume_path, checkpoint_path));
-    return Fail(error + "; no weights written" +
-                (checkpoint_failed    ? std::string()
-                 : have_checkpoint    ? "; the last good checkpoint " + checkpoint_path + " is intact"
-                                      : std::string("; no checkpoint was written")));
+        log.written || (!a.resume_path.empty() && SamePath(a.resume_path, a.checkpoint_path));
+    return tool.Fail(error + "; no weights written" +
+                     (log.failed        ? std::string()
+                      : have_checkpoint ? "; the last good checkpoint " + a.checkpoint_path + " is intact"
+                                        : std::string("; no checkpoint was written")));
   }
-  if (!SaveWeightsFile(out_path, weights, &error)) return Fail(error);
-  std::remove(checkpoint_path.c_str());
+  if (!SaveWeightsFile(a.out_path, weights, &error)) return tool.Fail(error);
+  std::remove(a.checkpoint_path.c_str());
   const auto& r = weights.provenance.residuals;
   std::fprintf(stderr,
                "hion-train: wrote %s after %d iterations; rms terminal %.2e costate %.2e "
                "terminal-costate %.2e stationarity %.2e\n",
-               out_path.c_str(), weights.provenance.iterations, r.terminal_state, r.costate,
+               a.out_path.c_str(), weights.provenance.iterations, r.terminal_state, r.costate,
                r.terminal_costate, r.stationarity);
   return 0;
 }
 
+int Main(int argc, char** argv) {
+  Arguments a;
+  const hion::cli::Tool tool = MakeTool(&a);
+  int status = 0;
+  if (!tool.ParseOrExit(argc, argv, &status)) return status;
+  if (a.checkpoint_path.empty()) a.checkpoint_path = a.out_path + ".checkpoint";
+  if (const std::string problem = CheckPaths(a); !problem.empty()) return tool.UsageError(problem);
+
+  std::string error;
+  TrainingConfig config;
+  if (!LoadTrainingConfig(a.config_path, &config, &error)) return tool.Fail(error);
+  TrainingState state;
+  std::string parent;
+  if (!LoadStart(a, config, &state, &parent, &error)) return tool.Fail(error);
+  // Before the work, not after it: a missing directory or a directory at -o fails now.
+  if (!hion::cli::CheckOutputs({a.out_path, a.checkpoint_path}, CheckOutputPath, &error))
+    return tool.Fail(error);
+  return TrainAndWrite(tool, a, config, state, parent);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   // Nothing may escape as an abort: an allocation that fails (a network too large for the
   // machine) or any other exception becomes one line and exit status 1.
-  try {
-    return Main(argc, argv);
-  } catch (const std::bad_alloc&) {
-    return Fail("out of memory");
-  } catch (const std::exception& e) {
-    return Fail(std::string("internal error: ") + e.what());
-  }
+  return hion::cli::RunMain("hion-train", [&] { return Main(argc, argv); });
 }
