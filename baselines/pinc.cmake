@@ -8,7 +8,7 @@ if(TARGET hion::trainer)
   target_compile_options(hion_pinc PRIVATE -Wall -Wextra)
 
   add_executable(hion-train-pinc ${CMAKE_CURRENT_LIST_DIR}/tools/hion_train_pinc.cpp)
-  target_link_libraries(hion-train-pinc PRIVATE hion::pinc)
+  target_link_libraries(hion-train-pinc PRIVATE hion::pinc hion::cli)
   target_compile_options(hion-train-pinc PRIVATE -Wall -Wextra)
 
 endif()

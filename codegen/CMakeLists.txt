@@ -8,7 +8,7 @@ target_link_libraries(hion_codegen PUBLIC hion::trainer)
 target_compile_options(hion_codegen PRIVATE -Wall -Wextra)
 
 add_executable(hion-codegen tools/hion_codegen.cpp)
-target_link_libraries(hion-codegen PRIVATE hion_codegen)
+target_link_libraries(hion-codegen PRIVATE hion_codegen hion::cli)
 target_compile_options(hion-codegen PRIVATE -Wall -Wextra)
 # The same name as the installed, imported executable, so hion_add_controller() reads alike in
 # this tree, in a parent project (add_subdirectory) and after find_package(hion).

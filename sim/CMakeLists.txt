@@ -13,7 +13,7 @@ if(TARGET hion::trainer)
   target_compile_options(hion_sim_scenarios PRIVATE -Wall -Wextra)
 
   add_executable(hion-sim tools/hion_sim.cpp)
-  target_link_libraries(hion-sim PRIVATE hion::sim_scenarios)
+  target_link_libraries(hion-sim PRIVATE hion::sim_scenarios hion::cli)
   target_compile_definitions(hion-sim PRIVATE HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(hion-sim PRIVATE -Wall -Wextra)
 endif()

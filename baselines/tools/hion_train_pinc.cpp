@@ -5,31 +5,21 @@
 // Progress goes to stderr: one line per round, and every 10 s within long rounds. The held-out
 // accuracy (N samples, default 2000, against RK4 of the ODE) is measured at the end and stored
 // in the weights file's provenance. Exit status: 0 done, 1 training or I/O failure (no weights
-// written), 2 usage.
+// written), 2 usage. `hion-train-pinc --help` lists the flags.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <exception>
-#include <new>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "hion/baselines/pinc.h"
+#include "hion/cli/cli.h"
 #include "hion/train/json_io.h"
 
 namespace {
 
 using namespace hion::baselines;
-
-constexpr const char* kUsage = "usage: hion-train-pinc CONFIG.json -o OUT.json [--held-out N] [--quiet]\n";
-
-int Usage(const std::string& message) {
-  std::fprintf(stderr, "hion-train-pinc: %s\n%s", message.c_str(), kUsage);
-  return 2;
-}
-int Fail(const std::string& message) {
-  std::fprintf(stderr, "hion-train-pinc: error: %s\n", message.c_str());
-  return 1;
-}
 
 std::string Vector(const std::vector<double>& v) {
   std::string s = "(";
@@ -41,79 +31,89 @@ std::string Vector(const std::vector<double>& v) {
   return s + ")";
 }
 
-}  // namespace
-
-int Main(int argc, char** argv) {
+struct Arguments {
   std::string config_path, out_path;
   int held_out = 2000;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-o" || arg == "--output") {
-      if (i + 1 >= argc) return Usage(arg + " needs a path");
-      out_path = argv[++i];
-    } else if (arg == "--held-out") {
-      if (i + 1 >= argc) return Usage("--held-out needs a count");
-      char* end = nullptr;
-      const long n = std::strtol(argv[++i], &end, 10);
-      if (*end != '\0' || n < 1 || n > 10000000) return Usage("--held-out: expected a count in [1, 1e7]");
-      held_out = static_cast<int>(n);
-    } else if (arg == "--quiet") {
-      quiet = true;
-    } else if (arg == "-h" || arg == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (!arg.empty() && arg[0] == '-') {
-      return Usage("unknown option '" + arg + "'");
-    } else if (config_path.empty()) {
-      config_path = arg;
-    } else {
-      return Usage("more than one config given ('" + config_path + "', '" + arg + "')");
-    }
-  }
-  if (config_path.empty()) return Usage("no config given");
-  if (out_path.empty()) return Usage("no output given (-o OUT.json)");
-  if (hion::train::SamePath(out_path, config_path))
-    return Usage("-o " + out_path + " would overwrite the config " + config_path);
+};
+
+hion::cli::Tool MakeTool(Arguments* a) {
+  hion::cli::ToolInfo info;
+  info.name = "hion-train-pinc";
+  info.summary = "Fits a PINC model (hion/baselines/pinc.h) to the physics of a config.";
+  info.description =
+      "Progress goes to stderr: one line per round, and every 10 s within long rounds. The "
+      "held-out accuracy (against RK4 of the ODE) is measured at the end and stored in the weights "
+      "file's provenance. Formats: docs/formats.md.";
+  info.examples = {"hion-train-pinc weights/pinc-vdp.config.json -o pinc.json"};
+  info.success = "the weights were written";
+  info.failure = "a bad config, or training or I/O failed (no weights written)";
+  info.reads = {{kPincConfigFormat, kPincFormatVersion, ""}};
+  info.writes = {{kPincWeightsFormat, kPincFormatVersion, ""}};
+  hion::cli::Tool tool(info);
+  tool.Add(hion::cli::Positional("CONFIG.json", "the PINC training config", &a->config_path)
+               .Required("no config given")
+               .TooMany("more than one config given ('{previous}', '{value}')"));
+  tool.Add(hion::cli::Value("--output", "OUT.json", "the weights file to write (replaced atomically)",
+                            &a->out_path)
+               .Alias("-o")
+               .Required("no output given (-o OUT.json)")
+               .MissingValue("{flag} needs a path"));
+  tool.Add(hion::cli::Value("--held-out", "N", "held-out samples for the accuracy, in [1, 1e7]",
+                            hion::cli::IntegerIn(1, 10000000, &a->held_out,
+                                                 "--held-out: expected a count in [1, 1e7]"))
+               .Default(std::to_string(a->held_out))
+               .MissingValue("--held-out needs a count"));
+  tool.Add(hion::cli::Switch("--quiet", "no progress lines and no summary", &a->quiet));
+  return tool;
+}
+
+void PrintSummary(const PincWeightsFile& weights, double seconds, const std::string& out_path) {
+  const PincAccuracy& a = weights.provenance.held_out;
+  std::fprintf(stderr,
+               "done in %.1fs, %d iterations; residual rms %.2e on the last round's points\n"
+               "held-out (%d samples vs RK4): x(T_s) rms %s max %s; %d-window rollout rms %s "
+               "max %s\nwrote %s\n",
+               seconds, weights.provenance.iterations, weights.provenance.residual_rms, a.samples,
+               Vector(a.window_rms).c_str(), Vector(a.window_max).c_str(), a.windows,
+               Vector(a.rollout_rms).c_str(), Vector(a.rollout_max).c_str(), out_path.c_str());
+}
+
+void PrintProgress(const PincProgress& p) {
+  std::fprintf(stderr, "[stage %d/%d round %d/%d iter %4d] cost %.3e (rms residual %.2e)%s | %.0fs\n",
+               p.stage + 1, p.stages, p.round + 1, p.rounds, p.iteration, p.cost,
+               std::sqrt(2.0 * p.cost), p.round_done ? " round done" : "", p.elapsed);
+}
+
+int Main(int argc, char** argv) {
+  Arguments a;
+  const hion::cli::Tool tool = MakeTool(&a);
+  int status = 0;
+  if (!tool.ParseOrExit(argc, argv, &status)) return status;
+  const std::vector<hion::cli::NamedInput> inputs = {{"the config", a.config_path}};
+  if (const auto* input = hion::cli::OverwrittenInput(a.out_path, inputs, hion::train::SamePath))
+    return tool.UsageError(hion::cli::OverwriteMessage("-o", a.out_path, *input));
 
   std::string error;
   PincTrainingConfig config;
-  if (!LoadPincTrainingConfig(config_path, &config, &error)) return Fail(error);
+  if (!LoadPincTrainingConfig(a.config_path, &config, &error)) return tool.Fail(error);
   // Before the training, not after it.
-  if (!hion::train::CheckOutputPath(out_path, &error)) return Fail(error);
+  if (!hion::cli::CheckOutputs({a.out_path}, hion::train::CheckOutputPath, &error))
+    return tool.Fail(error);
   const auto start = std::chrono::steady_clock::now();
   std::function<void(const PincProgress&)> progress;
-  if (!quiet) {
-    progress = [](const PincProgress& p) {
-      std::fprintf(stderr, "[stage %d/%d round %d/%d iter %4d] cost %.3e (rms residual %.2e)%s | %.0fs\n",
-                   p.stage + 1, p.stages, p.round + 1, p.rounds, p.iteration, p.cost,
-                   std::sqrt(2.0 * p.cost), p.round_done ? " round done" : "", p.elapsed);
-    };
-  }
+  if (!a.quiet) progress = PrintProgress;
   PincWeightsFile weights;
-  if (!TrainPinc(config, progress, held_out, &weights, &error)) return Fail(error);
+  if (!TrainPinc(config, progress, a.held_out, &weights, &error)) return tool.Fail(error);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!SavePincWeightsFile(out_path, weights, &error)) return Fail(error);
-  if (!quiet) {
-    const PincAccuracy& a = weights.provenance.held_out;
-    std::fprintf(stderr,
-                 "done in %.1fs, %d iterations; residual rms %.2e on the last round's points\n"
-                 "held-out (%d samples vs RK4): x(T_s) rms %s max %s; %d-window rollout rms %s "
-                 "max %s\nwrote %s\n",
-                 seconds, weights.provenance.iterations, weights.provenance.residual_rms, a.samples,
-                 Vector(a.window_rms).c_str(), Vector(a.window_max).c_str(), a.windows,
-                 Vector(a.rollout_rms).c_str(), Vector(a.rollout_max).c_str(), out_path.c_str());
-  }
+  if (!SavePincWeightsFile(a.out_path, weights, &error)) return tool.Fail(error);
+  if (!a.quiet) PrintSummary(weights, seconds, a.out_path);
   return 0;
 }
 
+}  // namespace
+
 int main(int argc, char** argv) {
-  try {
-    return Main(argc, argv);
-  } catch (const std::bad_alloc&) {
-    return Fail("out of memory");
-  } catch (const std::exception& e) {
-    return Fail(std::string("internal error: ") + e.what());
-  }
+  return hion::cli::RunMain("hion-train-pinc", [&] { return Main(argc, argv); });
 }

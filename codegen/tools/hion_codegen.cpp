@@ -6,16 +6,15 @@
 // Exit 0 on success; 1 when the weights file or the options do not fit (the message names the
 // problem); 2 on a usage error. On failure no output file is created and an existing one is
 // left as it was (the header is written to a temporary file in the same directory and renamed).
+// `hion-codegen --help` lists the flags.
 #include <sys/stat.h>
 
 #include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
-#include <exception>
-#include <new>
 #include <string>
 
+#include "hion/cli/cli.h"
 #include "hion/codegen/generator.h"
 #include "hion/train/json_io.h"
 
@@ -23,28 +22,6 @@ namespace {
 
 using hion::codegen::Options;
 using hion::codegen::ScalarType;
-
-const char* const kUsage =
-    "usage: hion-codegen WEIGHTS.json -o HEADER [--scalar float|double] [--namespace NAME]\n"
-    "                    [--derivatives K] [--costate]\n"
-    "  -o, --output HEADER   the header to write (replaced atomically)\n"
-    "  --scalar TYPE         float or double (default double)\n"
-    "  --namespace NAME      C++ namespace of the generated code, e.g. vdp or app::vdp\n"
-    "                        (default hion_controller)\n"
-    "  --derivatives K       degree of the state series: derivatives of x_h up to order K\n"
-    "                        and of u_h up to K - k (default k, the system's ODE order)\n"
-    "  --costate             also generate the co-state lambda_h\n";
-
-int Usage(const std::string& message) {
-  std::fprintf(stderr, "hion-codegen: error: %s (hion-codegen --help shows the usage)\n",
-               message.c_str());
-  return 2;
-}
-
-int Fail(const std::string& message) {
-  std::fprintf(stderr, "hion-codegen: error: %s\n", message.c_str());
-  return 1;
-}
 
 std::string BaseName(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
@@ -69,109 +46,95 @@ bool SameFile(const std::string& a, const std::string& b) {
          sa.st_ino == sb.st_ino;
 }
 
+struct Arguments {
+  std::string weights_path, output_path;
+  Options options;
+};
+
+hion::cli::Tool MakeTool(Arguments* a) {
+  hion::cli::ToolInfo info;
+  info.name = "hion-codegen";
+  info.summary = "Turns a weights file into one self-contained, allocation-free C++17 controller header.";
+  info.description =
+      "The header is written to a temporary file in the same directory and renamed: on failure no "
+      "output is created and an existing one is left as it was. Flags also take the --flag=value "
+      "form. See docs/codegen.md.";
+  info.examples = {"hion-codegen weights/vdp-compare.json -o vdp.hpp --scalar float --namespace vdp"};
+  info.success = "the header was written";
+  info.failure = "the weights file or the options do not fit (the message names the problem)";
+  info.reads = {{"hion-weights", hion::train::kFormatVersion, ""}};
+  info.usage_style = hion::cli::UsageStyle::kErrorWithHelpHint;
+  hion::cli::Tool tool(info);
+  using hion::cli::Value;
+  tool.Add(hion::cli::Positional("WEIGHTS.json", "the weights file", &a->weights_path)
+               .Required("no weights file given")
+               .TooMany("more than one weights file given ('{previous}' and '{value}')"));
+  tool.Add(Value("--output", "HEADER", "the header to write (replaced atomically)",
+                 [a](const std::string& flag, const std::string& value, std::string* error) {
+                   if (value.empty()) *error = flag + ": the header file name is empty";
+                   a->output_path = value;
+                   return !value.empty();
+                 })
+               .Alias("-o")
+               .Required("no output header given (-o HEADER)")
+               .MissingValue("{flag}: missing the header file name"));
+  tool.Add(Value("--scalar", "float|double", "the scalar type of the generated code",
+                 [a](const std::string&, const std::string& value, std::string* error) {
+                   if (value == "float") a->options.scalar = ScalarType::kFloat;
+                   else if (value == "double") a->options.scalar = ScalarType::kDouble;
+                   else *error = "--scalar: expected float or double; found '" + value + "'";
+                   return error->empty();
+                 })
+               .Default("double")
+               .MissingValue("--scalar: missing its value (float or double)"));
+  tool.Add(Value("--namespace", "NAME", "C++ namespace of the generated code, e.g. vdp or app::vdp",
+                 [a](const std::string&, const std::string& value, std::string* error) {
+                   if (!hion::codegen::ValidateNamespace(value, error)) return false;
+                   a->options.name_space = value;
+                   return true;
+                 })
+               .Default(a->options.name_space)
+               .MissingValue("--namespace: missing its value"));
+  tool.Add(Value("--derivatives", "K",
+                 "degree of the state series: derivatives of x_h up to order K and of u_h up to "
+                 "K - k, in [k, " + std::to_string(hion::codegen::kMaxDegree) + "]",
+                 hion::cli::IntegerIn(0, hion::codegen::kMaxDegree, &a->options.degree,
+                                      "--derivatives: expected an integer in [k, " +
+                                          std::to_string(hion::codegen::kMaxDegree) +
+                                          "] (k: the system's ODE order); found '{value}'"))
+               .Default("k, the system's ODE order")
+               .MissingValue("--derivatives: missing its value"));
+  tool.Add(hion::cli::Switch("--costate", "also generate the co-state lambda_h", &a->options.costate));
+  return tool;
+}
+
 }  // namespace
 
 int Main(int argc, char** argv) {
-  std::string weights_path, output_path;
-  bool have_weights = false, have_output = false, have_scalar = false, have_namespace = false,
-       have_degree = false, have_costate = false;
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    std::string value;
-    bool inline_value = false;
-    if (arg.size() > 2 && arg.compare(0, 2, "--") == 0) {
-      const std::size_t eq = arg.find('=');
-      if (eq != std::string::npos) {
-        value = arg.substr(eq + 1);
-        arg = arg.substr(0, eq);
-        inline_value = true;
-      }
-    }
-    // The flag's value: after '=' or the next argument.
-    const auto take_value = [&]() -> bool {
-      if (inline_value) return true;
-      if (i + 1 >= argc) return false;
-      value = argv[++i];
-      return true;
-    };
-    const auto once = [](bool* seen) {
-      if (*seen) return false;
-      *seen = true;
-      return true;
-    };
-    if (arg == "-h" || arg == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (arg == "-o" || arg == "--output") {
-      if (!take_value()) return Usage(arg + ": missing the header file name");
-      if (!once(&have_output)) return Usage(arg + ": given twice");
-      if (value.empty()) return Usage(arg + ": the header file name is empty");
-      output_path = value;
-    } else if (arg == "--scalar") {
-      if (!take_value()) return Usage("--scalar: missing its value (float or double)");
-      if (!once(&have_scalar)) return Usage("--scalar: given twice");
-      if (value == "float") options.scalar = ScalarType::kFloat;
-      else if (value == "double") options.scalar = ScalarType::kDouble;
-      else return Usage("--scalar: expected float or double; found '" + value + "'");
-    } else if (arg == "--namespace") {
-      if (!take_value()) return Usage("--namespace: missing its value");
-      if (!once(&have_namespace)) return Usage("--namespace: given twice");
-      std::string error;
-      if (!hion::codegen::ValidateNamespace(value, &error)) return Usage(error);
-      options.name_space = value;
-    } else if (arg == "--derivatives") {
-      if (!take_value()) return Usage("--derivatives: missing its value");
-      if (!once(&have_degree)) return Usage("--derivatives: given twice");
-      char* end = nullptr;
-      errno = 0;
-      const long v = std::strtol(value.c_str(), &end, 10);
-      if (value.empty() || end == value.c_str() || *end != '\0' || errno != 0 || v < 0 ||
-          v > hion::codegen::kMaxDegree)
-        return Usage("--derivatives: expected an integer in [k, " +
-                     std::to_string(hion::codegen::kMaxDegree) +
-                     "] (k: the system's ODE order); found '" + value + "'");
-      options.degree = static_cast<int>(v);
-    } else if (arg == "--costate") {
-      if (inline_value) return Usage("--costate takes no value");
-      if (!once(&have_costate)) return Usage("--costate: given twice");
-      options.costate = true;
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      return Usage("unknown option '" + arg + "'");
-    } else {
-      if (have_weights) return Usage("more than one weights file given ('" + weights_path +
-                                     "' and '" + arg + "')");
-      have_weights = true;
-      weights_path = arg;
-    }
-  }
-  if (!have_weights) return Usage("no weights file given");
-  if (!have_output) return Usage("no output header given (-o HEADER)");
-  if (SameFile(weights_path, output_path))
-    return Usage("the output '" + output_path + "' is the weights file itself");
+  Arguments a;
+  const hion::cli::Tool tool = MakeTool(&a);
+  int status = 0;
+  if (!tool.ParseOrExit(argc, argv, &status)) return status;
+  if (SameFile(a.weights_path, a.output_path))
+    return tool.UsageError("the output '" + a.output_path + "' is the weights file itself");
 
   std::string error;
   hion::train::WeightsFile weights;
-  if (!hion::train::LoadWeightsFile(weights_path, &weights, &error)) return Fail(error);
+  if (!hion::train::LoadWeightsFile(a.weights_path, &weights, &error)) return tool.Fail(error);
   std::string bytes;
-  if (!ReadBytes(weights_path, &bytes))
-    return Fail(weights_path + ": cannot read: " + std::strerror(errno));
-  options.source_name = BaseName(weights_path);
-  options.source_sha256 = hion::codegen::Sha256Hex(bytes);
+  if (!ReadBytes(a.weights_path, &bytes))
+    return tool.Fail(a.weights_path + ": cannot read: " + std::strerror(errno));
+  a.options.source_name = BaseName(a.weights_path);
+  a.options.source_sha256 = hion::codegen::Sha256Hex(bytes);
 
   std::string header;
-  if (!hion::codegen::GenerateHeader(weights, options, &header, &error))
-    return Fail(weights_path + ": " + error);
-  if (!hion::train::WriteFileAtomically(output_path, header, &error)) return Fail(error);
+  if (!hion::codegen::GenerateHeader(weights, a.options, &header, &error))
+    return tool.Fail(a.weights_path + ": " + error);
+  if (!hion::train::WriteFileAtomically(a.output_path, header, &error)) return tool.Fail(error);
   return 0;
 }
 
 int main(int argc, char** argv) {
-  try {  // nothing escapes as an abort
-    return Main(argc, argv);
-  } catch (const std::bad_alloc&) {
-    return Fail("out of memory");
-  } catch (const std::exception& e) {
-    return Fail(std::string("internal error: ") + e.what());
-  }
+  // Nothing escapes as an abort.
+  return hion::cli::RunMain("hion-codegen", [&] { return Main(argc, argv); });
 }

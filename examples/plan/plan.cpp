@@ -4,15 +4,15 @@
 //
 //   hion-plan [WEIGHTS.json] [--x0 Q] [--v0 V] [--ref R] [--steps N]
 //
-// Default weights: weights/vdp-compare.json next to the source tree.
+// Default weights: weights/double-integrator.json of the source tree. `hion-plan --help` lists
+// the flags.
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
+#include "hion/cli/cli.h"
 #include "hion/train/direct_transcription.h"
 #include "hion/train/json_io.h"
 #include "hion/train/setup.h"
@@ -25,18 +25,50 @@ struct Options {
   int steps = 10;
 };
 
-bool ParseDouble(const char* text, double* out) {
-  char* end = nullptr;
-  *out = std::strtod(text, &end);
-  return end != text && *end == '\0' && std::isfinite(*out);
-}
-
-int Usage(const char* message) {
-  std::fprintf(stderr,
-               "hion-plan: %s\nusage: hion-plan [WEIGHTS.json] [--x0 Q] [--v0 V] [--ref R] "
-               "[--steps N]\n",
-               message);
-  return 2;
+hion::cli::Tool MakeTool(Options* opt) {
+  hion::cli::ToolInfo info;
+  info.name = "hion-plan";
+  info.summary = "Prints the plan a trained T-mano controller predicts from one observation.";
+  info.description =
+      "State, velocity, acceleration, control and co-state over the horizon, with the residual of "
+      "the plant's own ODE along the plan (zero by construction of T-mano), and the plan's "
+      "open-loop cost against the direct-transcription optimum. Second-order systems with two "
+      "states only. Without arguments it prints the plan of the default weights.";
+  info.examples = {"hion-plan", "hion-plan weights/vdp-compare.json --x0 1.5 --ref 0 --steps 20"};
+  info.success = "the plan was printed";
+  info.failure = "a bad weights file, or a system that is not printed";
+  info.reads = {{"hion-weights", hion::train::kFormatVersion, ""}};
+  info.missing_value_message = "{flag}: every option takes a value";
+  hion::cli::Tool tool(info);
+  const std::string bad_number = "{flag}: option values must be finite numbers; found '{value}'";
+  using hion::cli::Value, hion::cli::FiniteNumber;
+  char text[32];
+  const auto shown = [&](double v) {
+    std::snprintf(text, sizeof text, "%g", v);
+    return std::string(text);
+  };
+  tool.Add(hion::cli::Positional("WEIGHTS.json", "the weights file", &opt->weights)
+               .Default(opt->weights)
+               .TooMany("more than one weights file given"));
+  tool.Add(Value("--x0", "Q", "the observed position q", FiniteNumber(&opt->x0, bad_number))
+               .Default(shown(opt->x0)));
+  tool.Add(Value("--v0", "V", "the observed velocity q'", FiniteNumber(&opt->v0, bad_number))
+               .Default(shown(opt->v0)));
+  tool.Add(Value("--ref", "R", "the reference x_r for q", FiniteNumber(&opt->ref, bad_number))
+               .Default(shown(opt->ref)));
+  tool.Add(Value("--steps", "N", "rows of the plan after the first, in [1, 1e6]",
+                 [opt, bad_number](const std::string& flag, const std::string& value, std::string* error) {
+                   double steps = 0.0;
+                   if (!FiniteNumber(&steps, bad_number)(flag, value, error)) return false;
+                   if (steps < 1 || steps > 1e6) {
+                     *error = flag + ": expected a number of steps in [1, 1e6]; found '" + value + "'";
+                     return false;
+                   }
+                   opt->steps = static_cast<int>(steps);
+                   return true;
+                 })
+               .Default(std::to_string(opt->steps)));
+  return tool;
 }
 
 template <class Setup>
@@ -86,47 +118,28 @@ int PrintPlan(const Setup& setup, const hion::train::WeightsFile& w, const Optio
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   Options opt;
-  bool weights_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const char* flag = argv[i];
-    if (flag[0] != '-') {
-      if (weights_given) return Usage("more than one weights file given");
-      opt.weights = flag;
-      weights_given = true;
-      continue;
-    }
-    if (i + 1 >= argc) return Usage("every option takes a value");
-    double number = 0.0;
-    if (!ParseDouble(argv[++i], &number)) return Usage("option values must be finite numbers");
-    if (!std::strcmp(flag, "--x0")) opt.x0 = number;
-    else if (!std::strcmp(flag, "--v0")) opt.v0 = number;
-    else if (!std::strcmp(flag, "--ref")) opt.ref = number;
-    else if (!std::strcmp(flag, "--steps") && number >= 1 && number <= 1e6) opt.steps = static_cast<int>(number);
-    else return Usage("unknown option or value out of range");
-  }
+  const hion::cli::Tool tool = MakeTool(&opt);
+  int exit_status = 0;
+  if (!tool.ParseOrExit(argc, argv, &exit_status)) return exit_status;
   hion::train::WeightsFile w;
   std::string error;
-  if (!hion::train::LoadWeightsFile(opt.weights, &w, &error)) {
-    std::fprintf(stderr, "hion-plan: error: %s\n", error.c_str());
-    return 1;
-  }
-  if (w.problem.sampling.observed.size() != 2) {
-    std::fprintf(stderr, "hion-plan: error: only second-order systems with two states are printed\n");
-    return 1;
-  }
+  if (!hion::train::LoadWeightsFile(opt.weights, &w, &error)) return tool.Fail(error);
+  if (w.problem.sampling.observed.size() != 2)
+    return tool.Fail("only second-order systems with two states are printed");
   int status = 1;
   const bool ok = hion::train::WithSetup(w.problem, w.state_network, w.costate_network, &error,
                                          [&](const auto& setup) {
                                            status = PrintPlan(setup, w, opt);
                                            return true;
                                          });
-  if (!ok) {
-    std::fprintf(stderr, "hion-plan: error: %s\n", error.c_str());
-    return 1;
-  }
+  if (!ok) return tool.Fail(error);
   return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return hion::cli::RunMain("hion-plan", [&] { return Main(argc, argv); });
 }

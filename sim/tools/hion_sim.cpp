@@ -10,30 +10,22 @@
 // written to temporary files and renamed, so a bad scenario writes nothing. Relative paths in
 // the scenario are tried from its directory, then from --repo (default: this source tree).
 // Format: docs/experiments.md. Exit 0 on success, 1 on a bad scenario or a failed run, 2 on
-// usage.
+// usage. `hion-sim --help` lists the flags.
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <exception>
 #include <filesystem>
 #include <string>
 
+#include "hion/baselines/pinc.h"
+#include "hion/cli/cli.h"
 #include "hion/sim/experiment.h"
 #include "hion/sim/scenario.h"
 
 namespace {
-
-constexpr const char* kUsage =
-    "usage: hion-sim SCENARIO.json -o OUTDIR [--repo DIR] [--quiet]\n"
-    "       hion-sim --check SCENARIO.json [--repo DIR]\n";
-
-int Usage(const std::string& message) {
-  std::fprintf(stderr, "hion-sim: %s\n%s", message.c_str(), kUsage);
-  return 2;
-}
 
 // Whether OUTDIR can take the outputs, asked before the runs: an existing directory this
 // process can create files in, or a path whose nearest existing ancestor is one (the missing
@@ -92,66 +84,77 @@ void PrintRun(const nlohmann::json& m) {
   }
 }
 
-int Main(int argc, char** argv) {
+struct Arguments {
   std::string scenario_path, out_dir;
   hion::sim::ExperimentOptions options;
-#ifdef HION_SOURCE_DIR
-  options.repo_directory = HION_SOURCE_DIR;
-#endif
   bool quiet = false, check = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if ((arg == "-o" || arg == "--output") && i + 1 < argc) {
-      out_dir = argv[++i];
-    } else if (arg == "--repo" && i + 1 < argc) {
-      options.repo_directory = argv[++i];
-    } else if (arg == "--check") {
-      check = true;
-    } else if (arg == "--quiet") {
-      quiet = true;
-    } else if (arg == "-h" || arg == "--help") {
-      std::printf("hion-sim: runs a scenario (docs/experiments.md)\n%s", kUsage);
-      return 0;
-    } else if (!arg.empty() && arg[0] == '-') {
-      return Usage("unknown option or missing value: '" + arg + "'");
-    } else if (scenario_path.empty()) {
-      scenario_path = arg;
-    } else {
-      return Usage("more than one scenario given");
-    }
-  }
-  if (scenario_path.empty()) return Usage("no scenario given");
-  if (out_dir.empty() && !check) return Usage("no output directory given (-o OUTDIR)");
+};
+
+hion::cli::Tool MakeTool(Arguments* a) {
+  hion::cli::ToolInfo info;
+  info.name = "hion-sim";
+  info.summary = "Runs a scenario file (closed loop or open loop) and writes its trajectories and metrics.";
+  info.description =
+      "Writes OUTDIR/trajectory.csv (or trajectory-LABEL.csv per run when the scenario has \"runs\") "
+      "and OUTDIR/metrics.json, and prints one line per run. The scenario is validated completely "
+      "before anything runs, and the outputs are written to temporary files and renamed, so a bad "
+      "scenario writes nothing. Relative paths in the scenario are tried from its directory, then "
+      "from --repo. Format: docs/experiments.md.";
+  info.synopsis = {"SCENARIO.json -o OUTDIR [--repo DIR] [--quiet]", "--check SCENARIO.json [--repo DIR]"};
+  info.examples = {"hion-sim examples/experiments/scenarios/fig11-comparison.json -o out/fig11",
+                   "hion-sim --check SCENARIO.json"};
+  info.success = "the scenario ran and its outputs were written (--check: it is valid)";
+  info.failure = "a bad scenario, a failed run, or outputs that cannot be written (nothing written)";
+  info.reads = {{hion::sim::kScenarioFormat, 1, ""},
+                {"hion-weights", hion::train::kFormatVersion, "controllers"},
+                {hion::baselines::kPincWeightsFormat, hion::baselines::kPincFormatVersion, "controllers"}};
+  info.writes = {{"hion-metrics", 1, "metrics.json"}};
+  // The two checks of the old parser were one message: keep it for both.
+  info.unknown_flag_message = "unknown option or missing value: '{flag}'";
+  info.missing_value_message = "unknown option or missing value: '{flag}'";
+  hion::cli::Tool tool(info);
+  tool.Add(hion::cli::Positional("SCENARIO.json", "the scenario file", &a->scenario_path)
+               .Required("no scenario given")
+               .TooMany("more than one scenario given"));
+  tool.Add(hion::cli::Value("--output", "OUTDIR", "the output directory (required unless --check)",
+                            &a->out_dir)
+               .Alias("-o"));
+  tool.Add(hion::cli::Value("--repo", "DIR", "where relative paths of the scenario are tried second",
+                            &a->options.repo_directory)
+               .Default(a->options.repo_directory.empty() ? "none" : "this source tree, " + a->options.repo_directory));
+  tool.Add(hion::cli::Switch("--check", "validate only: build every run, run none", &a->check));
+  tool.Add(hion::cli::Switch("--quiet", "no summary lines", &a->quiet));
+  return tool;
+}
+
+int Main(int argc, char** argv) {
+  Arguments a;
+#ifdef HION_SOURCE_DIR
+  a.options.repo_directory = HION_SOURCE_DIR;
+#endif
+  const hion::cli::Tool tool = MakeTool(&a);
+  int status = 0;
+  if (!tool.ParseOrExit(argc, argv, &status)) return status;
+  if (a.out_dir.empty() && !a.check) return tool.UsageError("no output directory given (-o OUTDIR)");
+  const std::string& scenario_path = a.scenario_path;
+  const std::string& out_dir = a.out_dir;
 
   std::string error;
   hion::sim::Scenario scenario;
-  if (!hion::sim::LoadScenario(scenario_path, &scenario, &error)) {
-    std::fprintf(stderr, "hion-sim: error: %s\n", error.c_str());
-    return 1;
-  }
+  if (!hion::sim::LoadScenario(scenario_path, &scenario, &error)) return tool.Fail(error);
   hion::sim::PreparedScenario prepared;
-  if (!hion::sim::PrepareScenario(scenario, options, &prepared, &error)) {
-    std::fprintf(stderr, "hion-sim: error: %s: %s\n", scenario_path.c_str(), error.c_str());
-    return 1;
-  }
-  if (check) {
+  if (!hion::sim::PrepareScenario(scenario, a.options, &prepared, &error))
+    return tool.Fail(scenario_path + ": " + error);
+  if (a.check) {
     std::printf("%s: valid, %zu run(s)\n", scenario_path.c_str(), scenario.runs.size());
     return 0;
   }
-  if (!CheckOutputDirectory(out_dir, &error)) {
-    std::fprintf(stderr, "hion-sim: error: %s\n", error.c_str());
-    return 1;
-  }
+  if (!hion::cli::CheckOutputs({out_dir}, CheckOutputDirectory, &error)) return tool.Fail(error);
   std::vector<hion::sim::RunOutput> outputs;
-  if (!hion::sim::RunScenario(prepared, &outputs, &error)) {
-    std::fprintf(stderr, "hion-sim: error: %s: %s\n", scenario_path.c_str(), error.c_str());
-    return 1;
-  }
-  if (!hion::sim::WriteOutputs(out_dir, scenario, outputs, &error)) {
-    std::fprintf(stderr, "hion-sim: error: %s\n", error.c_str());
-    return 1;
-  }
-  if (!quiet) {
+  if (!hion::sim::RunScenario(prepared, &outputs, &error))
+    return tool.Fail(scenario_path + ": " + error);
+  if (!hion::sim::WriteOutputs(out_dir, scenario, outputs, &error)) return tool.Fail(error);
+  if (!a.quiet) {
     std::printf("%s (%s) -> %s\n", scenario.name.c_str(), scenario_path.c_str(), out_dir.c_str());
     for (const auto& o : outputs) PrintRun(o.metrics);
   }
@@ -161,12 +164,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hion-sim: error: %s\n", e.what());
-  } catch (...) {
-    std::fprintf(stderr, "hion-sim: error: unknown exception\n");
-  }
-  return 1;
+  return hion::cli::RunMain("hion-sim", [&] { return Main(argc, argv); });
 }

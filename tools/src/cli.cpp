@@ -401,9 +401,13 @@ std::string Tool::HelpText() const {
   out += "\nexit status:\n";
   out += HelpRow("0", info_.success, 5);
   if (!info_.failure.empty()) out += HelpRow("1", info_.failure, 5);
-  out += HelpRow("2", "usage error: an unknown flag, a missing or bad value, a flag given twice, a missing "
-                      "argument (the message and the usage go to stderr; so does running the tool "
-                      "without arguments when it needs some)", 5);
+  out += HelpRow("2", std::string("usage error: an unknown flag, a missing or bad value, a flag given "
+                                  "twice, a missing argument; ") +
+                          (info_.usage_style == UsageStyle::kMessageThenSynopsis
+                               ? "the message and the usage go to stderr"
+                               : "the message goes to stderr, and the usage too when no argument "
+                                 "was given"),
+                 5);
   if (!info_.examples.empty()) {
     out += "\nexamples:\n";
     for (const std::string& e : info_.examples) out += "  " + e + '\n';
