@@ -210,98 +210,139 @@ Tool& Tool::Add(Flag flag) {
   return *this;
 }
 
-const Flag* Tool::Find(const std::string& spelled) const {
-  for (const Flag& f : flags_)
-    if (f.kind != Kind::kPositional && (f.name == spelled || (!f.alias.empty() && f.alias == spelled)))
-      return &f;
-  return nullptr;
-}
+namespace {
 
-ParseResult Tool::Parse(int argc, const char* const* argv) const {
-  ParseResult result;
-  const auto usage_error = [&](std::string message) {
-    result.outcome = ParseResult::kUsageError;
-    result.error = std::move(message);
-    return result;
-  };
-  std::vector<bool> seen(flags_.size(), false);
-  std::vector<std::string> positional_values(flags_.size());
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg.size() < 2 || arg[0] != '-') {  // a positional ("-" too: it names a file)
-      std::size_t index = flags_.size(), last = flags_.size();
-      for (std::size_t k = 0; k < flags_.size(); ++k) {
-        if (flags_[k].kind != Kind::kPositional) continue;
-        last = k;
-        if (!seen[k]) {
-          index = k;
-          break;
-        }
+// One run of Tool::Parse(): which declarations were seen, and the positionals' values.
+class Parser {
+ public:
+  Parser(const ToolInfo& info, const std::vector<Flag>& flags)
+      : info_(info), flags_(flags), seen_(flags.size(), false), values_(flags.size()) {}
+
+  // A positional argument: the next positional declaration not yet given takes it.
+  bool Positional(const std::string& arg, std::string* error) {
+    std::size_t index = flags_.size(), last = flags_.size();
+    for (std::size_t k = 0; k < flags_.size(); ++k) {
+      if (flags_[k].kind != Kind::kPositional) continue;
+      last = k;
+      if (!seen_[k]) {
+        index = k;
+        break;
       }
-      if (index == flags_.size()) {
-        if (last == flags_.size()) return usage_error("unexpected argument '" + arg + "'");
-        const Flag& p = flags_[last];
-        const std::string message =
-            p.too_many_message.empty() ? "more than one " + p.name + " given" : p.too_many_message;
-        return usage_error(Substitute(message, {{"previous", positional_values[last]}, {"value", arg}}));
-      }
-      seen[index] = true;
-      positional_values[index] = arg;
-      std::string error;
-      if (flags_[index].on_value && !flags_[index].on_value(flags_[index].name, arg, &error))
-        return usage_error(error);
-      continue;
     }
-    // --name=value: the value after '='.
-    std::string inline_value;
-    bool has_inline = false;
-    if (StartsWith(arg, "--")) {
-      const std::size_t eq = arg.find('=');
-      if (eq != std::string::npos) {
-        inline_value = arg.substr(eq + 1);
-        arg.resize(eq);
-        has_inline = true;
-      }
+    if (index == flags_.size()) {
+      if (last == flags_.size()) return Error("unexpected argument '" + arg + "'", error);
+      const Flag& p = flags_[last];
+      const std::string message =
+          p.too_many_message.empty() ? "more than one " + p.name + " given" : p.too_many_message;
+      return Error(Substitute(message, {{"previous", values_[last]}, {"value", arg}}), error);
+    }
+    seen_[index] = true;
+    values_[index] = arg;
+    return Handle(flags_[index], flags_[index].name, arg, error);
+  }
+
+  // The flag at argv[*i] ("--name=value" split at '='); a value flag without '=' takes the next
+  // argument, whatever it looks like. --help / --version set *outcome.
+  bool Option(int argc, const char* const* argv, int* i, ParseResult::Outcome* outcome,
+              std::string* error) {
+    std::string arg = argv[*i], value;
+    const bool has_inline = StartsWith(arg, "--") && arg.find('=') != std::string::npos;
+    if (has_inline) {
+      value = arg.substr(arg.find('=') + 1);
+      arg.resize(arg.find('='));
     }
     const bool help = arg == "--help" || arg == "-h";
     if (help || arg == "--version") {
-      if (has_inline) return usage_error(Substitute(info_.unexpected_value_message, {{"flag", arg}}));
-      result.outcome = help ? ParseResult::kHelp : ParseResult::kVersion;
-      return result;
+      if (has_inline) return Error(Substitute(info_.unexpected_value_message, {{"flag", arg}}), error);
+      *outcome = help ? ParseResult::kHelp : ParseResult::kVersion;
+      return true;
     }
-    const Flag* flag = Find(arg);
-    if (flag == nullptr) return usage_error(Substitute(info_.unknown_flag_message, {{"flag", arg}}));
-    const std::size_t index = static_cast<std::size_t>(flag - flags_.data());
-    if (flag->kind == Kind::kSwitch) {
-      if (has_inline) return usage_error(Substitute(info_.unexpected_value_message, {{"flag", arg}}));
-      if (seen[index]) return usage_error(Substitute(info_.repeated_message, {{"flag", arg}}));
-      seen[index] = true;
-      if (flag->on_switch) flag->on_switch();
-      continue;
+    const std::size_t index = Find(arg);
+    if (index == flags_.size())
+      return Error(Substitute(info_.unknown_flag_message, {{"flag", arg}}), error);
+    const Flag& flag = flags_[index];
+    if (flag.kind == Kind::kSwitch) {
+      if (has_inline) return Error(Substitute(info_.unexpected_value_message, {{"flag", arg}}), error);
+      if (!Once(index, arg, error)) return false;
+      if (flag.on_switch) flag.on_switch();
+      return true;
     }
     if (!has_inline) {
-      if (i + 1 >= argc) {
-        const std::string& message = flag->missing_value_message.empty()
-                                         ? info_.missing_value_message
-                                         : flag->missing_value_message;
-        return usage_error(Substitute(message, {{"flag", arg}}));
+      if (*i + 1 >= argc) {
+        const std::string& message = flag.missing_value_message.empty() ? info_.missing_value_message
+                                                                        : flag.missing_value_message;
+        return Error(Substitute(message, {{"flag", arg}}), error);
       }
-      inline_value = argv[++i];
+      value = argv[++*i];
     }
-    if (flag->kind == Kind::kValue && seen[index])
-      return usage_error(Substitute(info_.repeated_message, {{"flag", arg}}));
-    seen[index] = true;
-    std::string error;
-    if (flag->on_value && !flag->on_value(arg, inline_value, &error)) return usage_error(error);
+    if (flag.kind == Kind::kValue && !Once(index, arg, error)) return false;
+    seen_[index] = true;
+    return Handle(flag, arg, value, error);
   }
+
   // Required arguments: positionals first, then flags, each in declaration order.
-  for (const bool positionals : {true, false}) {
+  bool CheckRequired(std::string* error) const {
+    for (const bool positionals : {true, false}) {
+      for (std::size_t k = 0; k < flags_.size(); ++k) {
+        const Flag& f = flags_[k];
+        if ((f.kind == Kind::kPositional) != positionals || !f.required || seen_[k]) continue;
+        return Error(f.missing_message.empty() ? "no " + f.name + " given" : f.missing_message, error);
+      }
+    }
+    return true;
+  }
+
+ private:
+  static bool Error(std::string message, std::string* error) {
+    *error = std::move(message);
+    return false;
+  }
+
+  // The index of the flag spelled `spelled` (its name or alias); flags_.size() if none.
+  std::size_t Find(const std::string& spelled) const {
     for (std::size_t k = 0; k < flags_.size(); ++k) {
       const Flag& f = flags_[k];
-      if ((f.kind == Kind::kPositional) != positionals || !f.required || seen[k]) continue;
-      return usage_error(f.missing_message.empty() ? "no " + f.name + " given" : f.missing_message);
+      if (f.kind != Kind::kPositional && (f.name == spelled || (!f.alias.empty() && f.alias == spelled)))
+        return k;
     }
+    return flags_.size();
   }
+
+  // Runs the flag's handler; a handler that rejects without a message gets a generic one.
+  static bool Handle(const Flag& flag, const std::string& spelled, const std::string& value,
+                     std::string* error) {
+    if (!flag.on_value || flag.on_value(spelled, value, error)) return true;
+    if (error->empty()) *error = "bad value for " + spelled + ": '" + value + "'";
+    return false;
+  }
+
+  // Marks flag `index` seen; false (a usage error) if it was already.
+  bool Once(std::size_t index, const std::string& spelled, std::string* error) {
+    if (seen_[index]) return Error(Substitute(info_.repeated_message, {{"flag", spelled}}), error);
+    seen_[index] = true;
+    return true;
+  }
+
+  const ToolInfo& info_;
+  const std::vector<Flag>& flags_;
+  std::vector<bool> seen_;
+  std::vector<std::string> values_;
+};
+
+}  // namespace
+
+ParseResult Tool::Parse(int argc, const char* const* argv) const {
+  ParseResult result;
+  Parser parser(info_, flags_);
+  for (int i = 1; i < argc && result.outcome == ParseResult::kRun; ++i) {
+    const std::string arg = argv[i];
+    const bool ok = arg.size() < 2 || arg[0] != '-'  // a positional ("-" too: it names a file)
+                        ? parser.Positional(arg, &result.error)
+                        : parser.Option(argc, argv, &i, &result.outcome, &result.error);
+    if (!ok) result.outcome = ParseResult::kUsageError;
+  }
+  if (result.outcome == ParseResult::kRun && !parser.CheckRequired(&result.error))
+    result.outcome = ParseResult::kUsageError;
   return result;
 }
 

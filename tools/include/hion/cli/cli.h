@@ -181,7 +181,6 @@ class Tool {
   const std::vector<Flag>& flags() const { return flags_; }
 
  private:
-  const Flag* Find(const std::string& spelled) const;
   std::string Usage() const;  // the synopsis body for one generated form
 
   ToolInfo info_;
