@@ -48,8 +48,8 @@ if(HION_BUILD_TESTS)
 endif()
 
 add_subdirectory(runtime)
-add_subdirectory(tools)  # hion::cli, the tools' shared command line
 if(HION_WITH_CERES)
+  add_subdirectory(tools)  # hion::cli, the command line of the tools below (all need Ceres)
   add_subdirectory(trainer)
   add_subdirectory(codegen)
   add_subdirectory(baselines)
