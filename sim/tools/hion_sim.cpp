@@ -121,7 +121,9 @@ hion::cli::Tool MakeTool(Arguments* a) {
                .Alias("-o"));
   tool.Add(hion::cli::Value("--repo", "DIR", "where relative paths of the scenario are tried second",
                             &a->options.repo_directory)
-               .Default(a->options.repo_directory.empty() ? "none" : "this source tree, " + a->options.repo_directory));
+               .Default(a->options.repo_directory.empty()
+                            ? "none"
+                            : "this source tree, " + a->options.repo_directory));
   tool.Add(hion::cli::Switch("--check", "validate only: build every run, run none", &a->check));
   tool.Add(hion::cli::Switch("--quiet", "no summary lines", &a->quiet));
   return tool;
