@@ -51,10 +51,17 @@ endif()
 # runtime <- sim; with Ceres: runtime <- ocp <- trainer (+ model); ocp <- baselines;
 # sim + baselines + trainer <- experiments.
 add_subdirectory(runtime)
-add_subdirectory(model)
-add_subdirectory(codegen)
-add_subdirectory(sim)
-if(HION_WITH_CERES)
+if(CMAKE_CROSSCOMPILING)
+  # A cross build of the runtime (firmware): no host tools; hion_add_controller() runs the
+  # generator named by HION_CODEGEN_EXECUTABLE.
+  include(codegen/HionCodegen.cmake)
+else()
+  add_subdirectory(tools)  # hion::cli, the command line of every tool (C++17 std only)
+  add_subdirectory(model)
+  add_subdirectory(codegen)
+  add_subdirectory(sim)
+endif()
+if(HION_WITH_CERES AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(ocp)
   add_subdirectory(trainer)
   add_subdirectory(baselines)
