@@ -12,18 +12,19 @@ import os
 import re
 import sys
 
-# library folder -> (Hion include prefixes it may use, third-party prefixes it may use)
+# library folder -> (Hion include areas it may use, third-party prefixes it may use). "cli" is
+# tools/' command-line library, which the programs in codegen/, trainer/, ... use.
 RUNTIME = ("hion/",)  # the runtime's own headers sit directly under hion/ (see is_runtime_header)
 LAYERS = {
     "runtime":     ({"runtime"}, {"Eigen/"}),
     "model":       ({"runtime", "model"}, {"Eigen/", "nlohmann/"}),
-    "codegen":     ({"runtime", "model", "codegen"}, {"Eigen/", "nlohmann/"}),
+    "codegen":     ({"runtime", "model", "codegen", "cli"}, {"Eigen/", "nlohmann/"}),
     "sim":         ({"runtime", "sim"}, set()),
     "ocp":         ({"runtime", "ocp"}, {"Eigen/", "ceres/"}),
-    "trainer":     ({"runtime", "model", "ocp", "train"}, {"Eigen/", "ceres/", "nlohmann/"}),
-    "baselines":   ({"runtime", "model", "ocp", "train", "baselines"},
+    "trainer":     ({"runtime", "model", "ocp", "train", "cli"}, {"Eigen/", "ceres/", "nlohmann/"}),
+    "baselines":   ({"runtime", "model", "ocp", "train", "baselines", "cli"},
                     {"Eigen/", "unsupported/Eigen/", "ceres/", "nlohmann/"}),
-    "experiments": ({"runtime", "model", "ocp", "train", "baselines", "sim", "experiments"},
+    "experiments": ({"runtime", "model", "ocp", "train", "baselines", "sim", "experiments", "cli"},
                     {"Eigen/", "ceres/", "nlohmann/"}),
     "tools":       ({"cli"}, set()),
 }
