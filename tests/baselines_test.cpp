@@ -30,8 +30,13 @@
 #include "hion/model/formats.h"
 #include "hion/model/setup.h"
 
+#include "comparison_scenario.h"
+
 namespace hion::baselines {
 namespace {
+
+using testing::ErrorJustBefore;
+using testing::kComparisonSteps;
 
 using State = StateVector<double, 2>;
 using Control = ControlVector<double, 1>;
@@ -115,19 +120,6 @@ double CatenaryLimit(const std::vector<std::pair<double, double>>& steps_and_len
   for (const auto& [e, tau] : steps_and_lengths) j += e * e * std::tanh(w * tau) / w;
   return j;
 }
-
-template <class Result>
-double ErrorJustBefore(const Result& r, double time) {
-  const auto* last = &r.trace.front();
-  for (const auto& s : r.trace) {
-    if (s.t >= time - 1e-9) break;
-    last = &s;
-  }
-  return std::abs(last->x[0] - last->x_r[0]);
-}
-
-const std::vector<sim::ReferenceStep<1>> kComparisonSteps = {
-    {0.0, {0.0}}, {5.0, {-0.5}}, {10.0, {0.75}}, {15.0, {1.0}}};
 
 // ---------------------------------------------------------------------------------------------
 // Shared pieces.

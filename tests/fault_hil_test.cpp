@@ -41,8 +41,13 @@
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
 
+#include "comparison_scenario.h"
+
 namespace hion::experiments {
 namespace {
+
+using testing::ErrorJustBefore;
+using testing::kComparisonSteps;
 
 using Json = nlohmann::json;
 
@@ -75,15 +80,7 @@ ControllerBuild<VanDerPol> BuildHion(const RunSpec& run = ComparisonRun()) {
   return MakeHion<VanDerPol>(context);
 }
 
-sim::LoopOptions<1> ComparisonOptions() {
-  sim::LoopOptions<1> options;
-  options.duration = 20.0;
-  options.tick = 1e-3;
-  options.plant_substeps = 10;
-  options.sample_ticks = 500;
-  options.references = {{0.0, {0.0}}, {5.0, {-0.5}}, {10.0, {0.75}}, {15.0, {1.0}}};
-  return options;
-}
+sim::LoopOptions<1> ComparisonOptions() { return testing::ComparisonLoop(); }
 
 using ComparisonResult = sim::FaultyLoopResult<2, 1, 1>;
 
@@ -98,17 +95,6 @@ ComparisonResult RunComparison(const sim::FaultSpec& faults) {
 const ComparisonResult& Baseline() {
   static const ComparisonResult baseline = RunComparison(sim::FaultSpec());
   return baseline;
-}
-
-/// |x_0 − x_r| at the last tick before `time`.
-template <class Result>
-double ErrorJustBefore(const Result& r, double time) {
-  const auto* last = &r.trace.front();
-  for (const auto& s : r.trace) {
-    if (s.t >= time - 1e-9) break;
-    last = &s;
-  }
-  return std::abs(last->x[0] - last->x_r[0]);
 }
 
 TEST(FaultHilTest, FaultFreeBaselineTracks) {

@@ -11,10 +11,15 @@
 #include "hion/sim/closed_loop.h"
 #include "hion/model/formats.h"
 #include "hion/model/setup.h"
+
+#include "comparison_scenario.h"
 #include "vdp_compare_controller.hpp"  // generated (float) from weights/vdp-compare.json
 
 namespace hion {
 namespace {
+
+using testing::ErrorJustBefore;
+using testing::kComparisonSteps;
 
 template <class System>
 struct LoadedModel {
@@ -56,21 +61,6 @@ struct ShippedController {
     return o;
   }
 };
-
-/// The comparison scenario's references (paper Table 1).
-const std::vector<sim::ReferenceStep<1>> kComparisonSteps = {
-    {0.0, {0.0}}, {5.0, {-0.5}}, {10.0, {0.75}}, {15.0, {1.0}}};
-
-/// |x_0 - x_r| at the last tick before `time`.
-template <class Result>
-double ErrorJustBefore(const Result& r, double time) {
-  const auto* last = &r.trace.front();
-  for (const auto& s : r.trace) {
-    if (s.t >= time - 1e-9) break;
-    last = &s;
-  }
-  return std::abs(last->x[0] - last->x_r[0]);
-}
 
 // Paper Fig. 5: the double integrator observed every t_f = 2 s; the reference drops to 0 at
 // t = 15, between observations, and the controller re-plans from its prediction.
