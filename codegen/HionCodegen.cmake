@@ -2,7 +2,7 @@
 #
 #   hion_add_controller(<target> WEIGHTS <file.json>
 #                       [SCALAR float|double] [NAMESPACE <ns>] [DERIVATIVES <K>] [COSTATE]
-#                       [HEADER <name.hpp>])
+#                       [TARGET_FORM host|cortex-m] [HEADER <name.hpp>])
 #
 # Runs hion-codegen when the build needs the header and again whenever the weights file (or
 # the generator) changes, and defines <target>, an INTERFACE library: link it and
@@ -14,6 +14,11 @@
 #                that cannot appear in an identifier replaced by _)
 #   DERIVATIVES  degree K of the state series (default: the system's order k)
 #   COSTATE      also generate the co-state lambda_h
+#   TARGET_FORM  the form of the networks (hion-codegen --target): cortex-m (rows in blocks, no
+#                SIMD) or host (SIMD loops). Both give the same results. Default: cortex-m when
+#                the project compiles for ARM's M profile (hion_codegen_default_target_form()),
+#                else host. Set it when the header is compiled by another build than this one
+#                (e.g. a host build that generates the header a cross build includes).
 #
 # The generator is, in this order: the HION_CODEGEN_EXECUTABLE variable (a path; set it when
 # cross-compiling firmware, where a generator built by the cross toolchain could not run on
@@ -21,8 +26,22 @@
 # find_package(hion)). See docs/codegen.md.
 include_guard(GLOBAL)
 
+# hion_codegen_default_target_form(<var>): cortex-m if this project compiles for ARM's M profile
+# (Cortex-M: a -mcpu=cortex-m* or -march=armv*-m* flag, or a processor name that says so), else
+# host.
+function(hion_codegen_default_target_form var)
+  set(form host)
+  string(TOLOWER "${CMAKE_SYSTEM_PROCESSOR}" processor)
+  set(flags "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_INIT} ${CMAKE_CXX_COMPILER_TARGET}")
+  if(processor MATCHES "^(cortex-?m|armv[678](\\.[0-9])?(e)?-?m|thumbv[678])"
+     OR flags MATCHES "-mcpu=cortex-m|-march=armv[678](\\.[0-9])?(e)?-m|thumbv[678](\\.[0-9])?(e)?m")
+    set(form cortex-m)
+  endif()
+  set(${var} ${form} PARENT_SCOPE)
+endfunction()
+
 function(hion_add_controller target)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "COSTATE" "WEIGHTS;SCALAR;NAMESPACE;DERIVATIVES;HEADER" "")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "COSTATE" "WEIGHTS;SCALAR;NAMESPACE;DERIVATIVES;HEADER;TARGET_FORM" "")
   if(arg_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "hion_add_controller(${target}): unknown arguments: ${arg_UNPARSED_ARGUMENTS}")
   endif()
@@ -34,6 +53,14 @@ function(hion_add_controller target)
   endif()
   if(DEFINED arg_DERIVATIVES AND NOT arg_DERIVATIVES MATCHES "^[0-9]+$")
     message(FATAL_ERROR "hion_add_controller(${target}): DERIVATIVES must be an integer, not '${arg_DERIVATIVES}'")
+  endif()
+  if(DEFINED arg_TARGET_FORM)
+    if(NOT arg_TARGET_FORM MATCHES "^(host|cortex-m)$")
+      message(FATAL_ERROR "hion_add_controller(${target}): TARGET_FORM must be host or cortex-m, not '${arg_TARGET_FORM}'")
+    endif()
+    set(target_form ${arg_TARGET_FORM})
+  else()
+    hion_codegen_default_target_form(target_form)
   endif()
 
   if(DEFINED HION_CODEGEN_EXECUTABLE AND NOT HION_CODEGEN_EXECUTABLE STREQUAL "")
@@ -64,7 +91,7 @@ function(hion_add_controller target)
   set(dir "${CMAKE_CURRENT_BINARY_DIR}/hion_generated/${target}")
   set(header "${dir}/${header_name}")
 
-  set(flags --namespace "${namespace}")
+  set(flags --namespace "${namespace}" --target ${target_form})
   if(arg_SCALAR)
     list(APPEND flags --scalar "${arg_SCALAR}")
   endif()
@@ -80,7 +107,7 @@ function(hion_add_controller target)
     COMMAND "${CMAKE_COMMAND}" -E make_directory "${dir}"
     COMMAND "${generator}" "${weights}" -o "${header}" ${flags}
     DEPENDS "${weights}" ${generator_depends}
-    COMMENT "hion-codegen: ${header_name} from ${arg_WEIGHTS}"
+    COMMENT "hion-codegen: ${header_name} (${target_form}) from ${arg_WEIGHTS}"
     VERBATIM)
   add_custom_target(${target}_generate DEPENDS "${header}")
   add_library(${target} INTERFACE)
@@ -89,5 +116,6 @@ function(hion_add_controller target)
   # Dependencies of an INTERFACE library are followed by every target that links it, so the
   # header exists before anything that includes it compiles.
   add_dependencies(${target} ${target}_generate)
-  set_target_properties(${target} PROPERTIES HION_CONTROLLER_HEADER "${header}")
+  set_target_properties(${target} PROPERTIES HION_CONTROLLER_HEADER "${header}"
+                                             HION_CONTROLLER_TARGET_FORM ${target_form})
 endfunction()

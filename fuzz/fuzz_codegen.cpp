@@ -10,7 +10,7 @@
 //   - provenance.iterations = i chooses the rest: bit 0 float (else double), bit 1 --costate,
 //     (i >> 2) % 11 the degree (0: the default -1, else i - 1, so 0 and 9 are out of range),
 //     (i >> 2) / 11 % 16 the namespace from kNamespaces (valid and invalid ones, and once the
-//     source name itself).
+//     source name itself), (i >> 2) / 176 % 2 the form (0 host, 1 cortex-m).
 //
 // Invariants: with valid options (ValidateNamespace, degree -1 or in [k, kMaxDegree]) and every
 // number the header writes in the chosen scalar finite, the header is generated; with invalid
@@ -170,6 +170,8 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
   options.degree = degree_choice == 0 ? -1 : degree_choice - 1;
   const std::string name_space = kNamespaces[(knob >> 2) / 11 % 16];
   options.name_space = name_space == kSourceNameItself ? weights.provenance.parent : name_space;
+  options.target = (knob >> 2) / 176 % 2 == 0 ? codegen::TargetForm::kHost
+                                               : codegen::TargetForm::kCortexM;
   options.source_name = weights.provenance.parent;
   options.source_sha256 = codegen::Sha256Hex(text);
 
@@ -222,18 +224,8 @@ extern "C" int HION_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) {
       guard_line = name == guard && name.compare(0, 15, "HION_GENERATED_") == 0 &&
                    std::all_of(name.begin(), name.end(), IdentifierChar);
     }
-    // The generator's own fixed switch between its two forms of the layers (codegen/src/
-    // generator.cpp: HION_CODEGEN_BLOCKED_LAYERS); nothing in it comes from the input.
-    const bool layers_switch =
-        directive == "#ifndef HION_CODEGEN_BLOCKED_LAYERS" ||
-        directive == "#if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'" ||
-        directive == "#define HION_CODEGEN_BLOCKED_LAYERS 1" ||
-        directive == "#define HION_CODEGEN_BLOCKED_LAYERS 0" ||
-        directive == "#if HION_CODEGEN_BLOCKED_LAYERS" ||
-        directive == "#if !HION_CODEGEN_BLOCKED_LAYERS" || directive == "#else" ||
-        directive == "#endif";
-    HION_FUZZ_CHECK(include || guard_line || layers_switch,
-                    "an unexpected preprocessor line: " + line);
+    // One form per header: no conditional code, nothing a macro could switch.
+    HION_FUZZ_CHECK(include || guard_line, "an unexpected preprocessor line: " + line);
   }
 
   // What came from outside the weights' numbers.

@@ -1,7 +1,7 @@
 // hion-codegen: a weights file to one self-contained C++17 controller header.
 //
 //   hion-codegen WEIGHTS.json -o controller.hpp [--scalar float|double] [--namespace NAME]
-//                [--derivatives K] [--costate]
+//                [--derivatives K] [--costate] [--target host|cortex-m]
 //
 // Exit 0 on success; 1 when the weights file or the options do not fit (the message names the
 // problem); 2 on a usage error. On failure no output file is created and an existing one is
@@ -26,14 +26,18 @@ using hion::codegen::ScalarType;
 
 const char* const kUsage =
     "usage: hion-codegen WEIGHTS.json -o HEADER [--scalar float|double] [--namespace NAME]\n"
-    "                    [--derivatives K] [--costate]\n"
+    "                    [--derivatives K] [--costate] [--target host|cortex-m]\n"
     "  -o, --output HEADER   the header to write (replaced atomically)\n"
     "  --scalar TYPE         float or double (default double)\n"
     "  --namespace NAME      C++ namespace of the generated code, e.g. vdp or app::vdp\n"
     "                        (default hion_controller)\n"
     "  --derivatives K       degree of the state series: derivatives of x_h up to order K\n"
     "                        and of u_h up to K - k (default k, the system's ODE order)\n"
-    "  --costate             also generate the co-state lambda_h\n";
+    "  --costate             also generate the co-state lambda_h\n"
+    "  --target FORM         the core the header is for (default host); both forms give the\n"
+    "                        same results:\n"
+    "                          host      SIMD loops over each layer's rows (x86-64, AArch64)\n"
+    "                          cortex-m  rows in blocks, no SIMD (ARM's M profile, Cortex-M)\n";
 
 int Usage(const std::string& message) {
   std::fprintf(stderr, "hion-codegen: error: %s (hion-codegen --help shows the usage)\n",
@@ -74,7 +78,7 @@ bool SameFile(const std::string& a, const std::string& b) {
 int Main(int argc, char** argv) {
   std::string weights_path, output_path;
   bool have_weights = false, have_output = false, have_scalar = false, have_namespace = false,
-       have_degree = false, have_costate = false;
+       have_degree = false, have_costate = false, have_target = false;
   Options options;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
@@ -132,6 +136,11 @@ int Main(int argc, char** argv) {
                      std::to_string(hion::codegen::kMaxDegree) +
                      "] (k: the system's ODE order); found '" + value + "'");
       options.degree = static_cast<int>(v);
+    } else if (arg == "--target") {
+      if (!take_value()) return Usage("--target: missing its value (host or cortex-m)");
+      if (!once(&have_target)) return Usage("--target: given twice");
+      if (!hion::codegen::ParseTargetForm(value, &options.target))
+        return Usage("--target: expected host or cortex-m; found '" + value + "'");
     } else if (arg == "--costate") {
       if (inline_value) return Usage("--costate takes no value");
       if (!once(&have_costate)) return Usage("--costate: given twice");

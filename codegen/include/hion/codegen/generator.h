@@ -38,6 +38,24 @@ inline constexpr int kMaxDegree = 8;
 /// Scalar type of the generated code.
 enum class ScalarType { kFloat, kDouble };
 
+/// The form of the generated networks, chosen for the core that compiles the header. Both
+/// compute the same operations in the same order, so the same results; only the layout and the
+/// loops differ, and a header holds one form (and its weights once).
+enum class TargetForm {
+  /// Activations coefficient-major and weights transposed, every step a loop over a layer's
+  /// rows that compilers vectorise: for cores with SIMD (x86-64, AArch64).
+  kHost,
+  /// Rows computed in blocks and activated as each is finished, weights row-major: the fewest
+  /// instructions without SIMD, for in-order cores (ARM's M profile, Cortex-M).
+  kCortexM,
+};
+
+/// "host" or "cortex-m": the form's name for `--target` and hion_add_controller(TARGET_FORM).
+const char* TargetFormName(TargetForm form);
+
+/// The form named `name` ("host" or "cortex-m"); false if `name` is neither.
+bool ParseTargetForm(const std::string& name, TargetForm* form);
+
 /// What to generate.
 struct Options {
   ScalarType scalar = ScalarType::kDouble;
@@ -47,6 +65,8 @@ struct Options {
   int degree = -1;
   /// Also generate the co-state generator (lambda_h).
   bool costate = false;
+  /// The form of the networks (the core the header is for).
+  TargetForm target = TargetForm::kHost;
   /// Shown in the header: the weights file's name (no directory, so the bytes do not depend on
   /// where the build runs) and the SHA-256 of its bytes (lower-case hex, or empty).
   std::string source_name;
