@@ -13,39 +13,55 @@ target_compile_definitions(hion_bench_support INTERFACE
 # ---- generated headers of vdp-compare: every variant of bench/include/hion/bench/variants.h ----
 # and a counting copy of each (bench/cmake/counting_header.cmake) for hion-flop-count.
 set(_vdp_weights ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json)
-set(_counting_dir ${CMAKE_CURRENT_BINARY_DIR}/counting)
+# The host form for the benchmarks and hion-flop-count; the counting copies also in the
+# cortex-m form (counting-cortex-m/, the same names) for hion-flop-count-cortex-m.
 add_library(hion_bench_generated INTERFACE)
-add_library(hion_bench_counting INTERFACE)
-target_include_directories(hion_bench_counting INTERFACE ${_counting_dir})
 set(_counting_headers)
-foreach(_variant IN ITEMS k2 k2_costate k3 k3_costate)
-  set(_args)
-  if(_variant MATCHES "^k3")
-    list(APPEND _args DERIVATIVES 3)
+foreach(_form IN ITEMS host cortex-m)
+  if(_form STREQUAL "host")
+    set(_counting_dir ${CMAKE_CURRENT_BINARY_DIR}/counting)
+    set(_library hion_bench_counting)
+    set(_suffix "")
+  else()
+    set(_counting_dir ${CMAKE_CURRENT_BINARY_DIR}/counting-cortex-m)
+    set(_library hion_bench_counting_cortex_m)
+    set(_suffix _cortex_m)
   endif()
-  if(_variant MATCHES "costate")
-    list(APPEND _args COSTATE)
-  endif()
-  foreach(_scalar IN ITEMS double float)
-    string(SUBSTRING ${_scalar} 0 1 _s)
-    set(_target bench_vdp_${_variant}_${_s})
-    hion_add_controller(${_target} WEIGHTS ${_vdp_weights} SCALAR ${_scalar} ${_args})
-    target_link_libraries(hion_bench_generated INTERFACE ${_target})
-    get_target_property(_header ${_target} HION_CONTROLLER_HEADER)
-    set(_counting ${_counting_dir}/${_target}_counting.hpp)
-    add_custom_command(
-      OUTPUT ${_counting}
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${_counting_dir}
-      COMMAND ${CMAKE_COMMAND} -DIN=${_header} -DOUT=${_counting} -DNAMESPACE=${_target}
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/counting_header.cmake
-      DEPENDS ${_header} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/counting_header.cmake
-      COMMENT "counting copy of ${_target}.hpp"
-      VERBATIM)
-    list(APPEND _counting_headers ${_counting})
+  add_library(${_library} INTERFACE)
+  target_include_directories(${_library} INTERFACE ${_counting_dir})
+  add_dependencies(${_library} hion_bench_counting_headers)
+  foreach(_variant IN ITEMS k2 k2_costate k3 k3_costate)
+    set(_args)
+    if(_variant MATCHES "^k3")
+      list(APPEND _args DERIVATIVES 3)
+    endif()
+    if(_variant MATCHES "costate")
+      list(APPEND _args COSTATE)
+    endif()
+    foreach(_scalar IN ITEMS double float)
+      string(SUBSTRING ${_scalar} 0 1 _s)
+      set(_namespace bench_vdp_${_variant}_${_s})
+      set(_target ${_namespace}${_suffix})
+      hion_add_controller(${_target} WEIGHTS ${_vdp_weights} SCALAR ${_scalar} ${_args}
+                          NAMESPACE ${_namespace} HEADER ${_namespace}.hpp TARGET_FORM ${_form})
+      if(_form STREQUAL "host")
+        target_link_libraries(hion_bench_generated INTERFACE ${_target})
+      endif()
+      get_target_property(_header ${_target} HION_CONTROLLER_HEADER)
+      set(_counting ${_counting_dir}/${_namespace}_counting.hpp)
+      add_custom_command(
+        OUTPUT ${_counting}
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${_counting_dir}
+        COMMAND ${CMAKE_COMMAND} -DIN=${_header} -DOUT=${_counting} -DNAMESPACE=${_namespace}
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/counting_header.cmake
+        DEPENDS ${_header} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/counting_header.cmake
+        COMMENT "counting copy of ${_target} (${_form} form)"
+        VERBATIM)
+      list(APPEND _counting_headers ${_counting})
+    endforeach()
   endforeach()
 endforeach()
 add_custom_target(hion_bench_counting_headers DEPENDS ${_counting_headers})
-add_dependencies(hion_bench_counting hion_bench_counting_headers)
 
 # ---- targets -------------------------------------------------------------------------------
 add_executable(jacobian_bench EXCLUDE_FROM_ALL jacobian_bench.cpp)
@@ -55,9 +71,9 @@ add_executable(hion-flop-count EXCLUDE_FROM_ALL flop_count.cpp)
 target_link_libraries(hion-flop-count PRIVATE hion_bench_support hion_bench_counting)
 # The same counts for the generated headers' Cortex-M form (blocked rows, no padding to SIMD
 # widths), which the firmware runs: bench/cortex-m/run.sh divides instructions by these.
-add_executable(hion-flop-count-blocked EXCLUDE_FROM_ALL flop_count.cpp)
-target_link_libraries(hion-flop-count-blocked PRIVATE hion_bench_support hion_bench_counting)
-target_compile_definitions(hion-flop-count-blocked PRIVATE HION_CODEGEN_BLOCKED_LAYERS=1)
+add_executable(hion-flop-count-cortex-m EXCLUDE_FROM_ALL flop_count.cpp)
+target_link_libraries(hion-flop-count-cortex-m PRIVATE hion_bench_support
+                      hion_bench_counting_cortex_m)
 
 add_executable(inference_bench EXCLUDE_FROM_ALL inference_bench.cpp)
 target_link_libraries(inference_bench PRIVATE hion_bench_support hion_bench_generated
@@ -70,7 +86,7 @@ add_executable(hion-lm-iteration EXCLUDE_FROM_ALL lm_iteration.cpp)
 target_link_libraries(hion-lm-iteration PRIVATE hion_bench_support)
 
 add_custom_target(hion_bench)
-add_dependencies(hion_bench jacobian_bench hion-flop-count hion-flop-count-blocked inference_bench hion-eval-loop
+add_dependencies(hion_bench jacobian_bench hion-flop-count hion-flop-count-cortex-m inference_bench hion-eval-loop
                  hion-lm-iteration)
 
 # Cortex-M benchmark: bench/cortex-m is a cross project (bench/cortex-m/run.sh builds and runs

@@ -24,6 +24,7 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -71,6 +72,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::string kFixtures = HION_CODEGEN_FIXTURES;
 
@@ -743,7 +745,8 @@ TEST_F(CodegenCli, SameInputGivesTheSameBytesAndTheBuildsHeader) {
   fs::create_directories(dir_ / "b");
   fs::copy_file(Path("di.json"), dir_ / "a" / "di.json");
   fs::copy_file(Path("di.json"), dir_ / "b" / "di.json");
-  const std::vector<std::string> flags = {"--namespace", "cg_di_k2"};
+  const std::vector<std::string> flags = {"--namespace", "cg_di_k2", "--target",
+                                          HION_CODEGEN_TARGET_FORM};
   auto args = flags;
   args.insert(args.begin(), {Path("a/di.json"), "-o", Path("a/one.hpp")});
   ASSERT_EQ(Run(args).status, 0);
@@ -756,11 +759,73 @@ TEST_F(CodegenCli, SameInputGivesTheSameBytesAndTheBuildsHeader) {
   // hion_add_controller(cg_di_k2 WEIGHTS .../di.json) ran the same command.
   EXPECT_EQ(one, ReadText(HION_CODEGEN_DI_K2_HEADER));
   // Flags in --flag=value form are the same flags.
-  ASSERT_EQ(Run({Path("a/di.json"), "--output=" + Path("a/three.hpp"), "--namespace=cg_di_k2"}).status, 0);
+  ASSERT_EQ(Run({Path("a/di.json"), "--output=" + Path("a/three.hpp"), "--namespace=cg_di_k2",
+                 std::string("--target=") + HION_CODEGEN_TARGET_FORM}).status, 0);
   EXPECT_EQ(ReadText(Path("a/three.hpp")), one);
+  // Without --target, the host form; and hion_add_controller() without TARGET_FORM in a host
+  // build ran the same command.
+  ASSERT_EQ(Run({Path("a/di.json"), "-o", Path("a/default.hpp"), "--namespace", "cg_di_k2"}).status, 0);
+  ASSERT_EQ(Run({Path("a/di.json"), "-o", Path("a/host.hpp"), "--namespace", "cg_di_k2",
+                 "--target", "host"}).status, 0);
+  EXPECT_EQ(ReadText(Path("a/default.hpp")), ReadText(Path("a/host.hpp")));
+  EXPECT_EQ(ReadText(Path("a/default.hpp")), ReadText(HION_CODEGEN_DI_K2_DEFAULT_FORM_HEADER));
   ASSERT_EQ(Run({Path("a/di.json"), "-o", Path("a/f.hpp"), "--scalar=float", "--derivatives=3",
                  "--costate", "--namespace=a::b"}).status, 0);
   EXPECT_THAT(ReadText(Path("a/f.hpp")), HasSubstr("namespace a::b {"));
+}
+
+// One form per header: the other form's code and weights are absent, and no macro can switch
+// anything (the only preprocessor lines are the include guard and the includes). Nor does the
+// text cite test tooling.
+TEST_F(CodegenCli, AHeaderHoldsOneFormOnly) {
+  for (const char* scalar : {"float", "double"}) {
+    std::map<std::string, std::string> text;
+    for (const char* form : {"host", "cortex-m"}) {
+      const std::string out = Path(std::string("out-") + form + "-" + scalar + ".hpp");
+      ASSERT_EQ(Run({Path("di.json"), "-o", out, "--scalar", scalar, "--derivatives", "3",
+                     "--costate", "--target", form}).status, 0);
+      text[form] = ReadText(out);
+      fs::remove(out);
+    }
+    const std::string& host = text["host"];
+    const std::string& cortex_m = text["cortex-m"];
+    SCOPED_TRACE(scalar);
+    for (const std::string* t : {&host, &cortex_m}) {
+      EXPECT_THAT(*t, Not(HasSubstr("HION_CODEGEN_BLOCKED_LAYERS")));
+      EXPECT_THAT(*t, Not(HasSubstr("__ARM_ARCH")));
+      std::istringstream lines(*t);
+      int conditionals = 0;
+      for (std::string line; std::getline(lines, line);)
+        if (line.rfind("#if", 0) == 0 || line.rfind("#else", 0) == 0 || line.rfind("#elif", 0) == 0)
+          ++conditionals;
+      EXPECT_EQ(conditionals, 1);  // #ifndef HION_GENERATED_..._HPP_
+      const std::regex tooling("\\b(tests?|ctest|gtest|bench\\w*|fuzz\\w*|callgrind|valgrind|qemu|sanitizers?)\\b",
+                               std::regex::icase);
+      EXPECT_FALSE(std::regex_search(*t, tooling));
+    }
+    // The host form: transposed weights, column loops; no row-major weights, no blocked rows.
+    EXPECT_THAT(host, HasSubstr("// Layer form: host"));
+    EXPECT_THAT(host, HasSubstr("--target host"));
+    EXPECT_THAT(host, HasSubstr("inline constexpr Scalar kStateW0T["));
+    EXPECT_THAT(host, HasSubstr("LinearColumns<"));
+    EXPECT_THAT(host, Not(HasSubstr("inline constexpr Scalar kStateW0[")));
+    EXPECT_THAT(host, Not(HasSubstr("inline constexpr Scalar kCostateW0[")));
+    EXPECT_THAT(host, Not(HasSubstr("LinearTimeInput<")));
+    EXPECT_THAT(host, Not(HasSubstr("Store&& store")));
+    EXPECT_THAT(host, Not(HasSubstr("kExp2Negative")));
+    // The cortex-m form: row-major weights, blocked rows; nothing of the host form.
+    EXPECT_THAT(cortex_m, HasSubstr("// Layer form: cortex-m"));
+    EXPECT_THAT(cortex_m, HasSubstr("--target cortex-m"));
+    EXPECT_THAT(cortex_m, HasSubstr("inline constexpr Scalar kStateW0["));
+    EXPECT_THAT(cortex_m, HasSubstr("LinearTimeInput<"));
+    EXPECT_THAT(cortex_m, Not(HasSubstr("W0T[")));
+    EXPECT_THAT(cortex_m, Not(HasSubstr("LinearColumns")));
+    EXPECT_THAT(cortex_m, Not(HasSubstr("alignas(16)")));
+    EXPECT_THAT(cortex_m, Not(HasSubstr("BitsOf")));
+    if (std::string(scalar) == "float") {
+      EXPECT_THAT(cortex_m, HasSubstr("kExp2Negative"));
+    }
+  }
 }
 
 TEST_F(CodegenCli, RefusesBadWeightsFiles) {
@@ -819,6 +884,9 @@ TEST_F(CodegenCli, RefusesBadFlags) {
   ExpectRefused({in, "-o", Out(), "--frobnicate"}, "unknown option '--frobnicate'");
   ExpectRefused({in, "-o", Out(), "--costate=yes"}, "--costate takes no value");
   ExpectRefused({in, "-o", Out(), "--costate", "--costate"}, "--costate: given twice");
+  ExpectRefused({in, "-o", Out(), "--target", "arm"}, "--target: expected host or cortex-m; found 'arm'");
+  ExpectRefused({in, "-o", Out(), "--target"}, "--target: missing");
+  ExpectRefused({in, "-o", Out(), "--target", "host", "--target=host"}, "--target: given twice");
   ExpectRefused({in, "-o", Out(), "-o", Out()}, "given twice");
   ExpectRefused({in}, "no output header given");
   ExpectRefused({"-o", Out()}, "no weights file given");

@@ -60,6 +60,15 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   hion_add_controller(bench_tick WEIGHTS "${HION_BENCH_WEIGHTS}" SCALAR float NAMESPACE bench_tick)
   hion_add_controller(bench_full WEIGHTS "${HION_BENCH_WEIGHTS}" SCALAR float NAMESPACE bench_full
                       DERIVATIVES 3 COSTATE)
+  # No TARGET_FORM: the form follows this cross build's flags (-mcpu=cortex-m*), as in a user's
+  # firmware project; it must come out as the Cortex-M form.
+  foreach(controller bench_tick bench_full)
+    get_target_property(form ${controller} HION_CONTROLLER_TARGET_FORM)
+    if(NOT form STREQUAL "cortex-m")
+      message(FATAL_ERROR "hion_add_controller(${controller}) chose the ${form} form in a Cortex-M "
+        "build (CMAKE_SYSTEM_PROCESSOR ${CMAKE_SYSTEM_PROCESSOR}, CMAKE_CXX_FLAGS ${CMAKE_CXX_FLAGS})")
+    endif()
+  endforeach()
   foreach(variant IN LISTS HION_BENCH_VARIANTS)
     string(TOUPPER "${variant}" upper)
     set(libs)
@@ -89,10 +98,11 @@ else()
      AND TARGET hion::codegen)
     include(${PROJECT_SOURCE_DIR}/toolchains/HionFirmware.cmake)
     set(_weights ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json)
+    # The form the images run (and template_tick reads its row-major weights), on the host too.
     hion_add_controller(bench_cortex_m_tick WEIGHTS ${_weights} SCALAR float NAMESPACE bench_tick
-                        HEADER bench_tick.hpp)
+                        HEADER bench_tick.hpp TARGET_FORM cortex-m)
     hion_add_controller(bench_cortex_m_full WEIGHTS ${_weights} SCALAR float NAMESPACE bench_full
-                        HEADER bench_full.hpp DERIVATIVES 3 COSTATE)
+                        HEADER bench_full.hpp DERIVATIVES 3 COSTATE TARGET_FORM cortex-m)
     set(_evaluations 50)
     foreach(variant IN LISTS HION_BENCH_VARIANTS)
       string(TOUPPER "${variant}" upper)

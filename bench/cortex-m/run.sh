@@ -7,10 +7,10 @@
 #   bench/cortex-m/run.sh --host-build DIR [options]
 #
 #   --host-build DIR   a host build of Hion (configured with Ceres): hion-codegen and
-#                      hion-flop-count-blocked (FLOPs of the form the target runs) are taken
+#                      hion-flop-count-cortex-m (FLOPs of the form the target runs) are taken
 #                      from it, and built there if missing
 #   --codegen PATH     the host hion-codegen to use instead (e.g. another version, to compare)
-#   --flop-count PATH  the host hion-flop-count(-blocked) to use instead
+#   --flop-count PATH  the host hion-flop-count-cortex-m to use instead
 #   --build-root DIR   where the cross builds go, one per core and level (default:
 #                      <host build>/bench/cortex-m)
 #   --cores LIST       default "m4f m7"
@@ -76,8 +76,8 @@ if [ -n "$host_build" ]; then
     [ -x "$codegen" ] || cmake --build "$host_build" --target hion-codegen -j "$jobs" >&2
   fi
   if [ -z "$flop_count" ]; then
-    flop_count=$host_build/bench/hion-flop-count-blocked  # counts the form the target runs
-    [ -x "$flop_count" ] || cmake --build "$host_build" --target hion-flop-count-blocked -j "$jobs" >&2 ||
+    flop_count=$host_build/bench/hion-flop-count-cortex-m  # counts the form the target runs
+    [ -x "$flop_count" ] || cmake --build "$host_build" --target hion-flop-count-cortex-m -j "$jobs" >&2 ||
       echo "$me: warning: could not build hion-flop-count: no per-FLOP figures" >&2
   fi
   [ -n "$build_root" ] || build_root=$host_build/bench/cortex-m

@@ -5,11 +5,12 @@
 #  - cross build (a project of its own), given the generated header's folder:
 #      cmake -S examples/firmware -B <dir> -G Ninja \
 #            -DCMAKE_TOOLCHAIN_FILE=$PWD/toolchains/arm-cortex-m4f.cmake \
-#            -DHION_CONTROLLER_INCLUDE_DIR=<host build>/examples/firmware/hion_generated/vdp_compare_controller
+#            -DHION_CONTROLLER_INCLUDE_DIR=<host build>/examples/firmware/hion_generated/vdp_compare_controller_cortex_m
 #      cmake --build <dir> && toolchains/qemu-run.sh <dir>/hion_firmware_500.elf
-#  - inside the host build: generates the header (hion_add_controller), builds the host program
-#    hion-firmware-host, and registers CTest fixtures that cross-build this folder for m4f and m7,
-#    run it under QEMU and compare its trajectory with the host's (1e-4 relative).
+#  - inside the host build: generates the header twice (hion_add_controller): in the host form
+#    for the host program hion-firmware-host, in the cortex-m form for the cross build; and
+#    registers CTest fixtures that cross-build this folder for m4f and m7, run it under QEMU and
+#    compare its trajectory with the host's (1e-4 relative).
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.20)
   project(hion_firmware C CXX)
@@ -20,7 +21,7 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   if(NOT HION_CONTROLLER_INCLUDE_DIR OR NOT EXISTS "${HION_CONTROLLER_INCLUDE_DIR}/vdp_compare_controller.hpp")
     message(FATAL_ERROR "HION_CONTROLLER_INCLUDE_DIR must name the folder of the generated "
       "vdp_compare_controller.hpp (hion-codegen weights/vdp-compare.json --scalar float "
-      "--namespace vdp_compare -o DIR/vdp_compare_controller.hpp)")
+      "--namespace vdp_compare --target cortex-m -o DIR/vdp_compare_controller.hpp)")
   endif()
   if(NOT CMAKE_BUILD_TYPE)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -41,6 +42,13 @@ else()
   include(${PROJECT_SOURCE_DIR}/toolchains/HionFirmware.cmake)
   hion_add_controller(vdp_compare_controller WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json
                       SCALAR float NAMESPACE vdp_compare)
+  # The same controller for the Cortex-M images, which the cross build includes: generated here
+  # (the cross build has no generator), built with everything else.
+  hion_add_controller(vdp_compare_controller_cortex_m
+                      WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json SCALAR float
+                      NAMESPACE vdp_compare HEADER vdp_compare_controller.hpp TARGET_FORM cortex-m)
+  add_custom_target(vdp_compare_controller_cortex_m_header ALL)
+  add_dependencies(vdp_compare_controller_cortex_m_header vdp_compare_controller_cortex_m_generate)
   foreach(period 500 2500)
     add_executable(hion-firmware-host-${period} main.cpp)
     target_link_libraries(hion-firmware-host-${period} PRIVATE hion::runtime hion::target_headers
@@ -53,7 +61,12 @@ else()
       add_test(NAME firmware_loop_host_${period} COMMAND hion-firmware-host-${period})
     endforeach()
     hion_add_cross_build(control_loop SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
-      CMAKE_ARGS -DHION_CONTROLLER_INCLUDE_DIR=${CMAKE_CURRENT_BINARY_DIR}/hion_generated/vdp_compare_controller)
+      CMAKE_ARGS -DHION_CONTROLLER_INCLUDE_DIR=${CMAKE_CURRENT_BINARY_DIR}/hion_generated/vdp_compare_controller_cortex_m)
+    foreach(t m4f m7)
+      if(TARGET firmware-control_loop-${t})
+        add_dependencies(firmware-control_loop-${t} vdp_compare_controller_cortex_m_generate)
+      endif()
+    endforeach()
     # Host and target round differently (the target fuses multiply-adds; float throughout). The
     # states agree to 4e-6 (measured); the command right after an observation — the steepest part
     # of a plan, |u| up to 334 within the first millisecond — to 6.5e-4, 2e-6 of the largest

@@ -27,30 +27,54 @@ foreach(spec IN LISTS _fixtures)
 endforeach()
 
 # ---- generated controllers: through hion_add_controller(), as a user would ----------------------
-hion_add_controller(cg_di_k2 WEIGHTS ${CODEGEN_FIXTURES}/di.json)
-hion_add_controller(cg_di_k4_costate WEIGHTS ${CODEGEN_FIXTURES}/di.json DERIVATIVES 4 COSTATE)
-hion_add_controller(cg_vdp_k2_costate WEIGHTS ${CODEGEN_FIXTURES}/vdp.json COSTATE)
-hion_add_controller(cg_vdp_k3 WEIGHTS ${CODEGEN_FIXTURES}/vdp.json DERIVATIVES 3
-                    NAMESPACE hion_test::vdp_k3 HEADER vdp_k3.h)
-hion_add_controller(cg_pend_k2_costate WEIGHTS ${CODEGEN_FIXTURES}/pend.json COSTATE SCALAR double)
-hion_add_controller(cg_pend_k5 WEIGHTS ${CODEGEN_FIXTURES}/pend.json DERIVATIVES 5)
-hion_add_controller(cg_di_k3_costate_f WEIGHTS ${CODEGEN_FIXTURES}/di.json SCALAR float
-                    DERIVATIVES 3 COSTATE)
-hion_add_controller(cg_vdp_k2_costate_f WEIGHTS ${CODEGEN_FIXTURES}/vdp.json SCALAR float COSTATE)
-hion_add_controller(cg_pend_k2_f WEIGHTS ${CODEGEN_FIXTURES}/pend.json SCALAR float)
-set(_controllers cg_di_k2 cg_di_k4_costate cg_vdp_k2_costate cg_vdp_k3 cg_pend_k2_costate
-    cg_pend_k5 cg_di_k3_costate_f cg_vdp_k2_costate_f cg_pend_k2_f)
+# Every controller in both forms, with the same namespace and header name: the host form as
+# <name> (hion_generated/<name>/), the cortex-m form as <name>_cortex_m. The same test sources
+# compile against either set (codegen_test, codegen_cortex_m_test; the strict TUs), so each form
+# is checked against the template model; the cortex-m form is portable C++ and runs on the host.
+set(_controllers)
+set(_controllers_cortex_m)
+# name [hion_add_controller arguments...]
+function(cg_controller name)
+  set(args ${ARGN})
+  if(NOT "NAMESPACE" IN_LIST args)
+    list(APPEND args NAMESPACE ${name})
+  endif()
+  if(NOT "HEADER" IN_LIST args)
+    list(APPEND args HEADER ${name}.hpp)
+  endif()
+  hion_add_controller(${name} ${args} TARGET_FORM host)
+  hion_add_controller(${name}_cortex_m ${args} TARGET_FORM cortex-m)
+  set(_controllers ${_controllers} ${name} PARENT_SCOPE)
+  set(_controllers_cortex_m ${_controllers_cortex_m} ${name}_cortex_m PARENT_SCOPE)
+endfunction()
+cg_controller(cg_di_k2 WEIGHTS ${CODEGEN_FIXTURES}/di.json)
+cg_controller(cg_di_k4_costate WEIGHTS ${CODEGEN_FIXTURES}/di.json DERIVATIVES 4 COSTATE)
+cg_controller(cg_vdp_k2_costate WEIGHTS ${CODEGEN_FIXTURES}/vdp.json COSTATE)
+cg_controller(cg_vdp_k3 WEIGHTS ${CODEGEN_FIXTURES}/vdp.json DERIVATIVES 3
+              NAMESPACE hion_test::vdp_k3 HEADER vdp_k3.h)
+cg_controller(cg_pend_k2_costate WEIGHTS ${CODEGEN_FIXTURES}/pend.json COSTATE SCALAR double)
+cg_controller(cg_pend_k5 WEIGHTS ${CODEGEN_FIXTURES}/pend.json DERIVATIVES 5)
+cg_controller(cg_di_k3_costate_f WEIGHTS ${CODEGEN_FIXTURES}/di.json SCALAR float
+              DERIVATIVES 3 COSTATE)
+cg_controller(cg_vdp_k2_costate_f WEIGHTS ${CODEGEN_FIXTURES}/vdp.json SCALAR float COSTATE)
+cg_controller(cg_pend_k2_f WEIGHTS ${CODEGEN_FIXTURES}/pend.json SCALAR float)
 # A trained controller too, when it is in the tree: the firmware's configuration (float, u and
 # x_h only) and a double one with everything.
 set(_shipped ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json)
 if(EXISTS ${_shipped})
-  hion_add_controller(cg_shipped_vdp_compare_f WEIGHTS ${_shipped} SCALAR float)
-  hion_add_controller(cg_shipped_vdp_compare WEIGHTS ${_shipped} DERIVATIVES 3 COSTATE)
-  list(APPEND _controllers cg_shipped_vdp_compare_f cg_shipped_vdp_compare)
+  cg_controller(cg_shipped_vdp_compare_f WEIGHTS ${_shipped} SCALAR float)
+  cg_controller(cg_shipped_vdp_compare WEIGHTS ${_shipped} DERIVATIVES 3 COSTATE)
+endif()
+# Without TARGET_FORM, a host build chooses the host form.
+hion_add_controller(cg_di_k2_default_form WEIGHTS ${CODEGEN_FIXTURES}/di.json NAMESPACE cg_di_k2)
+get_target_property(_default_form cg_di_k2_default_form HION_CONTROLLER_TARGET_FORM)
+if(NOT _default_form STREQUAL "host")
+  message(FATAL_ERROR "hion_add_controller() chose the ${_default_form} form in a host build")
 endif()
 
-# The test-only systems, through the library API (exotic_systems.h).
+# The test-only systems, through the library API (exotic_systems.h), in both forms.
 set(_exotic_dir ${CMAKE_CURRENT_BINARY_DIR}/hion_generated/exotic)
+set(_exotic_dir_cortex_m ${CMAKE_CURRENT_BINARY_DIR}/hion_generated/exotic_cortex_m)
 # header system namespace scalar degree costate
 set(_exotic
   "cg_jerk_k5_costate jerk_test cg_jerk_k5_costate double 5 1"
@@ -59,40 +83,86 @@ set(_exotic
   "cg_planar_k3_costate planar_test cg_planar_k3_costate double 3 1"
   "cg_planar_k2_costate_f planar_test cg_planar_k2_costate_f float 2 1")
 set(_exotic_headers)
-foreach(spec IN LISTS _exotic)
-  separate_arguments(args UNIX_COMMAND "${spec}")
-  list(GET args 0 name)
-  list(GET args 1 system)
-  list(SUBLIST args 2 -1 rest)
-  add_custom_command(
-    OUTPUT ${_exotic_dir}/${name}.hpp
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${_exotic_dir}
-    COMMAND codegen_make_exotic ${system} ${_exotic_dir}/${name}.hpp ${rest}
-    DEPENDS codegen_make_exotic
-    COMMENT "codegen test header ${name}.hpp" VERBATIM)
-  list(APPEND _exotic_headers ${_exotic_dir}/${name}.hpp)
+foreach(form IN ITEMS host cortex-m)
+  set(dir ${_exotic_dir})
+  if(form STREQUAL "cortex-m")
+    set(dir ${_exotic_dir_cortex_m})
+  endif()
+  foreach(spec IN LISTS _exotic)
+    separate_arguments(args UNIX_COMMAND "${spec}")
+    list(GET args 0 name)
+    list(GET args 1 system)
+    list(SUBLIST args 2 -1 rest)
+    add_custom_command(
+      OUTPUT ${dir}/${name}.hpp
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${dir}
+      COMMAND codegen_make_exotic ${system} ${dir}/${name}.hpp ${rest} ${form}
+      DEPENDS codegen_make_exotic
+      COMMENT "codegen test header ${name}.hpp (${form})" VERBATIM)
+    list(APPEND _exotic_headers ${dir}/${name}.hpp)
+  endforeach()
 endforeach()
 add_custom_target(cg_exotic_generate DEPENDS ${_exotic_headers})
 add_library(cg_exotic INTERFACE)
 target_include_directories(cg_exotic INTERFACE ${_exotic_dir})
 add_dependencies(cg_exotic cg_exotic_generate)
+add_library(cg_exotic_cortex_m INTERFACE)
+target_include_directories(cg_exotic_cortex_m INTERFACE ${_exotic_dir_cortex_m})
+add_dependencies(cg_exotic_cortex_m cg_exotic_generate)
 
 # ---- equivalence, metadata, CLI errors -----------------------------------------------------------
-add_executable(codegen_test ${PROJECT_SOURCE_DIR}/tests/codegen_test.cpp)
-target_include_directories(codegen_test PRIVATE ${PROJECT_SOURCE_DIR}/tests
-                                                ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(codegen_test PRIVATE hion::codegen_library GTest::gtest_main GTest::gmock
-                                           ${_controllers} cg_exotic)
-target_compile_options(codegen_test PRIVATE -Wall -Wextra)
-target_compile_definitions(codegen_test PRIVATE
-  HION_CODEGEN_EXE="$<TARGET_FILE:hion-codegen>"
-  HION_CODEGEN_FIXTURES="${CODEGEN_FIXTURES}"
-  HION_CODEGEN_SHIPPED="${_shipped}"
-  HION_CODEGEN_DI_K2_HEADER="$<TARGET_PROPERTY:cg_di_k2,HION_CONTROLLER_HEADER>")
 add_custom_target(codegen_fixtures DEPENDS ${CODEGEN_FIXTURES}/di.json ${CODEGEN_FIXTURES}/di_b.json
                   ${CODEGEN_FIXTURES}/vdp.json ${CODEGEN_FIXTURES}/pend.json)
-add_dependencies(codegen_test codegen_fixtures hion-codegen)
-gtest_discover_tests(codegen_test DISCOVERY_TIMEOUT 60)
+# codegen_test: the host form; codegen_cortex_m_test: the same tests on the cortex-m form.
+foreach(form IN ITEMS host cortex-m)
+  if(form STREQUAL "host")
+    set(exe codegen_test)
+    set(libs ${_controllers} cg_exotic)
+    set(prefix "")
+    set(di_k2 cg_di_k2)
+  else()
+    set(exe codegen_cortex_m_test)
+    set(libs ${_controllers_cortex_m} cg_exotic_cortex_m)
+    set(prefix "cortex_m.")
+    set(di_k2 cg_di_k2_cortex_m)
+  endif()
+  add_executable(${exe} ${PROJECT_SOURCE_DIR}/tests/codegen_test.cpp)
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${exe} PRIVATE hion::codegen_library GTest::gtest_main GTest::gmock
+                                       ${libs})
+  target_compile_options(${exe} PRIVATE -Wall -Wextra)
+  target_compile_definitions(${exe} PRIVATE
+    HION_CODEGEN_EXE="$<TARGET_FILE:hion-codegen>"
+    HION_CODEGEN_FIXTURES="${CODEGEN_FIXTURES}"
+    HION_CODEGEN_SHIPPED="${_shipped}"
+    HION_CODEGEN_TARGET_FORM="${form}"
+    HION_CODEGEN_DI_K2_HEADER="$<TARGET_PROPERTY:${di_k2},HION_CONTROLLER_HEADER>"
+    HION_CODEGEN_DI_K2_DEFAULT_FORM_HEADER="$<TARGET_PROPERTY:cg_di_k2_default_form,HION_CONTROLLER_HEADER>")
+  add_dependencies(${exe} codegen_fixtures hion-codegen cg_di_k2_default_form)
+  gtest_discover_tests(${exe} TEST_PREFIX "${prefix}" DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# The two forms of one header against each other, bit for bit (in one program: two namespaces).
+set(_forms_libs)
+foreach(spec IN ITEMS "di_k4_costate di.json DERIVATIVES 4 COSTATE"
+                      "pend_k5_costate pend.json DERIVATIVES 5 COSTATE"
+                      "vdp_k3_costate_f vdp.json SCALAR float DERIVATIVES 3 COSTATE"
+                      "vdp_k2_f vdp.json SCALAR float")
+  separate_arguments(args UNIX_COMMAND "${spec}")
+  list(POP_FRONT args name weights)
+  foreach(form IN ITEMS host cortex-m)
+    string(MAKE_C_IDENTIFIER "cgf_${name}_${form}" target)
+    hion_add_controller(${target} WEIGHTS ${CODEGEN_FIXTURES}/${weights} ${args}
+                        TARGET_FORM ${form})
+    list(APPEND _forms_libs ${target})
+  endforeach()
+endforeach()
+add_executable(codegen_forms_agree_test forms_agree_test.cpp)
+target_link_libraries(codegen_forms_agree_test PRIVATE GTest::gtest_main ${_forms_libs})
+# No multiply-add contraction (on by default on AArch64), which may fuse differently per form.
+target_compile_options(codegen_forms_agree_test PRIVATE -Wall -Wextra -ffp-contract=off)
+add_dependencies(codegen_forms_agree_test codegen_fixtures)
+gtest_discover_tests(codegen_forms_agree_test DISCOVERY_TIMEOUT 60)
 
 # ---- hygiene: the generated headers alone, strict warnings, firmware flags ----------------------
 set(_strict_flags -std=c++17 -O2 -Wall -Wextra -Wpedantic -Werror -Wconversion
@@ -102,30 +172,43 @@ foreach(c IN LISTS _controllers)
   list(APPEND _strict_includes -I${CMAKE_CURRENT_BINARY_DIR}/hion_generated/${c})
 endforeach()
 list(APPEND _strict_includes -I${_exotic_dir})
+set(_strict_includes_cortex_m)
+foreach(c IN LISTS _controllers_cortex_m)
+  list(APPEND _strict_includes_cortex_m -I${CMAKE_CURRENT_BINARY_DIR}/hion_generated/${c})
+endforeach()
+list(APPEND _strict_includes_cortex_m -I${_exotic_dir_cortex_m})
 set(_strict_tu ${CMAKE_CURRENT_SOURCE_DIR}/strict_tu.cpp)
 
+# Host compilers: both forms (the cortex-m form is portable C++ too).
 add_test(NAME codegen_strict_gcc
          COMMAND ${CMAKE_CXX_COMPILER} ${_strict_flags} ${_strict_includes} -c ${_strict_tu}
                  -o ${CMAKE_CURRENT_BINARY_DIR}/strict_gcc.o)
+add_test(NAME codegen_strict_gcc_cortex_m
+         COMMAND ${CMAKE_CXX_COMPILER} ${_strict_flags} ${_strict_includes_cortex_m} -c ${_strict_tu}
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/strict_gcc_cortex_m.o)
 find_program(HION_CODEGEN_CLANGXX NAMES clang++ clang++-14)
 if(HION_CODEGEN_CLANGXX)
   add_test(NAME codegen_strict_clang
            COMMAND ${HION_CODEGEN_CLANGXX} ${_strict_flags} ${_strict_includes} -c ${_strict_tu}
                    -o ${CMAKE_CURRENT_BINARY_DIR}/strict_clang.o)
+  add_test(NAME codegen_strict_clang_cortex_m
+           COMMAND ${HION_CODEGEN_CLANGXX} ${_strict_flags} ${_strict_includes_cortex_m} -c
+                   ${_strict_tu} -o ${CMAKE_CURRENT_BINARY_DIR}/strict_clang_cortex_m.o)
 else()
-  add_test(NAME codegen_strict_clang
-           COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: clang++ not found")
-  set_tests_properties(codegen_strict_clang PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+  foreach(t codegen_strict_clang codegen_strict_clang_cortex_m)
+    add_test(NAME ${t} COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: clang++ not found")
+    set_tests_properties(${t} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+  endforeach()
 endif()
 find_program(HION_CODEGEN_ARM_CXX arm-none-eabi-g++)
 find_program(HION_CODEGEN_ARM_SIZE arm-none-eabi-size)
 if(HION_CODEGEN_ARM_CXX AND HION_CODEGEN_ARM_SIZE)
   set(_m4 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16)
-  # The strict TU; then one float controller alone (-Os), whose flash (text: code + weights)
-  # and stack use (-fstack-usage) the test prints.
+  # The strict TU on the cortex-m form, what firmware compiles; then one float controller alone
+  # (-Os), whose flash (text: code + weights) and stack use (-fstack-usage) the test prints.
   add_test(NAME codegen_strict_arm_m4
            COMMAND sh -c "\"$0\" \"$@\" -c '${_strict_tu}' -o strict_arm.o && \"$0\" \"$@\" -DHION_SIZE_ONLY -Os -fstack-usage -c '${_strict_tu}' -o size_arm.o && '${HION_CODEGEN_ARM_SIZE}' size_arm.o && cat size_arm.su"
-                   ${HION_CODEGEN_ARM_CXX} ${_m4} ${_strict_flags} ${_strict_includes}
+                   ${HION_CODEGEN_ARM_CXX} ${_m4} ${_strict_flags} ${_strict_includes_cortex_m}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 else()
   add_test(NAME codegen_strict_arm_m4
@@ -133,6 +216,11 @@ else()
                    "SKIPPED: arm-none-eabi-g++ not found (scripts/install-deps.sh --cross installs it)")
   set_tests_properties(codegen_strict_arm_m4 PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
 endif()
+
+# hion_add_controller()'s choice of form from the consumer's toolchain.
+add_test(NAME codegen_default_target_form
+         COMMAND ${CMAKE_COMMAND} -DHION_CODEGEN_CMAKE=${PROJECT_SOURCE_DIR}/codegen/HionCodegen.cmake
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/default_target_form_test.cmake)
 
 # ---- hion_add_controller() from a consumer project ----------------------------------------------
 set(_consumer_args

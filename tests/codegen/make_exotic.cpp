@@ -1,4 +1,4 @@
-// codegen_make_exotic SYSTEM OUT.hpp NAMESPACE float|double DEGREE 0|1
+// codegen_make_exotic SYSTEM OUT.hpp NAMESPACE float|double DEGREE 0|1 [host|cortex-m]
 //
 // Generates a header for one of the test-only systems of exotic_systems.h through the
 // generator's library API (GenerateHeader with DescribeSystem<System>()): the path a project
@@ -13,8 +13,8 @@
 
 int main(int argc, char** argv) {
   using namespace hion;
-  if (argc != 7) {
-    std::fprintf(stderr, "usage: codegen_make_exotic SYSTEM OUT.hpp NAMESPACE SCALAR DEGREE COSTATE\n");
+  if (argc != 7 && argc != 8) {
+    std::fprintf(stderr, "usage: codegen_make_exotic SYSTEM OUT.hpp NAMESPACE SCALAR DEGREE COSTATE [FORM]\n");
     return 2;
   }
   const std::string system = argv[1];
@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
                                                    : codegen::ScalarType::kDouble;
   options.degree = std::atoi(argv[5]);
   options.costate = std::atoi(argv[6]) != 0;
+  if (argc == 8 && !codegen::ParseTargetForm(argv[7], &options.target)) {
+    std::fprintf(stderr, "codegen_make_exotic: unknown form %s\n", argv[7]);
+    return 2;
+  }
   options.source_name = system + " (in memory)";
   std::string header, error;
   bool ok = false;
