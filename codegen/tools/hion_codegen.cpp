@@ -1,7 +1,7 @@
 // hion-codegen: a weights file to one self-contained C++17 controller header.
 //
 //   hion-codegen WEIGHTS.json -o controller.hpp [--scalar float|double] [--namespace NAME]
-//                [--derivatives K] [--costate]
+//                [--derivatives K] [--costate] [--target host|cortex-m]
 //
 // Exit 0 on success; 1 when the weights file or the options do not fit (the message names the
 // problem); 2 on a usage error. On failure no output file is created and an existing one is
@@ -59,7 +59,8 @@ hion::cli::Tool MakeTool(Arguments* a) {
       "The header is written to a temporary file in the same directory and renamed: on failure no "
       "output is created and an existing one is left as it was. Flags also take the --flag=value "
       "form. See docs/codegen.md.";
-  info.examples = {"hion-codegen weights/vdp-compare.json -o vdp.hpp --scalar float --namespace vdp"};
+  info.examples = {"hion-codegen weights/vdp-compare.json -o vdp.hpp --scalar float --namespace vdp",
+                   "hion-codegen weights/vdp-compare.json -o vdp_m4.hpp --scalar float --target cortex-m"};
   info.success = "the header was written";
   info.failure = "the weights file or the options do not fit (the message names the problem)";
   info.reads = {{"hion-weights", hion::model::kFormatVersion, ""}};
@@ -105,6 +106,17 @@ hion::cli::Tool MakeTool(Arguments* a) {
                .Default("k, the system's ODE order")
                .MissingValue("--derivatives: missing its value"));
   tool.Add(hion::cli::Switch("--costate", "also generate the co-state lambda_h", &a->options.costate));
+  tool.Add(Value("--target", "host|cortex-m",
+                 "the core the header is for; both forms give the same results: host loops over "
+                 "each layer's rows with SIMD (x86-64, AArch64), cortex-m in row blocks without "
+                 "SIMD (ARM's M profile)",
+                 [a](const std::string&, const std::string& value, std::string* error) {
+                   if (!hion::codegen::ParseTargetForm(value, &a->options.target))
+                     *error = "--target: expected host or cortex-m; found '" + value + "'";
+                   return error->empty();
+                 })
+               .Default("host")
+               .MissingValue("--target: missing its value (host or cortex-m)"));
   return tool;
 }
 
