@@ -1,7 +1,8 @@
 # hion::trainer — offline training on Ceres Solver (host only): PMP residuals, collocation, the
 # reverse pass, the schedule of solves, checkpoints, held-out evaluation; hion-train and
 # hion-evaluate.
-add_library(hion_trainer STATIC src/trainer.cpp src/checkpoint.cpp src/evaluation.cpp)
+add_library(hion_trainer STATIC src/trainer.cpp src/schedule.cpp src/checkpoint.cpp
+                              src/evaluation.cpp)
 add_library(hion::trainer ALIAS hion_trainer)
 target_include_directories(hion_trainer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hion_trainer PUBLIC hion::model hion::ocp Ceres::ceres)

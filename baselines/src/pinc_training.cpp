@@ -1,10 +1,10 @@
-// Hion baselines — PINC training (the schedule of Ceres solves) and held-out evaluation.
+// Hion baselines — PINC training and held-out evaluation.
 //
-// The schedule is trainer/src/trainer.cpp's: stages of rounds, fresh collocation points each
-// round from a seed derived from (config seed, stage, round), L-BFGS or Levenberg–Marquardt
-// (dense normal Cholesky) with zero tolerances, the LM radius carried across rounds, the points
-// split into exactly two residual blocks so that the cost Ceres sums does not depend on its
-// thread schedule (docs/training.md, "Determinism").
+// The schedule of Ceres solves is the trainer's (hion/train/schedule.h): stages of rounds, fresh
+// collocation points each round from a seed derived from (config seed, stage, round), L-BFGS or
+// Levenberg–Marquardt (dense normal Cholesky) with zero tolerances, the LM radius carried across
+// rounds. The points are split into exactly two residual blocks so that the cost Ceres sums does
+// not depend on its thread schedule (docs/training.md, "Determinism").
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,6 +17,7 @@
 #include "hion/baselines/pinc.h"
 #include "hion/initialization.h"
 #include "hion/train/collocation.h"
+#include "hion/train/schedule.h"
 #include "hion/model/systems.h"
 
 namespace hion::baselines {
@@ -56,18 +57,26 @@ PincModel ModelOf(const PincTrainingConfig& c) {
   return m;
 }
 
-class Callback final : public ceres::IterationCallback {
- public:
-  explicit Callback(std::function<void(const ceres::IterationSummary&)> f) : f_(std::move(f)) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    f_(s);
-    return ceres::SOLVER_CONTINUE;
+/// RMS of the scaled physics residual of `params` on `samples`.
+template <class System, int N, int M>
+bool ResidualRms(const System& system, const PincNetwork<N, M>& network,
+                 const std::vector<PincSample<N, M>>& samples, const std::vector<double>& params,
+                 double* rms, std::string* error) {
+  const PincPhysicsCost<System> cost(&system, &network, 1.0, samples);
+  std::vector<double> r(static_cast<std::size_t>(cost.num_residuals()));
+  const double* blocks[1] = {params.data()};
+  if (!cost.Evaluate(blocks, r.data(), nullptr)) {
+    *error = "non-finite residual after training";
+    return false;
   }
+  double sum = 0.0;
+  for (double v : r) sum += v * v;
+  *rms = r.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(r.size()));
+  return true;
+}
 
- private:
-  std::function<void(const ceres::IterationSummary&)> f_;
-};
-
+/// The PINC trainer's part of a schedule run (hion/train/schedule.h): physics residual blocks on
+/// each round's samples, no checkpoints, a progress line at most every 10 s and after every round.
 template <class System>
 bool TrainSystem(const System& system, const PincTrainingConfig& config,
                  const std::function<void(const PincProgress&)>& on_progress,
@@ -75,106 +84,60 @@ bool TrainSystem(const System& system, const PincTrainingConfig& config,
                  std::string* error) {
   constexpr int N = System::kStates, M = System::kControls;
   const PincNetwork<N, M> network(*model);
-  model->params.assign(static_cast<std::size_t>(network.num_params()), 0.0);
-  InitializeUniform(network.net(), model::SplitMix64(config.seed), model->params.data());
-  (void)system;
-  double radius = 1e4;  // Ceres' default initial trust-region radius
-  const auto start = Clock::now();
-  std::vector<PincSample<N, M>> samples;
-  *total_iterations = 0;
-  for (int stage = 0; stage < static_cast<int>(config.schedule.size()); ++stage) {
+  train::TrainingState state;  // Ceres' default initial trust-region radius, 1e4
+  state.params.assign(static_cast<std::size_t>(network.num_params()), 0.0);
+  InitializeUniform(network.net(), model::SplitMix64(config.seed), state.params.data());
+  std::vector<PincSample<N, M>> samples;  // the running round's
+  auto last_report = Clock::now();
+
+  train::ScheduleHooks hooks;
+  hooks.add_round = [&](int stage, int round, double* params, ceres::Problem* problem) {
     const model::StageSpec& spec = config.schedule[stage];
-    for (int round = 0; round < spec.rounds; ++round) {
-      samples = DrawSamples<N, M>(config.domain, config.window, spec.points,
-                                  train::RoundSeed(config.seed, stage, round));
-      // ½ Σ r² = ½ mean over samples and states of the squared scaled residual.
-      const double scale = 1.0 / std::sqrt(static_cast<double>(spec.points) * N);
-      ceres::Problem problem;
-      const std::size_t half = samples.size() / 2;
-      for (int shard = 0; shard < 2; ++shard) {
-        std::vector<PincSample<N, M>> part(samples.begin() + (shard == 0 ? 0 : half),
-                                           shard == 0 ? samples.begin() + half : samples.end());
-        if (part.empty()) continue;
-        problem.AddResidualBlock(new PincPhysicsCost<System>(&system, &network, scale, std::move(part)),
-                                 nullptr, model->params.data());
-      }
-      ceres::Solver::Options options;
-      options.num_threads = config.threads;
-      options.max_num_iterations = spec.iterations;
-      options.function_tolerance = 0.0;
-      options.gradient_tolerance = 0.0;
-      options.parameter_tolerance = 0.0;
-      options.logging_type = ceres::SILENT;
-      options.update_state_every_iteration = true;
-      const bool lm = spec.solver == model::StageSpec::Solver::kLevenbergMarquardt;
-      if (!lm) {
-        options.minimizer_type = ceres::LINE_SEARCH;
-        options.line_search_direction_type = ceres::LBFGS;
-      } else {
-        options.minimizer_type = ceres::TRUST_REGION;
-        options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-        options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-        if (const char* lib = std::getenv("HION_DENSE_LIBRARY"); lib && std::string(lib) == "lapack")
-          options.dense_linear_algebra_library_type = ceres::LAPACK;
-        options.initial_trust_region_radius = radius;
-        options.max_trust_region_radius = 1e16;
-      }
-      double round_radius = radius;
-      auto last_report = Clock::now();
-      Callback callback([&](const ceres::IterationSummary& it) {
-        round_radius = it.trust_region_radius;
-        if (!on_progress || SecondsSince(last_report) < 10.0) return;
-        last_report = Clock::now();
-        PincProgress p;
-        p.stage = stage;
-        p.stages = static_cast<int>(config.schedule.size());
-        p.round = round;
-        p.rounds = spec.rounds;
-        p.iteration = it.iteration;
-        p.cost = it.cost;
-        p.elapsed = SecondsSince(start);
-        on_progress(p);
-      });
-      options.callbacks.push_back(&callback);
-      const std::vector<double> before = model->params;
-      ceres::Solver::Summary summary;
-      ceres::Solve(options, &problem, &summary);
-      if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost) ||
-          !std::all_of(model->params.begin(), model->params.end(),
-                       [](double v) { return std::isfinite(v); })) {
-        model->params = before;
-        *error = "training diverged at stage " + std::to_string(stage) + ", round " +
-                 std::to_string(round) + ": " + summary.message;
-        return false;
-      }
-      *total_iterations += std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-      if (lm) radius = round_radius;
-      if (on_progress) {
-        PincProgress p;
-        p.stage = stage;
-        p.stages = static_cast<int>(config.schedule.size());
-        p.round = round;
-        p.rounds = spec.rounds;
-        p.iteration = static_cast<int>(summary.iterations.size()) - 1;
-        p.cost = summary.final_cost;
-        p.elapsed = SecondsSince(start);
-        p.round_done = true;
-        on_progress(p);
-      }
+    samples = DrawSamples<N, M>(config.domain, config.window, spec.points,
+                                train::RoundSeed(config.seed, stage, round));
+    // ½ Σ r² = ½ mean over samples and states of the squared scaled residual.
+    const double scale = 1.0 / std::sqrt(static_cast<double>(spec.points) * N);
+    const std::size_t half = samples.size() / 2;
+    for (int shard = 0; shard < 2; ++shard) {
+      std::vector<PincSample<N, M>> part(samples.begin() + (shard == 0 ? 0 : half),
+                                         shard == 0 ? samples.begin() + half : samples.end());
+      if (part.empty()) continue;
+      problem->AddResidualBlock(new PincPhysicsCost<System>(&system, &network, scale, std::move(part)),
+                                nullptr, params);
     }
+    last_report = Clock::now();
+  };
+  const auto progress = [&](const train::ScheduleIteration& it, bool round_done) {
+    PincProgress p;
+    p.stage = it.stage;
+    p.stages = static_cast<int>(config.schedule.size());
+    p.round = it.round;
+    p.rounds = config.schedule[it.stage].rounds;
+    p.iteration = it.iteration;
+    p.cost = it.cost;
+    p.elapsed = it.elapsed;
+    p.round_done = round_done;
+    on_progress(p);
+  };
+  if (on_progress) {
+    hooks.on_iteration = [&](const train::ScheduleIteration& it) {
+      if (SecondsSince(last_report) < 10.0) return;
+      last_report = Clock::now();
+      progress(it, false);
+    };
+    hooks.on_round_done = [&](const train::ScheduleIteration& end, const train::TrainingState&) {
+      progress(end, true);
+    };
   }
-  // RMS of the scaled residual on the last round's points.
-  const PincPhysicsCost<System> last(&system, &network, 1.0, samples);
-  std::vector<double> r(static_cast<std::size_t>(last.num_residuals()));
-  const double* blocks[1] = {model->params.data()};
-  if (!last.Evaluate(blocks, r.data(), nullptr)) {
-    *error = "non-finite residual after training";
+  train::ScheduleDivergence diverged;
+  if (!train::RunSchedule(config.schedule, config.threads, hooks, &state, &diverged)) {
+    *error = "training diverged at stage " + std::to_string(diverged.stage) + ", round " +
+             std::to_string(diverged.round) + ": " + diverged.ceres_message;
     return false;
   }
-  double sum = 0.0;
-  for (double v : r) sum += v * v;
-  *residual_rms = r.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(r.size()));
-  return true;
+  model->params = std::move(state.params);
+  *total_iterations = state.iterations;
+  return ResidualRms(system, network, samples, model->params, residual_rms, error);
 }
 
 /// RK4 of the system's ODE over one window with a held move.

@@ -19,6 +19,7 @@
 #include "hion/tmano.h"
 #include "hion/train/collocation.h"
 #include "hion/train/pmp_cost.h"
+#include "hion/train/schedule.h"
 #include "hion/model/setup.h"
 #include "hion/model/systems.h"
 
@@ -62,156 +63,68 @@ bool AllFinite(const std::vector<double>& v) {
   return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
-/// Reports progress after every Ceres iteration and remembers LM's trust-region radius.
-class ProgressCallback final : public ceres::IterationCallback {
- public:
-  ProgressCallback(std::function<void(const ceres::IterationSummary&)> f) : f_(std::move(f)) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    f_(s);
-    return ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  std::function<void(const ceres::IterationSummary&)> f_;
-};
-
+/// The trainer's part of a schedule run (schedule.h): PMP residual blocks on each round's
+/// collocation points, progress with residual groups at most every progress_seconds.
 template <class S>
-bool RunSchedule(const S& setup, const model::TrainingConfig& config, TrainingState* state,
-                 const TrainingObserver& observer, model::ResidualReport* final_report,
-                 std::string* error) {
+bool RunTrainingSchedule(const S& setup, const model::TrainingConfig& config, TrainingState* state,
+                         const TrainingObserver& observer, model::ResidualReport* final_report,
+                         std::string* error) {
   using Model = typename S::Model;
-  const Model& model = *setup.model;
   const double horizon = config.problem.horizon;
-  const auto start = Clock::now();
-  const double seconds_before = state->seconds;
-  auto last_checkpoint = Clock::now();
+  std::vector<CollocationPoint<S::N, 1>> points;  // the running round's
+  auto last_groups = Clock::now();
 
-  // ETA: remaining iterations of each solver at that solver's measured seconds per iteration
-  // (an LM iteration costs ~20 L-BFGS ones), falling back to the overall rate.
-  double solver_seconds[2] = {0, 0};
-  long solver_iterations[2] = {0, 0};
-  auto eta = [&](int stage, int round, int iteration) {
-    double overall_s = solver_seconds[0] + solver_seconds[1];
-    long overall_n = solver_iterations[0] + solver_iterations[1];
-    double seconds = 0.0;
-    for (int s = stage; s < static_cast<int>(config.schedule.size()); ++s) {
-      const model::StageSpec& spec = config.schedule[s];
-      long left = static_cast<long>(spec.rounds) * spec.iterations;
-      if (s == stage) left -= static_cast<long>(round) * spec.iterations + iteration;
-      const int k = spec.solver == model::StageSpec::Solver::kLbfgs ? 0 : 1;
-      const double rate = solver_iterations[k] > 0 ? solver_seconds[k] / solver_iterations[k]
-                          : overall_n > 0           ? overall_s / overall_n
-                                                    : 0.0;
-      seconds += rate * std::max(0L, left);
-    }
-    return seconds;
-  };
-
-  std::vector<CollocationPoint<S::N, 1>> points;
-  for (int stage = state->stage; stage < static_cast<int>(config.schedule.size()); ++stage) {
+  ScheduleHooks hooks;
+  hooks.add_round = [&](int stage, int round, double* params, ceres::Problem* problem) {
     const model::StageSpec& spec = config.schedule[stage];
-    for (int round = stage == state->stage ? state->round : 0; round < spec.rounds; ++round) {
-      points = DrawCollocationPoints<S::N, 1>(config.problem, spec.points,
-                                              RoundSeed(config.seed, stage, round),
-                                              spec.time_power);
-      const PmpScales scales = PmpScales::For<Model>(config.weights, spec.points);
-      const std::size_t half = points.size() / 2;
-      ceres::Problem problem;
-      for (int shard = 0; shard < 2; ++shard) {
-        std::vector<CollocationPoint<S::N, 1>> part(points.begin() + (shard == 0 ? 0 : half),
-                                            shard == 0 ? points.begin() + half : points.end());
-        if (part.empty()) continue;
-        problem.AddResidualBlock(
-            new PmpCostFunction<Model, typename S::Cost>(&model, &setup.cost, scales, horizon,
-                                                         std::move(part)),
-            nullptr, state->params.data());
-      }
-
-      ceres::Solver::Options options;
-      options.num_threads = config.threads;
-      options.max_num_iterations = spec.iterations;
-      options.function_tolerance = 0.0;
-      options.gradient_tolerance = 0.0;
-      options.parameter_tolerance = 0.0;
-      options.logging_type = ceres::SILENT;
-      options.update_state_every_iteration = true;
-      if (spec.solver == model::StageSpec::Solver::kLbfgs) {
-        options.minimizer_type = ceres::LINE_SEARCH;
-        options.line_search_direction_type = ceres::LBFGS;
-      } else {
-        options.minimizer_type = ceres::TRUST_REGION;
-        options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-        options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-        if (const char* lib = std::getenv("HION_DENSE_LIBRARY"); lib && std::string(lib) == "lapack")
-          options.dense_linear_algebra_library_type = ceres::LAPACK;
-        options.initial_trust_region_radius = state->trust_region_radius;
-        options.max_trust_region_radius = 1e16;
-      }
-      double radius = state->trust_region_radius;
-      const int solver_kind = spec.solver == model::StageSpec::Solver::kLbfgs ? 0 : 1;
-      const auto round_start = Clock::now();
-      int iterations_seen = 0;
-      double round_seconds_counted = 0.0;
-      auto last_groups = Clock::now() - std::chrono::hours(1);
-      ProgressCallback callback([&](const ceres::IterationSummary& it) {
-        radius = it.trust_region_radius;
-        if (it.iteration > iterations_seen) {  // fold this round's rate in as it goes
-          solver_seconds[solver_kind] += SecondsSince(round_start) - round_seconds_counted;
-          round_seconds_counted = SecondsSince(round_start);
-          solver_iterations[solver_kind] += it.iteration - iterations_seen;
-          iterations_seen = it.iteration;
-        }
-        if (!observer.on_progress) return;
-        TrainingProgress p;
-        p.stage = stage;
-        p.stages = static_cast<int>(config.schedule.size());
-        p.round = round;
-        p.rounds = spec.rounds;
-        p.iteration = it.iteration;
-        p.cost = it.cost;
-        p.elapsed = seconds_before + SecondsSince(start);
-        p.eta = eta(stage, round, it.iteration);
-        if (std::chrono::duration<double>(Clock::now() - last_groups).count() >=
-            observer.progress_seconds) {
-          p.groups = GroupReport(setup, horizon, points, state->params.data());
-          p.has_groups = true;
-          last_groups = Clock::now();
-        }
-        observer.on_progress(p);
-      });
-      options.callbacks.push_back(&callback);
-
-      const std::vector<double> before = state->params;
-      ceres::Solver::Summary summary;
-      ceres::Solve(options, &problem, &summary);
-      if (observer.on_solve_report) observer.on_solve_report(summary.FullReport());
-      if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost) ||
-          !AllFinite(state->params)) {
-        const char* what = !AllFinite(state->params)           ? "non-finite weights"
-                           : !std::isfinite(summary.final_cost) ? "non-finite cost"
-                                                                : "the solver failed";
-        state->params = before;
-        // 1-based, as the progress lines count.
-        *error = "training diverged (" + std::string(what) + ") at stage " +
-                 std::to_string(stage + 1) + "/" + std::to_string(config.schedule.size()) +
-                 ", round " + std::to_string(round + 1) + "/" + std::to_string(spec.rounds) +
-                 " (Ceres: " + summary.message + ")";
-        return false;
-      }
-      const int iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-      state->iterations += iterations;
-      if (spec.solver == model::StageSpec::Solver::kLevenbergMarquardt) state->trust_region_radius = radius;
-      state->stage = round + 1 < spec.rounds ? stage : stage + 1;
-      state->round = round + 1 < spec.rounds ? round + 1 : 0;
-      state->seconds = seconds_before + SecondsSince(start);
-      const bool last = state->stage >= static_cast<int>(config.schedule.size());
-      if (observer.on_checkpoint &&
-          (last || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
-                       config.checkpoint_seconds)) {
-        observer.on_checkpoint(*state);
-        last_checkpoint = Clock::now();
-      }
+    points = DrawCollocationPoints<S::N, 1>(config.problem, spec.points,
+                                            RoundSeed(config.seed, stage, round), spec.time_power);
+    const PmpScales scales = PmpScales::For<Model>(config.weights, spec.points);
+    const std::size_t half = points.size() / 2;
+    for (int shard = 0; shard < 2; ++shard) {
+      std::vector<CollocationPoint<S::N, 1>> part(points.begin() + (shard == 0 ? 0 : half),
+                                                  shard == 0 ? points.begin() + half : points.end());
+      if (part.empty()) continue;
+      problem->AddResidualBlock(new PmpCostFunction<Model, typename S::Cost>(
+                                    &*setup.model, &setup.cost, scales, horizon, std::move(part)),
+                                nullptr, params);
     }
+    last_groups = Clock::now() - std::chrono::hours(1);  // every round reports its groups first
+  };
+  if (observer.on_progress) {
+    hooks.on_iteration = [&](const ScheduleIteration& it) {
+      TrainingProgress p;
+      p.stage = it.stage;
+      p.stages = static_cast<int>(config.schedule.size());
+      p.round = it.round;
+      p.rounds = config.schedule[it.stage].rounds;
+      p.iteration = it.iteration;
+      p.cost = it.cost;
+      p.elapsed = it.elapsed;
+      p.eta = it.eta;
+      if (SecondsSince(last_groups) >= observer.progress_seconds) {
+        p.groups = GroupReport(setup, horizon, points, it.params);
+        p.has_groups = true;
+        last_groups = Clock::now();
+      }
+      observer.on_progress(p);
+    };
+  }
+  if (observer.on_solve_report) {
+    hooks.on_solve = [&](const ceres::Solver::Summary& s) { observer.on_solve_report(s.FullReport()); };
+  }
+  hooks.on_checkpoint = observer.on_checkpoint;
+  hooks.checkpoint_seconds = config.checkpoint_seconds;
+
+  ScheduleDivergence diverged;
+  if (!RunSchedule(config.schedule, config.threads, hooks, state, &diverged)) {
+    // 1-based, as the progress lines count.
+    *error = "training diverged (" + diverged.what + ") at stage " +
+             std::to_string(diverged.stage + 1) + "/" + std::to_string(config.schedule.size()) +
+             ", round " + std::to_string(diverged.round + 1) + "/" +
+             std::to_string(config.schedule[diverged.stage].rounds) +
+             " (Ceres: " + diverged.ceres_message + ")";
+    return false;
   }
   if (points.empty()) {  // resumed after the last round: report on the last round's points
     const int stage = static_cast<int>(config.schedule.size()) - 1;
@@ -303,7 +216,7 @@ bool Train(const model::TrainingConfig& config, TrainingState state, const std::
                        return false;
                      }
                      model::ResidualReport report;
-                     if (!RunSchedule(setup, config, &state, observer, &report, error)) return false;
+                     if (!RunTrainingSchedule(setup, config, &state, observer, &report, error)) return false;
                      model::WeightsFile w;
                      w.problem = config.problem;
                      w.state_network = config.state_network;

@@ -283,9 +283,34 @@ class DirectTranscription {
 
  private:
   class IntervalResidual;
+  struct Transcription;
+  struct MultiplierRounds;
 
+  // The oracle must not stop early: the final round stops on (almost) no progress rather than
+  // on Ceres' defaults. Earlier rounds, whose multipliers are still off, stop sooner.
+  static constexpr double kFinalFunctionTolerance = 1e-15;
+  // Raise ρ when a round shrinks max|d| by less than 10×.
+  static constexpr double kMinDefectReduction = 0.1;
+
+  // The steps of Solve, in order.
   bool Validate(const State& x_o, const Reference& x_r, double horizon, const Guess* guess,
                 std::string* error) const;
+  bool MakeSolverOptions(ceres::Solver::Options* options, std::string* error) const;
+  void InitialIterate(const State& x_o, const Reference& x_r, double horizon, const Guess* guess,
+                      Result* result, MultiplierRounds* rounds) const;
+  void BuildProblem(const Reference& x_r, double h, Result* result,
+                    Transcription* transcription) const;
+  bool InitialGuessFinite(const Result& result, double h, const Reference& x_r,
+                          MultiplierRounds* rounds) const;
+  bool RunMultiplierRounds(const Reference& x_r, double h, ceres::Solver::Options* options,
+                           Transcription* transcription, MultiplierRounds* rounds,
+                           Result* result) const;
+  void Summarize(const State& x_o, const Reference& x_r, double h, const MultiplierRounds& rounds,
+                 Result* result) const;
+
+  std::vector<State> MeasureDefects(const Result& result, double h, const Reference& x_r,
+                                    double* absolute, double* relative) const;
+  State CostateAtStart(const ceres::CostFunction& first_interval, const Result& result) const;
   State Propagate(double t0, double h, int substeps, const State& x, const Control& u,
                   const Reference& x_r, double* cost) const;
 
@@ -485,48 +510,97 @@ typename DirectTranscription<System, Cost>::State DirectTranscription<System, Co
   return end;
 }
 
+/// The Ceres problem of one solve over the unknowns of a Result (states, controls): one
+/// residual block per interval over (x_k, u_k, x_{k+1}), owned by `problem`.
+template <class System, class Cost>
+struct DirectTranscription<System, Cost>::Transcription {
+  ceres::Problem problem;
+  std::vector<IntervalResidual*> blocks;             ///< interval k's functor, for its multiplier
+  std::vector<ceres::CostFunction*> cost_functions;  ///< interval k's cost function
+};
+
+/// The method of multipliers' state from one Ceres solve to the next.
+template <class System, class Cost>
+struct DirectTranscription<System, Cost>::MultiplierRounds {
+  std::vector<State> multipliers;  ///< λ_k of interval k's defect
+  double penalty = 0.0;            ///< ρ
+  /// Max |d_k,i| of the last measurement, and relative to the size of each state.
+  double violation = 0.0, scaled_violation = 0.0;
+  State costate_0{};               ///< λ(t_0) after the last round
+  bool inner_converged = false;    ///< the last Ceres solve converged
+  std::string ceres_message;       ///< the last Ceres solve's message
+};
+
 template <class System, class Cost>
 typename DirectTranscription<System, Cost>::Result DirectTranscription<System, Cost>::Solve(
     const State& x_o, const Reference& x_r, double horizon, const Guess* guess) const {
   const auto start_time = std::chrono::steady_clock::now();
+  const auto seconds_so_far = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  };
   Result result;
   if (!Validate(x_o, x_r, horizon, guess, &result.message)) return result;
+  ceres::Solver::Options solver_options;
+  if (!MakeSolverOptions(&solver_options, &result.message)) return result;
 
+  const double h = horizon / options_.intervals;
+  MultiplierRounds rounds;
+  InitialIterate(x_o, x_r, horizon, guess, &result, &rounds);
+  Transcription transcription;
+  BuildProblem(x_r, h, &result, &transcription);
+  if (!InitialGuessFinite(result, h, x_r, &rounds)) {
+    result.message = "the dynamics or the cost are not finite along the initial guess";
+    result.solve_seconds = seconds_so_far();
+    return result;
+  }
+  if (RunMultiplierRounds(x_r, h, &solver_options, &transcription, &rounds, &result)) {
+    Summarize(x_o, x_r, h, rounds, &result);
+  }
+  result.solve_seconds = seconds_so_far();
+  return result;
+}
+
+/// Levenberg–Marquardt with the configured linear solver; fails when Ceres rejects the options.
+template <class System, class Cost>
+bool DirectTranscription<System, Cost>::MakeSolverOptions(ceres::Solver::Options* options,
+                                                          std::string* error) const {
+  const TranscriptionOptions& o = options_;
+  options->minimizer_type = ceres::TRUST_REGION;
+  options->trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options->linear_solver_type = o.linear_solver;
+  options->sparse_linear_algebra_library_type = o.sparse_library;
+  options->num_threads = o.num_threads;
+  options->max_num_iterations = o.max_iterations;
+  options->function_tolerance = kFinalFunctionTolerance;  // lowered per round (RunMultiplierRounds)
+  options->gradient_tolerance = 1e-15;
+  options->parameter_tolerance = 1e-13;
+  options->logging_type = o.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  options->minimizer_progress_to_stdout = o.verbose;
+  std::string why;
+  if (!options->IsValid(&why)) {
+    *error = "invalid input: Ceres options: " + why;
+    return false;
+  }
+  return true;
+}
+
+/// The grid, and the unknowns' start: the guess, or the straight line from x_o to x_o with its
+/// referenced components replaced by x_r and zero controls; x(0) = x_o and x_N[referenced] = x_r.
+template <class System, class Cost>
+void DirectTranscription<System, Cost>::InitialIterate(const State& x_o, const Reference& x_r,
+                                                       double horizon, const Guess* guess,
+                                                       Result* result,
+                                                       MultiplierRounds* rounds) const {
   const TranscriptionOptions& o = options_;
   const int n_int = o.intervals;
-  const double h = horizon / n_int;
-
-  ceres::Solver::Options solver_options;
-  solver_options.minimizer_type = ceres::TRUST_REGION;
-  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver_options.linear_solver_type = o.linear_solver;
-  solver_options.sparse_linear_algebra_library_type = o.sparse_library;
-  solver_options.num_threads = o.num_threads;
-  solver_options.max_num_iterations = o.max_iterations;
-  // The oracle must not stop early: the final round stops on (almost) no progress rather than
-  // on Ceres' defaults. Earlier rounds, whose multipliers are still off, stop sooner (below).
-  const double kFinalFunctionTolerance = 1e-15;
-  solver_options.function_tolerance = kFinalFunctionTolerance;
-  solver_options.gradient_tolerance = 1e-15;
-  solver_options.parameter_tolerance = 1e-13;
-  solver_options.logging_type = o.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = o.verbose;
-  {
-    std::string why;
-    if (!solver_options.IsValid(&why)) {
-      result.message = "invalid input: Ceres options: " + why;
-      return result;
-    }
-  }
-
   // Unknowns, contiguous so that each node and control is one parameter block.
-  result.times.resize(n_int + 1);
-  for (int k = 0; k <= n_int; ++k) result.times[k] = horizon * k / n_int;
-  result.times[n_int] = horizon;
-  std::vector<State>& x = result.states;
-  std::vector<Control>& u = result.controls;
-  std::vector<State> multipliers(n_int, State{});
-  double penalty = o.initial_penalty;
+  result->times.resize(n_int + 1);
+  for (int k = 0; k <= n_int; ++k) result->times[k] = horizon * k / n_int;
+  result->times[n_int] = horizon;
+  std::vector<State>& x = result->states;
+  std::vector<Control>& u = result->controls;
+  rounds->multipliers.assign(n_int, State{});
+  rounds->penalty = o.initial_penalty;
   State x_end = x_o;
   for (int j = 0; j < kReferenced; ++j) x_end[cost_.referenced[j]] = x_r[j];
   if (guess != nullptr) {
@@ -534,10 +608,10 @@ typename DirectTranscription<System, Cost>::Result DirectTranscription<System, C
     u = guess->controls;
     if (!guess->costates.empty()) {
       for (int k = 0; k < n_int; ++k) {
-        for (int i = 0; i < kStates; ++i) multipliers[k][i] = -guess->costates[k + 1][i];
+        for (int i = 0; i < kStates; ++i) rounds->multipliers[k][i] = -guess->costates[k + 1][i];
       }
     }
-    if (guess->penalty > 0.0) penalty = std::min(guess->penalty, o.max_penalty);
+    if (guess->penalty > 0.0) rounds->penalty = std::min(guess->penalty, o.max_penalty);
   } else {
     x.resize(n_int + 1);
     u.assign(n_int, Control{});
@@ -548,18 +622,28 @@ typename DirectTranscription<System, Cost>::Result DirectTranscription<System, C
   }
   x[0] = x_o;
   for (int j = 0; j < kReferenced; ++j) x[n_int][cost_.referenced[j]] = x_r[j];
+}
 
-  ceres::Problem problem;
-  std::vector<IntervalResidual*> blocks(n_int);
-  std::vector<ceres::CostFunction*> cost_functions(n_int);
+/// One residual block per interval on `result`'s states and controls; node 0 constant, the
+/// referenced components of node N held by a SubsetManifold.
+template <class System, class Cost>
+void DirectTranscription<System, Cost>::BuildProblem(const Reference& x_r, double h,
+                                                     Result* result,
+                                                     Transcription* transcription) const {
+  const int n_int = options_.intervals;
+  std::vector<State>& x = result->states;
+  std::vector<Control>& u = result->controls;
+  ceres::Problem& problem = transcription->problem;
+  transcription->blocks.assign(n_int, nullptr);
+  transcription->cost_functions.assign(n_int, nullptr);
   for (int k = 0; k < n_int; ++k) {
-    auto functor = std::make_unique<IntervalResidual>(this, result.times[k], h, x_r);
-    blocks[k] = functor.get();
+    auto functor = std::make_unique<IntervalResidual>(this, result->times[k], h, x_r);
+    transcription->blocks[k] = functor.get();
     const int num_residuals = functor->num_residuals();
-    cost_functions[k] =
+    transcription->cost_functions[k] =
         new ceres::AutoDiffCostFunction<IntervalResidual, ceres::DYNAMIC, kStates, kControls,
                                         kStates>(functor.release(), num_residuals);
-    problem.AddResidualBlock(cost_functions[k], nullptr, x[k].data(), u[k].data(),
+    problem.AddResidualBlock(transcription->cost_functions[k], nullptr, x[k].data(), u[k].data(),
                              x[k + 1].data());
   }
   problem.SetParameterBlockConstant(x[0].data());
@@ -569,124 +653,164 @@ typename DirectTranscription<System, Cost>::Result DirectTranscription<System, C
     const std::vector<int> held(cost_.referenced.begin(), cost_.referenced.end());
     problem.SetManifold(x[n_int].data(), new ceres::SubsetManifold(kStates, held));
   }
+}
 
-  // Defects relative to the size of each state: |d_k,i| / (1 + max_k |x_k,i|).
-  const auto measure_defects = [&](double* absolute, double* relative) {
-    State scale;
-    for (int i = 0; i < kStates; ++i) scale[i] = 1.0;
-    for (const State& node : x) {
-      for (int i = 0; i < kStates; ++i) scale[i] = std::max(scale[i], 1.0 + std::abs(node[i]));
+/// The defects d_k = x_{k+1} − Φ_k(x_k, u_k); `absolute` gets max |d_k,i|, `relative` max
+/// |d_k,i| / (1 + max_k |x_k,i|), both infinity when not finite.
+template <class System, class Cost>
+std::vector<typename DirectTranscription<System, Cost>::State>
+DirectTranscription<System, Cost>::MeasureDefects(const Result& result, double h,
+                                                  const Reference& x_r, double* absolute,
+                                                  double* relative) const {
+  const int n_int = options_.intervals;
+  const std::vector<State>& x = result.states;
+  State scale;
+  for (int i = 0; i < kStates; ++i) scale[i] = 1.0;
+  for (const State& node : x) {
+    for (int i = 0; i < kStates; ++i) scale[i] = std::max(scale[i], 1.0 + std::abs(node[i]));
+  }
+  *absolute = *relative = 0.0;
+  std::vector<State> defects(n_int);
+  for (int k = 0; k < n_int; ++k) {
+    const State end =
+        Propagate(result.times[k], h, options_.substeps, x[k], result.controls[k], x_r, nullptr);
+    for (int i = 0; i < kStates; ++i) {
+      defects[k][i] = x[k + 1][i] - end[i];
+      *absolute = std::max(*absolute, std::abs(defects[k][i]));
+      *relative = std::max(*relative, std::abs(defects[k][i]) / scale[i]);
     }
-    *absolute = *relative = 0.0;
-    std::vector<State> defects(n_int);
-    for (int k = 0; k < n_int; ++k) {
-      const State end = Propagate(result.times[k], h, o.substeps, x[k], u[k], x_r, nullptr);
-      for (int i = 0; i < kStates; ++i) {
-        defects[k][i] = x[k + 1][i] - end[i];
-        *absolute = std::max(*absolute, std::abs(defects[k][i]));
-        *relative = std::max(*relative, std::abs(defects[k][i]) / scale[i]);
-      }
-    }
-    if (!std::isfinite(*relative)) *absolute = *relative = std::numeric_limits<double>::infinity();
-    return defects;
-  };
+  }
+  if (!std::isfinite(*relative)) *absolute = *relative = std::numeric_limits<double>::infinity();
+  return defects;
+}
 
-  // Non-finite dynamics or cost at the guess: say so here rather than through Ceres' log.
-  double violation = 0.0, scaled_violation = 0.0;
-  measure_defects(&violation, &scaled_violation);
-  for (int k = 0; k < n_int && std::isfinite(scaled_violation); ++k) {
+/// Measures the initial defects into `rounds`; false when the dynamics or the cost are not
+/// finite along the initial guess (said here rather than through Ceres' log).
+template <class System, class Cost>
+bool DirectTranscription<System, Cost>::InitialGuessFinite(const Result& result, double h,
+                                                           const Reference& x_r,
+                                                           MultiplierRounds* rounds) const {
+  MeasureDefects(result, h, x_r, &rounds->violation, &rounds->scaled_violation);
+  bool finite = std::isfinite(rounds->scaled_violation);
+  for (int k = 0; k < options_.intervals && finite; ++k) {
     double interval_cost = 0.0;
-    Propagate(result.times[k], h, o.substeps, x[k], u[k], x_r, &interval_cost);
-    if (!std::isfinite(interval_cost)) scaled_violation = interval_cost;
+    Propagate(result.times[k], h, options_.substeps, result.states[k], result.controls[k], x_r,
+              &interval_cost);
+    finite = std::isfinite(interval_cost);
   }
-  if (!std::isfinite(scaled_violation)) {
-    result.message = "the dynamics or the cost are not finite along the initial guess";
-    result.solve_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-    return result;
-  }
+  return finite;
+}
 
-  // Method of multipliers around Levenberg–Marquardt.
-  const double kMinDefectReduction = 0.1;  // raise ρ when a round shrinks max|d| by less than 10×
-  double previous_violation = scaled_violation;
+/// λ(t_0) = ∂J/∂x_0: the gradient of interval 0's block with the multipliers of this round.
+template <class System, class Cost>
+typename DirectTranscription<System, Cost>::State DirectTranscription<System, Cost>::CostateAtStart(
+    const ceres::CostFunction& first_interval, const Result& result) const {
+  const int num_residuals = first_interval.num_residuals();
+  std::vector<double> r(num_residuals), jac(num_residuals * kStates);
+  const double* params[] = {result.states[0].data(), result.controls[0].data(),
+                            result.states[1].data()};
+  double* jacobians[] = {jac.data(), nullptr, nullptr};
+  first_interval.Evaluate(params, r.data(), jacobians);
   State costate_0{};
-  bool inner_converged = false;
-  std::string ceres_message;
+  for (int i = 0; i < kStates; ++i) {
+    double g = 0.0;
+    for (int row = 0; row < num_residuals; ++row) g += jac[row * kStates + i] * r[row];
+    costate_0[i] = g;
+  }
+  return costate_0;
+}
+
+/// The method of multipliers around Levenberg–Marquardt, until the defects meet the tolerance
+/// or max_outer_iterations. False, with result->message, penalty and the last iterate, when
+/// Ceres fails.
+template <class System, class Cost>
+bool DirectTranscription<System, Cost>::RunMultiplierRounds(const Reference& x_r, double h,
+                                                            ceres::Solver::Options* options,
+                                                            Transcription* transcription,
+                                                            MultiplierRounds* rounds,
+                                                            Result* result) const {
+  const TranscriptionOptions& o = options_;
+  const int n_int = o.intervals;
+  double& penalty = rounds->penalty;
+  double previous_violation = rounds->scaled_violation;
   for (int outer = 0; outer < o.max_outer_iterations; ++outer) {
-    for (int k = 0; k < n_int; ++k) blocks[k]->SetMultiplier(penalty, multipliers[k]);
+    for (int k = 0; k < n_int; ++k) {
+      transcription->blocks[k]->SetMultiplier(penalty, rounds->multipliers[k]);
+    }
     // Inexact inner solves: resolving the round's optimum much beyond the defects it leaves is
     // wasted, since the multiplier update moves it. Gauss–Newton converges only linearly here (it
     // drops the multipliers' curvature term λᵀ∇²Φ), so this saves most of the iterations.
-    solver_options.function_tolerance =
+    options->function_tolerance =
         std::clamp(previous_violation * previous_violation, kFinalFunctionTolerance, 1e-6);
     ceres::Solver::Summary summary;
-    ceres::Solve(solver_options, &problem, &summary);
+    ceres::Solve(*options, &transcription->problem, &summary);
     // Levenberg–Marquardt restarts from the default radius at every Solve(); the next round starts
     // next to this round's solution, so continue with the radius it ended with.
     if (!summary.iterations.empty()) {
-      solver_options.initial_trust_region_radius =
+      options->initial_trust_region_radius =
           std::clamp(summary.iterations.back().trust_region_radius, 1e4, 1e12);
     }
-    ++result.outer_iterations;
-    result.iterations += std::max(0, summary.num_successful_steps) +
-                         std::max(0, summary.num_unsuccessful_steps);
-    ceres_message = summary.message;
+    ++result->outer_iterations;
+    result->iterations += std::max(0, summary.num_successful_steps) +
+                          std::max(0, summary.num_unsuccessful_steps);
+    rounds->ceres_message = summary.message;
     if (summary.termination_type == ceres::FAILURE ||
         summary.termination_type == ceres::USER_FAILURE) {
-      result.message = "Ceres failed: " + summary.message;
-      result.penalty = penalty;
-      result.solve_seconds = std::chrono::duration<double>(
-          std::chrono::steady_clock::now() - start_time).count();
-      return result;
+      result->message = "Ceres failed: " + summary.message;
+      result->penalty = penalty;
+      return false;
     }
-    inner_converged = summary.termination_type == ceres::CONVERGENCE;
+    rounds->inner_converged = summary.termination_type == ceres::CONVERGENCE;
+    rounds->costate_0 = CostateAtStart(*transcription->cost_functions[0], *result);
 
-    // λ(t_0) = ∂J/∂x_0: the gradient of interval 0's block with the multipliers of this round.
-    {
-      const int num_residuals = cost_functions[0]->num_residuals();
-      std::vector<double> r(num_residuals), jac(num_residuals * kStates);
-      const double* params[] = {x[0].data(), u[0].data(), x[1].data()};
-      double* jacobians[] = {jac.data(), nullptr, nullptr};
-      cost_functions[0]->Evaluate(params, r.data(), jacobians);
-      for (int i = 0; i < kStates; ++i) {
-        double g = 0.0;
-        for (int row = 0; row < num_residuals; ++row) g += jac[row * kStates + i] * r[row];
-        costate_0[i] = g;
-      }
-    }
-
-    const std::vector<State> defects = measure_defects(&violation, &scaled_violation);
+    const std::vector<State> defects =
+        MeasureDefects(*result, h, x_r, &rounds->violation, &rounds->scaled_violation);
     for (int k = 0; k < n_int; ++k) {
-      for (int i = 0; i < kStates; ++i) multipliers[k][i] += penalty * defects[k][i];
+      for (int i = 0; i < kStates; ++i) rounds->multipliers[k][i] += penalty * defects[k][i];
     }
     if (o.verbose) {
       std::printf("outer %d: penalty %.1e, max defect %.3e (scaled %.3e), %s\n", outer, penalty,
-                  violation, scaled_violation, summary.BriefReport().c_str());
+                  rounds->violation, rounds->scaled_violation, summary.BriefReport().c_str());
     }
-    if (scaled_violation <= o.constraint_tolerance && inner_converged &&
-        solver_options.function_tolerance <= kFinalFunctionTolerance) {
-      result.converged = true;
+    if (rounds->scaled_violation <= o.constraint_tolerance && rounds->inner_converged &&
+        options->function_tolerance <= kFinalFunctionTolerance) {
+      result->converged = true;
       break;
     }
     // A stalled round also raises ρ: near round-off the objective's decrease is too small for
     // Ceres to see, and a larger ρ makes the remaining defect visible again.
-    if (scaled_violation > kMinDefectReduction * previous_violation) {
+    if (rounds->scaled_violation > kMinDefectReduction * previous_violation) {
       penalty = std::min(10.0 * penalty, o.max_penalty);
     }
-    previous_violation = scaled_violation;
+    previous_violation = rounds->scaled_violation;
   }
-  result.penalty = penalty;
+  return true;
+}
+
+/// After the rounds: the final penalty, the constraint violation with the terminal reference,
+/// the co-states from the multipliers, the costs (discrete, and re-simulated finely from x_o),
+/// the simulation error and the message.
+template <class System, class Cost>
+void DirectTranscription<System, Cost>::Summarize(const State& x_o, const Reference& x_r,
+                                                  double h, const MultiplierRounds& rounds,
+                                                  Result* result) const {
+  const TranscriptionOptions& o = options_;
+  const int n_int = o.intervals;
+  const std::vector<State>& x = result->states;
+  const std::vector<Control>& u = result->controls;
+  result->penalty = rounds.penalty;
 
   // Terminal reference (held by the manifold, so exact unless the guess was overwritten).
+  double violation = rounds.violation;
   for (int j = 0; j < kReferenced; ++j) {
     violation = std::max(violation, std::abs(x[n_int][cost_.referenced[j]] - x_r[j]));
   }
-  result.constraint_violation = violation;
+  result->constraint_violation = violation;
 
-  result.costates.assign(n_int + 1, State{});
-  result.costates[0] = costate_0;
+  result->costates.assign(n_int + 1, State{});
+  result->costates[0] = rounds.costate_0;
   for (int k = 0; k < n_int; ++k) {
-    for (int i = 0; i < kStates; ++i) result.costates[k + 1][i] = -multipliers[k][i];
+    for (int i = 0; i < kStates; ++i) result->costates[k + 1][i] = -rounds.multipliers[k][i];
   }
 
   // Cost of the discrete problem, and of the control re-simulated finely from x_o.
@@ -694,32 +818,30 @@ typename DirectTranscription<System, Cost>::Result DirectTranscription<System, C
   State simulated = x_o;
   for (int k = 0; k < n_int; ++k) {
     double interval_cost = 0.0;
-    Propagate(result.times[k], h, o.substeps, x[k], u[k], x_r, &interval_cost);
+    Propagate(result->times[k], h, o.substeps, x[k], u[k], x_r, &interval_cost);
     transcription_cost += interval_cost;
-    simulated = Propagate(result.times[k], h, o.evaluation_substeps, simulated, u[k], x_r,
+    simulated = Propagate(result->times[k], h, o.evaluation_substeps, simulated, u[k], x_r,
                           &interval_cost);
     cost += interval_cost;
     // Node N holds x_r in its referenced components, so the plant's miss of x_r counts too.
     simulation_error = std::max(simulation_error, internal::MaxAbsDifference(simulated, x[k + 1]));
   }
-  result.transcription_cost = transcription_cost;
-  result.cost = cost;
-  result.simulation_error = simulation_error;
+  result->transcription_cost = transcription_cost;
+  result->cost = cost;
+  result->simulation_error = simulation_error;
 
   char summary_line[200];
   std::snprintf(summary_line, sizeof summary_line,
                 "%s: max defect %.2e (%.2e relative, tolerance %.1e) after %d Ceres solves, "
                 "%d iterations, penalty %.1e",
-                result.converged ? "converged" : "did not converge", violation, scaled_violation,
-                o.constraint_tolerance, result.outer_iterations, result.iterations, penalty);
-  result.message = summary_line;
-  if (!result.converged) {
-    result.message += inner_converged ? "; the defects did not reach the tolerance"
-                                      : "; last Ceres solve: " + ceres_message;
+                result->converged ? "converged" : "did not converge", violation,
+                rounds.scaled_violation, o.constraint_tolerance, result->outer_iterations,
+                result->iterations, rounds.penalty);
+  result->message = summary_line;
+  if (!result->converged) {
+    result->message += rounds.inner_converged ? "; the defects did not reach the tolerance"
+                                              : "; last Ceres solve: " + rounds.ceres_message;
   }
-  result.solve_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-  return result;
 }
 
 template <int N, int M>
