@@ -22,6 +22,7 @@ hion_add_test(pmp_cost_test hion::trainer)
 hion_add_test(direct_transcription_test hion::ocp)
 hion_add_test(json_io_test hion::model GTest::gmock)
 hion_add_test(trainer_test hion::trainer)
+hion_add_test(schedule_test hion::trainer)
 hion_add_test(evaluation_test hion::trainer)
 add_test(NAME hion_train_cli_same_bytes
          COMMAND ${CMAKE_COMMAND} -DTRAIN=$<TARGET_FILE:hion-train>

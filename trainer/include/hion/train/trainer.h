@@ -1,10 +1,10 @@
 // Hion trainer — fitting T-mano weights so that the PMP conditions hold (paper Algorithm 1).
 //
-// A schedule of Ceres solves (TrainingConfig::schedule): each stage runs `rounds` solves of
-// `iterations` iterations, L-BFGS (line search) or Levenberg–Marquardt with a dense normal
-// Cholesky solver, on fresh collocation points drawn before every round. Tolerances are zero
-// (no early stop); LM's trust-region radius is carried from one round to the next, since Ceres
-// resets it at every Solve().
+// A schedule of Ceres solves (TrainingConfig::schedule, run by RunSchedule, schedule.h): each
+// stage runs `rounds` solves of `iterations` iterations, L-BFGS (line search) or
+// Levenberg–Marquardt with a dense normal Cholesky solver, on fresh collocation points drawn
+// before every round. Tolerances are zero (no early stop); LM's trust-region radius is carried
+// from one round to the next, since Ceres resets it at every Solve().
 //
 // Determinism: every round's points come from a seed derived from (config seed, stage, round);
 // the residuals are split into exactly two residual blocks (see pmp_cost.h), so the cost Ceres
