@@ -62,6 +62,7 @@
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
 #include "hion/tmano.h"
+#include "hion/tmano_planner.h"
 #include "hion/train/collocation.h"
 #include "hion/train/json_io.h"
 #include "hion/train/systems.h"
@@ -433,9 +434,10 @@ TEST(GeneratedPlanner, RunsTheRecedingControllerLikeTheTemplateModel) {
   using Case = DiK4Costate;
   const Oracle<Case> oracle(w);
   using TemplatePlanner = TManoPlanner<Oracle<Case>::Model, double>;
+  const ControllerOptions<double, 2, 1> no_hold(0.0);
   RecedingController<TemplatePlanner> reference(
-      TemplatePlanner(&*oracle.model, oracle.params.data(), w.problem.horizon));
-  RecedingController<cg_di_k2::Model> generated{cg_di_k2::Model{}};
+      TemplatePlanner(&*oracle.model, oracle.params.data(), w.problem.horizon), no_hold);
+  RecedingController<cg_di_k2::Model> generated{cg_di_k2::Model{}, no_hold};
   std::array<double, 2> x{1.0, 0.0};
   double worst = 0;
   for (int tick = 0; tick < 3000; ++tick) {  // 3 s at 1 kHz, a sample every 0.1 s

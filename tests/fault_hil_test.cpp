@@ -389,9 +389,7 @@ TEST(FaultHilTest, SeededStreamsAreDeterministicAndIndependent) {
 // with no control, so that the measured position is the measurement time (RK4 is exact here).
 
 /// Records every observation the controller gets; commands 0.
-struct RecordingController {
-  using Scalar = double;
-  static constexpr int kStates = 2, kControls = 1, kReferenced = 1;
+struct RecordingController : ControllerTypes<double, 2, 1, 1> {
   struct Observation {
     std::array<double, 2> x;
     double stamp;

@@ -9,6 +9,7 @@
 
 #include "hion/receding_controller.h"
 #include "hion/sim/closed_loop.h"
+#include "hion/tmano_planner.h"
 #include "hion/train/json_io.h"
 #include "hion/train/setup.h"
 #include "vdp_compare_controller.hpp"  // generated (float) from weights/vdp-compare.json
@@ -51,9 +52,7 @@ struct ShippedController {
         planner(&*m.setup.model, m.params.data(), m.horizon),
         controller(planner, TickHold()) {}
   static ControllerOptions<double, System::kStates, System::kControls> TickHold() {
-    ControllerOptions<double, System::kStates, System::kControls> o;
-    o.hold = 1e-3;
-    return o;
+    return ControllerOptions<double, System::kStates, System::kControls>(1e-3);
   }
 };
 
@@ -133,8 +132,7 @@ TEST(ComparisonScenarioRealTimeTest, ObservedEveryTick) {
 // trajectories agree to float precision, and both track.
 TEST(GeneratedControllerHilTest, MatchesTheTemplateModelInClosedLoop) {
   ShippedController<VanDerPol> shipped("vdp-compare");
-  ControllerOptions<float, 2, 1> float_options;
-  float_options.hold = 1e-3f;
+  const ControllerOptions<float, 2, 1> float_options(1e-3f);
   RecedingController<vdp_compare::Model> generated_controller(vdp_compare::Model{}, float_options);
   sim::LoopOptions<1> options;
   options.sample_ticks = 500;

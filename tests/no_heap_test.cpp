@@ -16,6 +16,7 @@
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
 #include "hion/tmano.h"
+#include "hion/tmano_planner.h"
 #include "test_support.h"
 
 namespace {
@@ -121,19 +122,27 @@ TYPED_TEST(NoHeapTest, RecedingControllerAllocatesNothing) {
   const std::vector<double> paramsd = testing::RandomParams(model, 2);
   const std::vector<float> params(paramsd.begin(), paramsd.end());
   double sink = 0.0;
+  std::uint32_t seen = 0;
   EXPECT_EQ(AllocationsDuring([&] {
-              RecedingController<TManoPlanner<Model, float>> c({&model, params.data(), 2.5f});
+              // A tick hold and a narrow band of limits, which nearly every command leaves:
+              // saturation re-plans through the plant model (Rk4Step) too.
+              ControllerOptions<float, TypeParam::kStates, TypeParam::kControls> options(1e-3f);
+              options.u_min.fill(0.01f);
+              options.u_max.fill(0.02f);
+              RecedingController<TManoPlanner<Model, float>, TypeParam> c(
+                  {&model, params.data(), 2.5f}, TypeParam{}, options);
               c.SetReference({0.5f}, 0.0f);
               c.Observe({1.0f, 0.0f}, 0.0f);
               std::array<float, 1> u;
               for (int tick = 0; tick < 6000; ++tick) {  // 6 s at 1 kHz: crosses the horizon
-                c.Command(0.001f * static_cast<float>(tick), &u);
+                seen |= c.Command(0.001f * static_cast<float>(tick), &u);
                 sink += u[0];
               }
               c.SetReference({-0.5f}, 6.0f);
             }),
             0);
   EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_TRUE(seen & kStatusSaturated) << "the limits never bit: the re-plan went untested";
 }
 
 TYPED_TEST(NoHeapTest, HamiltonianGradientsAllocateNothing) {

@@ -6,9 +6,12 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <vector>
 
 #include "hion/receding_controller.h"
 #include "hion/systems/van_der_pol.h"
+#include "hion/tmano_planner.h"
 #include "test_support.h"
 
 namespace hion {
@@ -22,13 +25,15 @@ class RecedingControllerTest : public ::testing::Test {
       : model_(VanDerPol{}, {0}, Model::StateGenerator(), Model::CostateGenerator()),
         params_(testing::RandomParams(model_, 17)),
         planner_(&model_, params_.data(), 2.5) {}
+  /// Commands applied only at the instant asked for (the tests call Command at chosen times).
+  static ControllerOptions<double, 2, 1> NoHold() { return ControllerOptions<double, 2, 1>(0.0); }
   Model model_;
   std::vector<double> params_;
   TManoPlanner<Model, double> planner_;
 };
 
 TEST_F(RecedingControllerTest, PlaysThePlanBetweenObservations) {
-  RecedingController<TManoPlanner<Model, double>> c(planner_);
+  RecedingController<TManoPlanner<Model, double>> c(planner_, NoHold());
   EXPECT_EQ(c.SetReference({0.5}, 0.0), kStatusOk);
   EXPECT_EQ(c.Observe({1.0, -0.2}, 10.0), kStatusOk);
   for (double t : {10.0, 10.3, 11.7, 12.5}) {
@@ -42,7 +47,7 @@ TEST_F(RecedingControllerTest, PlaysThePlanBetweenObservations) {
 }
 
 TEST_F(RecedingControllerTest, ReferenceChangeReplansFromThePrediction) {
-  RecedingController<TManoPlanner<Model, double>> c(planner_);
+  RecedingController<TManoPlanner<Model, double>> c(planner_, NoHold());
   c.SetReference({0.5}, 0.0);
   c.Observe({1.0, -0.2}, 0.0);
   std::array<double, 2> predicted;
@@ -63,7 +68,7 @@ TEST_F(RecedingControllerTest, ReferenceChangeReplansFromThePrediction) {
 }
 
 TEST_F(RecedingControllerTest, RejectsNonFiniteInputsAndKeepsThePlan) {
-  RecedingController<TManoPlanner<Model, double>> c(planner_);
+  RecedingController<TManoPlanner<Model, double>> c(planner_, NoHold());
   std::array<double, 1> u;
   EXPECT_EQ(c.Command(0.0, &u), kStatusNoPlan);
   EXPECT_EQ(u[0], 0.0);  // the fallback
@@ -82,7 +87,7 @@ TEST_F(RecedingControllerTest, RejectsNonFiniteInputsAndKeepsThePlan) {
 }
 
 TEST_F(RecedingControllerTest, LimitsTheCommandAndFlagsOutOfDistribution) {
-  ControllerOptions<double, 2, 1> options;
+  ControllerOptions<double, 2, 1> options(0.0);
   options.u_min = {-0.01};
   options.u_max = {0.01};
   options.x_min = {-5.0, -3.0};
@@ -97,7 +102,7 @@ TEST_F(RecedingControllerTest, LimitsTheCommandAndFlagsOutOfDistribution) {
 }
 
 TEST_F(RecedingControllerTest, BeyondTheHorizonPolicies) {
-  ControllerOptions<double, 2, 1> options;
+  ControllerOptions<double, 2, 1> options(0.0);
   options.beyond_horizon = BeyondHorizon::kHoldEnd;
   RecedingController<TManoPlanner<Model, double>> hold(planner_, options);
   hold.SetReference({0.5}, 0.0);
@@ -109,7 +114,7 @@ TEST_F(RecedingControllerTest, BeyondTheHorizonPolicies) {
   EXPECT_EQ(hold.Command(3.4, &u), kStatusBeyondHorizon);
   EXPECT_EQ(u[0], u_end[0]);
 
-  RecedingController<TManoPlanner<Model, double>> recede(planner_);
+  RecedingController<TManoPlanner<Model, double>> recede(planner_, NoHold());
   recede.SetReference({0.5}, 0.0);
   recede.Observe({1.0, -0.2}, 0.0);
   EXPECT_EQ(recede.Command(3.4, &u), kStatusBeyondHorizon | kStatusReplanned);
@@ -122,8 +127,7 @@ TEST_F(RecedingControllerTest, BeyondTheHorizonPolicies) {
 }
 
 TEST_F(RecedingControllerTest, HoldEvaluatesThePlanAtTheMiddleOfTheHold) {
-  ControllerOptions<double, 2, 1> options;
-  options.hold = 1e-3;
+  ControllerOptions<double, 2, 1> options(1e-3);
   RecedingController<TManoPlanner<Model, double>> c(planner_, options);
   c.SetReference({0.5}, 0.0);
   c.Observe({1.0, -0.2}, 0.0);
@@ -152,7 +156,7 @@ struct BrokenPlanner {
 // Oracle: the planner itself. With a plant that followed the old plan exactly (x_m = x_h'(t_m))
 // the rebased origin is the old plan's own prediction at t.
 TEST_F(RecedingControllerTest, RebasesALateObservationByThePreviousPlan) {
-  ControllerOptions<double, 2, 1> options;
+  ControllerOptions<double, 2, 1> options(0.0);
   options.rebase_late_observations = true;
   RecedingController<TManoPlanner<Model, double>> c(planner_, options);
   c.SetReference({0.5}, 0.0);
@@ -180,7 +184,7 @@ TEST_F(RecedingControllerTest, RebasesALateObservationByThePreviousPlan) {
 }
 
 TEST_F(RecedingControllerTest, LateFirstObservationStartsItsPlanAtTheCommand) {
-  ControllerOptions<double, 2, 1> options;
+  ControllerOptions<double, 2, 1> options(0.0);
   options.rebase_late_observations = true;
   RecedingController<TManoPlanner<Model, double>> c(planner_, options);
   c.SetReference({0.5}, 0.0);
@@ -192,7 +196,7 @@ TEST_F(RecedingControllerTest, LateFirstObservationStartsItsPlanAtTheCommand) {
 }
 
 TEST_F(RecedingControllerTest, WithoutRebasingALateObservationIsPlayedFromItsStamp) {
-  ControllerOptions<double, 2, 1> options;
+  ControllerOptions<double, 2, 1> options(0.0);
   EXPECT_FALSE(options.rebase_late_observations);  // the default
   options.rebase_late_observations = false;
   RecedingController<TManoPlanner<Model, double>> c(planner_, options);
@@ -228,8 +232,7 @@ std::array<double, 2> PlantAfterHold(const std::array<double, 2>& x0, double u, 
 }
 
 TEST_F(RecedingControllerTest, ClampedCommandReplansFromThePlantModel) {
-  ControllerOptions<double, 2, 1> options;
-  options.hold = 1e-3;
+  ControllerOptions<double, 2, 1> options(1e-3);
   options.u_min = {-0.05};
   options.u_max = {0.05};
   EXPECT_TRUE(options.replan_when_saturated);  // the default
@@ -263,8 +266,7 @@ TEST_F(RecedingControllerTest, ClampedCommandReplansFromThePlantModel) {
 }
 
 TEST_F(RecedingControllerTest, WithoutAPlantModelAClampedCommandIsOnlyClamped) {
-  ControllerOptions<double, 2, 1> options;
-  options.hold = 1e-3;
+  ControllerOptions<double, 2, 1> options(1e-3);
   options.u_min = {-0.05};
   options.u_max = {0.05};
   options.replan_when_saturated = true;  // no model: nothing to re-plan with
@@ -284,7 +286,7 @@ TEST_F(RecedingControllerTest, WithoutAPlantModelAClampedCommandIsOnlyClamped) {
 }
 
 TEST(RecedingControllerGuardTest, NonFinitePlanGivesTheFallback) {
-  ControllerOptions<float, 2, 1> options;
+  ControllerOptions<float, 2, 1> options(0.0f);
   options.fallback = {0.25f};
   RecedingController<BrokenPlanner> c(BrokenPlanner{}, options);
   c.SetReference({0.0f}, 0.0f);
@@ -293,6 +295,45 @@ TEST(RecedingControllerGuardTest, NonFinitePlanGivesTheFallback) {
   EXPECT_EQ(c.Command(0.5f, &u), kStatusFallback);
   EXPECT_EQ(u[0], 0.25f);
   EXPECT_EQ(c.Command(-1.0f, &u), kStatusFallback | kStatusTimeReversed);
+}
+
+// The controller interface (hion/controller.h): the controller models it, and the trait rejects
+// what does not.
+struct MissingPredict : ControllerTypes<double, 2, 1, 1> {
+  std::uint32_t Observe(const State&, double) { return 0; }
+  std::uint32_t SetReference(const Reference&, double) { return 0; }
+  std::uint32_t Command(double, Control*) { return 0; }
+};
+struct BoolObserve : MissingPredict {
+  bool Observe(const State&, double) { return true; }
+  std::uint32_t Predict(double, State*, Control*) { return 0; }
+};
+struct VectorState : MissingPredict {
+  using State = std::vector<double>;
+  std::uint32_t Predict(double, State*, Control*) { return 0; }
+};
+struct Complete : MissingPredict {
+  std::uint32_t Predict(double, State*, Control*) { return 0; }
+};
+static_assert(IsController<RecedingController<TManoPlanner<Model, double>>>::value);
+static_assert(IsController<RecedingController<BrokenPlanner, VanDerPol>>::value);
+static_assert(IsController<Complete>::value);
+static_assert(!IsController<MissingPredict>::value);
+static_assert(!IsController<BoolObserve>::value);
+static_assert(!IsController<VectorState>::value);
+static_assert(!IsController<BrokenPlanner>::value);
+static_assert(!HasPredictCostate<RecedingController<BrokenPlanner>>::value);
+// The hold has no silent default (see ControllerOptions::hold).
+static_assert(!std::is_default_constructible_v<ControllerOptions<float, 2, 1>>);
+static_assert(!std::is_convertible_v<float, ControllerOptions<float, 2, 1>>);
+
+TEST(ControllerOptionsTest, TheConstructorSetsTheHoldAndNoLimits) {
+  const ControllerOptions<float, 2, 1> options(1e-3f);
+  EXPECT_EQ(options.hold, 1e-3f);
+  EXPECT_EQ(options.u_max[0], std::numeric_limits<float>::infinity());
+  EXPECT_EQ(options.x_min[1], -std::numeric_limits<float>::infinity());
+  EXPECT_TRUE(options.replan_when_saturated);
+  EXPECT_FALSE(options.rebase_late_observations);
 }
 
 }  // namespace

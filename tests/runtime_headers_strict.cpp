@@ -3,7 +3,10 @@
 #include "hion/cost.h"
 #include "hion/initialization.h"
 #include "hion/mlp.h"
+#include "hion/controller.h"
+#include "hion/finite.h"
 #include "hion/receding_controller.h"
+#include "hion/rk4.h"
 #include "hion/scalar.h"
 #include "hion/system.h"
 #include "hion/systems/damped_pendulum.h"
@@ -11,6 +14,7 @@
 #include "hion/systems/van_der_pol.h"
 #include "hion/taylor.h"
 #include "hion/tmano.h"
+#include "hion/tmano_planner.h"
 #ifdef HION_STRICT_WITH_CERES
 #include "hion/hamiltonian.h"
 #endif
@@ -27,7 +31,10 @@ T Exercise(const T* params) {
   const hion::Taylor<T, 4> t = hion::Taylor<T, 4>::Variable(T(0.5));
   sum += (tanh(t) + exp(t) / (t + T(2)) + log(t) + sin(t) * cos(t) + pow(t, 3))[4];
   const hion::TManoPlanner<Model, T> planner(&model, params, T(2.5));
-  hion::RecedingController<hion::TManoPlanner<Model, T>> controller(planner);
+  hion::ControllerOptions<T, System::kStates, System::kControls> options(T(1e-3));
+  options.u_max.fill(T(0.1));
+  hion::RecedingController<hion::TManoPlanner<Model, T>, System> controller(planner, System{},
+                                                                           options);
   controller.SetReference({T(0)}, T(0));
   controller.Observe({T(1), T(0)}, T(0));
   std::array<T, 1> u;

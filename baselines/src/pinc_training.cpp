@@ -16,6 +16,7 @@
 
 #include "hion/baselines/pinc.h"
 #include "hion/initialization.h"
+#include "hion/rk4.h"
 #include "hion/train/collocation.h"
 #include "hion/train/systems.h"
 
@@ -183,20 +184,8 @@ StateVector<double, System::kStates> IntegrateWindow(const System& system,
                                                      StateVector<double, System::kStates> x,
                                                      const ControlVector<double, System::kControls>& u,
                                                      double window, int steps) {
-  constexpr int N = System::kStates;
   const double h = window / steps;
-  for (int s = 0; s < steps; ++s) {
-    const double t = s * h;
-    const auto k1 = system.Dynamics(t, x, u);
-    StateVector<double, N> y;
-    for (int i = 0; i < N; ++i) y[i] = x[i] + 0.5 * h * k1[i];
-    const auto k2 = system.Dynamics(t + 0.5 * h, y, u);
-    for (int i = 0; i < N; ++i) y[i] = x[i] + 0.5 * h * k2[i];
-    const auto k3 = system.Dynamics(t + 0.5 * h, y, u);
-    for (int i = 0; i < N; ++i) y[i] = x[i] + h * k3[i];
-    const auto k4 = system.Dynamics(t + h, y, u);
-    for (int i = 0; i < N; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-  }
+  for (int s = 0; s < steps; ++s) x = Rk4Step(system, u, s * h, h, x);
   return x;
 }
 

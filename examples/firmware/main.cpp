@@ -53,8 +53,8 @@ constexpr firmware::ReferenceStep kSchedule[] = {{0, 0.0f}, {5000, -0.5f}, {1000
 int main() {
   const double x0[2] = {1.0, 0.0};
   firmware::SimulatedBoard<HardwareTick> board(x0, kSchedule, 4);
-  hion::ControllerOptions<float, 2, 1> options;
-  options.hold = 1e-3f;  // the actuator holds each command for one tick
+  const hion::ControllerOptions<float, 2, 1> options(1e-3f);  // the actuator holds each command
+                                                              // for one tick (1 ms)
   hion::RecedingController<vdp_compare::Model> controller(vdp_compare::Model{}, options);
   firmware::LoopConfig config;
   config.sample_ticks = HION_SAMPLE_TICKS;

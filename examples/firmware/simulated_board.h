@@ -6,9 +6,11 @@
 #ifndef HION_EXAMPLES_FIRMWARE_SIMULATED_BOARD_H_
 #define HION_EXAMPLES_FIRMWARE_SIMULATED_BOARD_H_
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
+#include "hion/rk4.h"
 #include "hion/systems/van_der_pol.h"
 
 namespace firmware {
@@ -65,32 +67,23 @@ class SimulatedBoard {
   double tracking() const { return tracking_; }
 
  private:
-  // One tick of the plant: x' = f(x, u) and J' = (x0 - r)^2 + x1^2 / 10, RK4.
+  // One tick of the plant: x' = f(x, u), J' = (x0 - r)^2 + x1^2 / 10 and the tracking
+  // integrand (x0 - r)^2, RK4 (hion/rk4.h) on (x0, x1, J, tracking).
   void Step() {
     const int substeps = 10;
     const double h = 1e-3 / substeps;
-    for (int s = 0; s < substeps; ++s) {
-      double k[4][4];  // x0, x1, cost, tracking
-      double y[2] = {x_[0], x_[1]};
-      for (int stage = 0; stage < 4; ++stage) {
-        if (stage > 0) {
-          const double a = stage == 3 ? h : 0.5 * h;
-          y[0] = x_[0] + a * k[stage - 1][0];
-          y[1] = x_[1] + a * k[stage - 1][1];
-        }
-        const auto f = plant_.Dynamics(0.0, hion::StateVector<double, 2>{y[0], y[1]},
-                                       hion::ControlVector<double, 1>{u_});
-        const double e = y[0] - reference_;
-        k[stage][0] = f[0];
-        k[stage][1] = f[1];
-        k[stage][2] = e * e + 0.1 * y[1] * y[1];
-        k[stage][3] = e * e;
-      }
-      x_[0] += h / 6 * (k[0][0] + 2 * k[1][0] + 2 * k[2][0] + k[3][0]);
-      x_[1] += h / 6 * (k[0][1] + 2 * k[1][1] + 2 * k[2][1] + k[3][1]);
-      cost_ += h / 6 * (k[0][2] + 2 * k[1][2] + 2 * k[2][2] + k[3][2]);
-      tracking_ += h / 6 * (k[0][3] + 2 * k[1][3] + 2 * k[2][3] + k[3][3]);
-    }
+    const auto f = [&](double t, const std::array<double, 4>& y) {
+      const auto dx = plant_.Dynamics(t, hion::StateVector<double, 2>{y[0], y[1]},
+                                      hion::ControlVector<double, 1>{u_});
+      const double e = y[0] - reference_;
+      return std::array<double, 4>{dx[0], dx[1], e * e + 0.1 * y[1] * y[1], e * e};
+    };
+    std::array<double, 4> y{x_[0], x_[1], cost_, tracking_};
+    for (int s = 0; s < substeps; ++s) y = hion::Rk4Step(f, 0.0, h, y);  // time-invariant
+    x_[0] = y[0];
+    x_[1] = y[1];
+    cost_ = y[2];
+    tracking_ = y[3];
   }
 
   hion::VanDerPol plant_{};

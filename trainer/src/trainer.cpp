@@ -15,6 +15,7 @@
 #include <ceres/ceres.h>
 
 #include "hion/cost.h"
+#include "hion/finite.h"
 #include "hion/initialization.h"
 #include "hion/tmano.h"
 #include "hion/train/collocation.h"
@@ -56,10 +57,6 @@ ResidualReport GroupReport(const S& setup, double horizon,
   auto rms = [n](double sum, int size) { return size > 0 ? std::sqrt(sum / (n * size)) : 0.0; };
   return {rms(sums[2], L::kTerminalState), rms(sums[0], L::kCostate),
           rms(sums[3], L::kTerminalCostate), rms(sums[1], L::kStationarity)};
-}
-
-bool AllFinite(const std::vector<double>& v) {
-  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
 /// Reports progress after every Ceres iteration and remembers LM's trust-region radius.

@@ -5,8 +5,8 @@
 // a new observation restarts it; a reference change before the next observation re-plans from
 // the predicted state (x_o := x_h(t̂), t̂ := 0), as in paper §4.4.
 //
-// The controller is templated on a Planner, so it runs the template T-mano model (TManoPlanner
-// below) and a generated header alike. A Planner provides
+// The controller is templated on a Planner, so it runs a generated header and the template
+// T-mano model (TManoPlanner, hion/tmano_planner.h) alike. A Planner provides
 //
 //   using Scalar;                         float or double
 //   static constexpr int kStates, kControls, kReferenced;
@@ -14,6 +14,8 @@
 //   void Plan(Scalar t_hat, const std::array<Scalar, kStates>& x_o,
 //             const std::array<Scalar, kReferenced>& x_r,
 //             std::array<Scalar, kStates>* x_h, std::array<Scalar, kControls>* u_h) const;
+//
+// RecedingController models the controller interface of hion/controller.h.
 //
 // Guards, reported as Status flags (no exceptions): non-finite observations and references are
 // rejected and the last valid plan continues; a non-finite plan never reaches the actuator (a
@@ -27,7 +29,8 @@
 // plant over one hold (one RK4 step), so while the actuator saturates the controller re-plans
 // every tick from its own prediction, and the plan is played as usual once it fits the limits.
 //
-// Header-only, no heap, no exceptions, no RTTI.
+// Header-only, no heap, no exceptions, no RTTI, and no Eigen: firmware that runs a generated
+// header needs nothing else (ctest -R firmware_without_eigen checks it).
 #ifndef HION_RECEDING_CONTROLLER_H_
 #define HION_RECEDING_CONTROLLER_H_
 
@@ -37,24 +40,11 @@
 #include <limits>
 #include <type_traits>
 
-#include "hion/tmano.h"
+#include "hion/controller.h"
+#include "hion/finite.h"
+#include "hion/rk4.h"
 
 namespace hion {
-
-/// Bit flags describing what a controller call did. Several may be set at once.
-enum ControllerStatus : std::uint32_t {
-  kStatusOk = 0,
-  kStatusNoPlan = 1u << 0,             ///< no valid observation yet: fallback command
-  kStatusRejectedObservation = 1u << 1,  ///< non-finite observation ignored
-  kStatusRejectedReference = 1u << 2,    ///< non-finite reference ignored
-  kStatusBeyondHorizon = 1u << 3,        ///< t̂ > t_f: the BeyondHorizon policy applied
-  kStatusSaturated = 1u << 4,            ///< command clamped to the actuator limits
-  kStatusFallback = 1u << 5,             ///< the plan was not finite: fallback command
-  kStatusOutOfDistribution = 1u << 6,    ///< observation outside the training box (still used)
-  kStatusTimeReversed = 1u << 7,         ///< t earlier than the last observation: t̂ = 0 used
-  kStatusReplanned = 1u << 8,            ///< the plan restarted from its own prediction
-  kStatusLateObservation = 1u << 9,      ///< an observation older than now re-based to now
-};
 
 /// What to do when no observation has arrived by the end of the plan (t̂ > t_f).
 enum class BeyondHorizon {
@@ -75,8 +65,11 @@ struct ControllerOptions {
   /// How long the actuator holds each command (the firmware tick), or 0. With a hold h, the
   /// command at t is the plan at t + h/2: the midpoint rule, so that the held command moves the
   /// plant as the plan's own varying u_h would to O(h^3) per tick instead of O(h^2) — which
-  /// matters right after an observation, where the optimal u_h changes fast.
-  Scalar hold = Scalar(0);
+  /// matters right after an observation, where the optimal u_h changes fast. No default (the
+  /// constructor takes it): the controller cannot know the loop's tick, and a silent 0 in a
+  /// loop that holds each command for a tick costs J +78% on the comparison scenario at
+  /// Δ = 2.5 s. 0 is for a command applied only at the instant it is asked for.
+  Scalar hold;
   /// An observation stamped earlier than the first command after it (a sensor or bus delay d)
   /// is re-based to that command's time t: the state there is predicted as
   /// x_o + x_h'(t) − x_h'(t_o), with x_h' the plan that drove the plant meanwhile, and the new
@@ -94,7 +87,8 @@ struct ControllerOptions {
   /// the comparison scenario with |u| <= 40: J x147, examples/experiments/FAULTS.md). On by
   /// default; without a plant model or finite limits it does nothing.
   bool replan_when_saturated = true;
-  ControllerOptions() {
+  /// The hold in seconds (see `hold`); no actuator limits, no training box.
+  explicit ControllerOptions(Scalar hold_seconds) : hold(hold_seconds) {
     u_min.fill(-std::numeric_limits<Scalar>::infinity());
     u_max.fill(std::numeric_limits<Scalar>::infinity());
     x_min.fill(-std::numeric_limits<Scalar>::infinity());
@@ -108,22 +102,34 @@ struct NoPlantModel {};
 /// Receding-horizon control with a Hion planner (see file comment). PlantModel: a system (see
 /// hion/system.h) used to predict the plant under clamped commands, or NoPlantModel.
 template <class Planner, class PlantModel = NoPlantModel>
-class RecedingController {
+class RecedingController
+    : public ControllerTypes<typename Planner::Scalar, Planner::kStates, Planner::kControls,
+                             Planner::kReferenced> {
+  using Types = ControllerTypes<typename Planner::Scalar, Planner::kStates, Planner::kControls,
+                                Planner::kReferenced>;
+
  public:
-  using Scalar = typename Planner::Scalar;
-  static constexpr int kStates = Planner::kStates;
-  static constexpr int kControls = Planner::kControls;
-  static constexpr int kReferenced = Planner::kReferenced;
-  using State = std::array<Scalar, kStates>;
-  using Control = std::array<Scalar, kControls>;
-  using Reference = std::array<Scalar, kReferenced>;
+  using typename Types::Scalar;
+  using typename Types::State;
+  using typename Types::Control;
+  using typename Types::Reference;
+  using Types::kStates;
+  using Types::kControls;
   using Options = ControllerOptions<Scalar, kStates, kControls>;
 
-  explicit RecedingController(const Planner& planner, const Options& options = Options())
-      : planner_(planner), options_(options) {}
+  RecedingController(const Planner& planner, const Options& options)
+      : planner_(planner), options_(options) {
+    static_assert(IsController<RecedingController>::value,
+                  "not a controller of hion/controller.h (its aliases; Observe, "
+                  "SetReference, Command, Predict)");
+  }
   /// With a plant model for ControllerOptions::replan_when_saturated.
   RecedingController(const Planner& planner, const PlantModel& plant, const Options& options)
-      : planner_(planner), plant_(plant), options_(options) {}
+      : planner_(planner), plant_(plant), options_(options) {
+    static_assert(IsController<RecedingController>::value,
+                  "not a controller of hion/controller.h (its aliases; Observe, "
+                  "SetReference, Command, Predict)");
+  }
 
   /// A measured state at time t: the plan restarts from it.
   std::uint32_t Observe(const State& x, Scalar t) {
@@ -248,24 +254,13 @@ class RecedingController {
       State x;
       Control unused;
       planner_.Plan(t - t_o_ > Scalar(0) ? t - t_o_ : Scalar(0), x_o_, x_r_, &x, &unused);
-      const auto f = [&](const State& s) { return plant_.Dynamics(t, s, u); };
-      const State k1 = f(x);
-      const State k2 = f(Axpy(x, h / Scalar(2), k1));
-      const State k3 = f(Axpy(x, h / Scalar(2), k2));
-      const State k4 = f(Axpy(x, h, k3));
-      for (int i = 0; i < kStates; ++i) x[i] += h / Scalar(6) * (k1[i] + Scalar(2) * (k2[i] + k3[i]) + k4[i]);
+      x = Rk4Step(plant_, u, t, h, x);
       if (!AllFinite(x)) return kStatusOk;
       x_o_ = x;
       t_o_ = t + h;
       saturation_replan_ = true;
       return kStatusReplanned;
     }
-  }
-
-  static State Axpy(const State& x, Scalar a, const State& k) {
-    State y;
-    for (int i = 0; i < kStates; ++i) y[i] = x[i] + a * k[i];
-    return y;
   }
 
   /// The first call at time t after an observation stamped t_o < t re-bases it to t (see
@@ -292,13 +287,6 @@ class RecedingController {
     return kStatusLateObservation;
   }
 
-  template <class A>
-  static bool AllFinite(const A& a) {
-    for (const auto& v : a)
-      if (!std::isfinite(v)) return false;
-    return true;
-  }
-
   Planner planner_;
   PlantModel plant_{};
   Options options_;
@@ -312,33 +300,6 @@ class RecedingController {
   Scalar previous_t_o_ = Scalar(0);
   bool has_previous_ = false;
   bool saturation_replan_ = false;  ///< the plan under way was started by a clamped command
-};
-
-/// A Planner over the template T-mano model and a flat weights array (not owned).
-template <class Model, class S>
-class TManoPlanner {
- public:
-  using Scalar = S;
-  static constexpr int kStates = Model::kStates;
-  static constexpr int kControls = Model::kControls;
-  static constexpr int kReferenced = Model::kReferenced;
-
-  TManoPlanner(const Model* model, const Scalar* params, Scalar horizon)
-      : model_(model), params_(params), horizon_(horizon) {}
-
-  Scalar Horizon() const { return horizon_; }
-  void Plan(Scalar t_hat, const std::array<Scalar, kStates>& x_o,
-            const std::array<Scalar, kReferenced>& x_r, std::array<Scalar, kStates>* x_h,
-            std::array<Scalar, kControls>* u_h) const {
-    const auto p = model_->template Evaluate<Model::kOrder, false>(params_, t_hat, x_o, x_r);
-    *x_h = p.State();
-    *u_h = p.Control();
-  }
-
- private:
-  const Model* model_;
-  const Scalar* params_;
-  Scalar horizon_;
 };
 
 }  // namespace hion

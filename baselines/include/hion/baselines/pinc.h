@@ -53,8 +53,9 @@
 
 #include <ceres/ceres.h>
 
+#include "hion/controller.h"
+#include "hion/finite.h"
 #include "hion/mlp.h"
-#include "hion/receding_controller.h"
 #include "hion/system.h"
 #include "hion/taylor.h"
 #include "hion/train/mlp_reverse.h"
@@ -408,20 +409,21 @@ struct PincSolveStats {
 
 /// PINC's MPC on a trained PincModel: `Moves` zero-order-hold moves of length T_s over a horizon
 /// of Moves T_s (see file comment). Cost is a QuadraticCost (its weights define the
-/// least-squares residuals). Interface of hion::sim::SimulateLoop / hion::RecedingController;
-/// observations may come at any times (each one re-solves).
+/// least-squares residuals). A controller of hion/controller.h; observations may come at any
+/// times (each one re-solves).
 template <class System, class Cost, int Moves = 5>
-class PincMpc {
+class PincMpc : public ControllerTypes<double, System::kStates, System::kControls, Cost::kReferenced> {
+  using Types = ControllerTypes<double, System::kStates, System::kControls, Cost::kReferenced>;
+
  public:
-  using Scalar = double;
-  static constexpr int kStates = System::kStates;
-  static constexpr int kControls = System::kControls;
-  static constexpr int kReferenced = Cost::kReferenced;
+  using typename Types::State;
+  using typename Types::Control;
+  using typename Types::Reference;
+  using Types::kStates;
+  using Types::kControls;
+  using Types::kReferenced;
   static constexpr int kMoves = Moves;
   static constexpr int kNodes = 4;  ///< Gauss–Legendre nodes per window
-  using State = std::array<double, kStates>;
-  using Control = std::array<double, kControls>;
-  using Reference = std::array<double, kReferenced>;
   using Network = PincNetwork<kStates, kControls>;
 
   /// `model` must be trained for System (CheckPincModel()); otherwise valid() is false and
@@ -442,6 +444,9 @@ class PincMpc {
     for (int k = 0; k < Moves; ++k)
       for (int c = 0; c < kControls; ++c)
         moves_[k * kControls + c] = std::clamp(fallback_[c], u_min_[c], u_max_[c]);
+    static_assert(IsController<PincMpc>::value,
+                  "not a controller of hion/controller.h (its aliases; Observe, "
+                  "SetReference, Command, Predict)");
   }
 
   bool valid() const { return valid_; }
@@ -640,13 +645,6 @@ class PincMpc {
       *error = "PincMpcOptions: terminal_weight must be >= 0 and max_iterations >= 1";
       return false;
     }
-    return true;
-  }
-
-  template <class A>
-  static bool AllFinite(const A& a) {
-    for (const auto& v : a)
-      if (!std::isfinite(v)) return false;
     return true;
   }
 

@@ -46,7 +46,8 @@
 #include <utility>
 #include <vector>
 
-#include "hion/receding_controller.h"  // hion::ControllerStatus
+#include "hion/controller.h"
+#include "hion/finite.h"
 #include "hion/system.h"
 #include "hion/train/direct_transcription.h"  // train::internal::IntegrateInterval (RK4)
 
@@ -174,11 +175,9 @@ struct ZeroOrderHoldPlan {
   bool AllFinite() const {
     if (nodes.size() != moves.size() + 1 || moves.empty()) return false;
     for (const State& x : nodes)
-      for (double v : x)
-        if (!std::isfinite(v)) return false;
+      if (!hion::AllFinite(x)) return false;
     for (const Control& u : moves)
-      for (double v : u)
-        if (!std::isfinite(v)) return false;
+      if (!hion::AllFinite(u)) return false;
     return true;
   }
 };
@@ -196,20 +195,18 @@ namespace internal {
 /// predicted_cost, constraint_violation and last_update; the loop times the call and fills the
 /// rest.
 template <class Derived, int N, int M, int R>
-class RecedingBaseline {
+class RecedingBaseline : public ControllerTypes<double, N, M, R> {
+  using Types = ControllerTypes<double, N, M, R>;
+
  public:
-  using Scalar = double;
-  static constexpr int kStates = N;
-  static constexpr int kControls = M;
-  static constexpr int kReferenced = R;
-  using State = StateVector<double, N>;
-  using Control = ControlVector<double, M>;
-  using Reference = ReferenceVector<double, R>;
+  using typename Types::State;
+  using typename Types::Control;
+  using typename Types::Reference;
   using Plan = ZeroOrderHoldPlan<N, M>;
 
   /// A measured state at time t: the next Command/Predict solves from it.
   std::uint32_t Observe(const State& x, double t) {
-    if (!Finite(x) || !std::isfinite(t)) return kStatusRejectedObservation;
+    if (!AllFinite(x) || !std::isfinite(t)) return kStatusRejectedObservation;
     SetPending(x, t, SolveReason::kObservation);
     has_observation_ = true;
     return kStatusOk;
@@ -218,7 +215,7 @@ class RecedingBaseline {
   /// A new reference at time t. With a plan under way and x_r changed, the next Command/Predict
   /// solves from the plan's predicted state at t (flagged kStatusReplanned).
   std::uint32_t SetReference(const Reference& x_r, double t) {
-    if (!Finite(x_r) || !std::isfinite(t)) return kStatusRejectedReference;
+    if (!AllFinite(x_r) || !std::isfinite(t)) return kStatusRejectedReference;
     std::uint32_t status = kStatusOk;
     if (has_reference_ && x_r != x_r_) {
       // A problem recorded earlier than t is solved against the reference it was recorded with;
@@ -236,7 +233,7 @@ class RecedingBaseline {
         } else {
           status |= Playback(t, &x, &u);
         }
-        if (Finite(x)) {
+        if (AllFinite(x)) {
           SetPending(x, t, SolveReason::kReferenceChange);
           status |= kStatusReplanned;
         }
@@ -265,17 +262,15 @@ class RecedingBaseline {
   const Reference& reference() const { return x_r_; }
 
  protected:
-  RecedingBaseline() = default;
+  RecedingBaseline() {
+    static_assert(IsController<Derived>::value,
+                  "not a controller of hion/controller.h (its aliases; Observe, "
+                  "SetReference, Command, Predict)");
+  }
 
  private:
   Derived& derived() { return static_cast<Derived&>(*this); }
 
-  template <class A>
-  static bool Finite(const A& a) {
-    for (double v : a)
-      if (!std::isfinite(v)) return false;
-    return true;
-  }
   static bool SameTime(double a, double b) {
     return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(a));
   }

@@ -3,9 +3,8 @@
 // SimulateLoop is a template and runs any controller type directly; hion-sim chooses the
 // controller from a scenario file at run time, so it needs one type for all of them. That type is
 // AnyController<N, M, R>: double in, double out, virtual calls (a few ns against the µs–ms a
-// controller call costs). ControllerAdapter<C> wraps any controller with the RecedingController
-// interface (Scalar, kStates, Observe, SetReference, Command, Predict, and optionally
-// PredictCostate) into it, converting between double and C::Scalar.
+// controller call costs). ControllerAdapter<C> wraps any controller (hion/controller.h, and
+// optionally PredictCostate) into it, converting between double and C::Scalar.
 //
 // Host only (virtual functions, heap at construction).
 #ifndef HION_SIM_ANY_CONTROLLER_H_
@@ -16,23 +15,26 @@
 #include <limits>
 #include <utility>
 
+#include "hion/controller.h"
 #include "hion/sim/closed_loop.h"
 
 namespace hion::sim {
 
 /// A controller behind a virtual interface, in double. See the file comment.
 template <int N, int M, int R>
-class AnyController {
- public:
-  using Scalar = double;
-  static constexpr int kStates = N;
-  static constexpr int kControls = M;
-  static constexpr int kReferenced = R;
-  using State = std::array<double, N>;
-  using Control = std::array<double, M>;
-  using Reference = std::array<double, R>;
+class AnyController : public ControllerTypes<double, N, M, R> {
+  using Types = ControllerTypes<double, N, M, R>;
 
-  virtual ~AnyController() = default;
+ public:
+  using typename Types::Control;
+  using typename Types::Reference;
+  using typename Types::State;
+
+  virtual ~AnyController() {
+    static_assert(IsController<AnyController>::value,
+                  "not a controller of hion/controller.h (its aliases; Observe, "
+                  "SetReference, Command, Predict)");
+  }
 
   /// A measured state at time t (RecedingController::Observe).
   virtual std::uint32_t Observe(const State& x, double t) = 0;
@@ -61,7 +63,11 @@ class ControllerAdapter final
   using typename Base::State;
 
   template <class... Args>
-  explicit ControllerAdapter(Args&&... args) : controller_(std::forward<Args>(args)...) {}
+  explicit ControllerAdapter(Args&&... args) : controller_(std::forward<Args>(args)...) {
+    static_assert(IsController<C>::value,
+                  "not a controller of hion/controller.h (its aliases; Observe, "
+                  "SetReference, Command, Predict)");
+  }
 
   C& controller() { return controller_; }
 

@@ -24,6 +24,8 @@
 #include <utility>
 #include <vector>
 
+#include "hion/controller.h"
+#include "hion/rk4.h"
 #include "hion/system.h"
 
 namespace hion::sim {
@@ -81,19 +83,7 @@ struct LoopResult {
   double compute_seconds = 0.0;     ///< Σ of LoopSample::compute_seconds over the trace
 };
 
-/// True when `Controller` has `PredictCostate(Scalar t, std::array<Scalar, kStates>* costate)`:
-/// SimulateLoop then records the co-state estimate at every tick.
-template <class Controller, class = void>
-struct HasPredictCostate : std::false_type {};
-template <class Controller>
-struct HasPredictCostate<
-    Controller, std::void_t<decltype(std::declval<Controller&>().PredictCostate(
-                    std::declval<typename Controller::Scalar>(),
-                    static_cast<std::array<typename Controller::Scalar, Controller::kStates>*>(
-                        nullptr)))>> : std::true_type {};
-
-/// Runs `controller` (a RecedingController or anything with the same Observe, SetReference,
-/// Command and Predict) on `plant` from x0. `cost` is the Lagrangian L(t, x, x_r, u) whose
+/// Runs `controller` (any model of hion/controller.h) on `plant` from x0. `cost` is the Lagrangian L(t, x, x_r, u) whose
 /// integral is reported; `observe` may alter what the controller sees (noise, dropouts) and
 /// returns false to drop an observation. Controllers that also have PredictCostate (see
 /// HasPredictCostate) get their co-state recorded.
@@ -102,6 +92,9 @@ LoopResult<System::kStates, System::kControls, Cost::kReferenced> SimulateLoop(
     const System& plant, const Cost& cost, Controller& controller,
     const std::array<double, System::kStates>& x0, const LoopOptions<Cost::kReferenced>& options,
     std::function<bool(double t, std::array<double, System::kStates>* measured)> observe = {}) {
+  static_assert(IsController<Controller>::value,
+                "not a controller of hion/controller.h (its aliases; Observe, "
+                "SetReference, Command, Predict)");
   constexpr int N = System::kStates, M = System::kControls, R = Cost::kReferenced;
   using Scalar = typename Controller::Scalar;
   LoopResult<N, M, R> out;
@@ -155,7 +148,7 @@ LoopResult<System::kStates, System::kControls, Cost::kReferenced> SimulateLoop(
       for (int i = 0; i < N; ++i) s.costate[i] = static_cast<double>(costate[i]);
     }
     s.x_r = x_r;
-    s.replanned = (s.status & (1u << 8)) != 0;  // kStatusReplanned
+    s.replanned = (s.status & kStatusReplanned) != 0;
     for (int c = 0; c < M; ++c) {
       if (!std::isfinite(s.u[c])) out.finite = false;
       out.max_abs_u = std::max(out.max_abs_u, std::abs(s.u[c]));
@@ -166,29 +159,28 @@ LoopResult<System::kStates, System::kControls, Cost::kReferenced> SimulateLoop(
     out.trace.push_back(s);
     if (k == ticks) break;
 
-    // Plant over [t, t + tick) with the command held; J and the tracking integral ride along.
+    // Plant over [t, t + tick) with the command held; J and the tracking integral ride along
+    // as two more states (x, J, ∫ e²).
     const ControlVector<double, M> u = s.u;
-    auto deriv = [&](double tt, const std::array<double, N>& xx, double* dj, double* de) {
-      *dj = cost(tt, xx, x_r, u);
+    const auto deriv = [&](double tt, const std::array<double, N + 2>& y) {
+      std::array<double, N> xx;
+      std::copy(y.begin(), y.begin() + N, xx.begin());
+      const std::array<double, N> f = plant.Dynamics(tt, xx, u);
+      std::array<double, N + 2> dy;
+      std::copy(f.begin(), f.end(), dy.begin());
+      dy[N] = cost(tt, xx, x_r, u);
       const double e = xx[cost.referenced[0]] - x_r[0];
-      *de = e * e;
-      return plant.Dynamics(tt, xx, u);
+      dy[N + 1] = e * e;
+      return dy;
     };
-    for (int sub = 0; sub < options.plant_substeps; ++sub) {
-      const double ts = t + sub * h;
-      double j1, j2, j3, j4, e1, e2, e3, e4;
-      const auto k1 = deriv(ts, x, &j1, &e1);
-      std::array<double, N> y;
-      for (int i = 0; i < N; ++i) y[i] = x[i] + 0.5 * h * k1[i];
-      const auto k2 = deriv(ts + 0.5 * h, y, &j2, &e2);
-      for (int i = 0; i < N; ++i) y[i] = x[i] + 0.5 * h * k2[i];
-      const auto k3 = deriv(ts + 0.5 * h, y, &j3, &e3);
-      for (int i = 0; i < N; ++i) y[i] = x[i] + h * k3[i];
-      const auto k4 = deriv(ts + h, y, &j4, &e4);
-      for (int i = 0; i < N; ++i) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-      out.cost += h / 6.0 * (j1 + 2 * j2 + 2 * j3 + j4);
-      out.tracking += h / 6.0 * (e1 + 2 * e2 + 2 * e3 + e4);
-    }
+    std::array<double, N + 2> y;
+    std::copy(x.begin(), x.end(), y.begin());
+    y[N] = out.cost;
+    y[N + 1] = out.tracking;
+    for (int sub = 0; sub < options.plant_substeps; ++sub) y = Rk4Step(deriv, t + sub * h, h, y);
+    std::copy(y.begin(), y.begin() + N, x.begin());
+    out.cost = y[N];
+    out.tracking = y[N + 1];
     for (int i = 0; i < N; ++i)
       if (!std::isfinite(x[i])) out.finite = false;
     if (!out.finite) break;

@@ -223,8 +223,7 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
     saturated = ReadChoice(*v, "controller.saturated_commands", {"clamp", "replan-from-model"});
   f.Finish();
   auto loaded = LoadWeightsFor(context, "controller.weights", weights);
-  typename HionController<Model>::Options options;
-  options.hold = hold == "midpoint" ? context.run.tick : 0.0;
+  typename HionController<Model>::Options options(hold == "midpoint" ? context.run.tick : 0.0);
   options.beyond_horizon = beyond == "hold-end"      ? BeyondHorizon::kHoldEnd
                            : beyond == "extrapolate" ? BeyondHorizon::kExtrapolate
                                                      : BeyondHorizon::kReplanFromPrediction;

@@ -45,6 +45,7 @@
 #include <utility>
 #include <vector>
 
+#include "hion/controller.h"
 #include "hion/sim/closed_loop.h"
 
 namespace hion::sim {
@@ -219,20 +220,27 @@ class FaultySensor {
 
 /// A controller seen through the faults: Observe() takes the sensor's stamp instead of the loop's
 /// time, and Command() goes through the saturating actuator. Everything else is passed on. The
-/// wrapped controller (any with RecedingController's interface) is not owned.
+/// wrapped controller (any model of hion/controller.h) is not owned.
 template <class Controller>
-class FaultInjectingController {
+class FaultInjectingController
+    : public ControllerTypes<typename Controller::Scalar, Controller::kStates,
+                             Controller::kControls, Controller::kReferenced> {
+  using Types = ControllerTypes<typename Controller::Scalar, Controller::kStates,
+                                Controller::kControls, Controller::kReferenced>;
+
  public:
-  using Scalar = typename Controller::Scalar;
-  static constexpr int kStates = Controller::kStates;
-  static constexpr int kControls = Controller::kControls;
-  static constexpr int kReferenced = Controller::kReferenced;
-  using State = std::array<Scalar, kStates>;
-  using Control = std::array<Scalar, kControls>;
-  using Reference = std::array<Scalar, kReferenced>;
+  using typename Types::Scalar;
+  using typename Types::State;
+  using typename Types::Control;
+  using typename Types::Reference;
+  using Types::kStates;
 
   FaultInjectingController(Controller* controller, FaultySensor<kStates>* sensor)
-      : controller_(controller), sensor_(sensor) {}
+      : controller_(controller), sensor_(sensor) {
+    static_assert(IsController<FaultInjectingController>::value,
+                  "not a controller of hion/controller.h (its aliases; Observe, "
+                  "SetReference, Command, Predict)");
+  }
 
   std::uint32_t Observe(const State& x, Scalar /*arrival*/) {
     return controller_->Observe(x, static_cast<Scalar>(sensor_->last_stamp()));

@@ -23,7 +23,9 @@
 #include <utility>
 #include <vector>
 
+#include "hion/controller.h"
 #include "hion/receding_controller.h"
+#include "hion/tmano_planner.h"
 
 namespace hion::sim {
 
@@ -40,19 +42,18 @@ inline std::pair<double, double> TrainingInterval(bool uniform, double a, double
 
 /// RecedingController<TManoPlanner<Model, double>> owning its model and weights, plus co-states.
 template <class Model>
-class HionController {
+class HionController
+    : public ControllerTypes<double, Model::kStates, Model::kControls, Model::kReferenced> {
+  using Types = ControllerTypes<double, Model::kStates, Model::kControls, Model::kReferenced>;
+
  public:
-  using Scalar = double;
+  using typename Types::State;
+  using typename Types::Control;
+  using typename Types::Reference;
   using Planner = TManoPlanner<Model, double>;
   using System = std::decay_t<decltype(std::declval<const Model&>().system())>;
   /// The model's own system is the plant model for ControllerOptions::replan_when_saturated.
   using Receding = RecedingController<Planner, System>;
-  static constexpr int kStates = Model::kStates;
-  static constexpr int kControls = Model::kControls;
-  static constexpr int kReferenced = Model::kReferenced;
-  using State = std::array<double, kStates>;
-  using Control = std::array<double, kControls>;
-  using Reference = std::array<double, kReferenced>;
   using Options = typename Receding::Options;
 
   /// `params`: both generators' weights in T-mano's flat order (train::FlatParams);
@@ -62,7 +63,11 @@ class HionController {
         params_(std::move(params)),
         horizon_(horizon),
         options_(options),
-        controller_(Planner(&model_, params_.data(), horizon_), model_.system(), options_) {}
+        controller_(Planner(&model_, params_.data(), horizon_), model_.system(), options_) {
+    static_assert(IsController<HionController>::value,
+                  "not a controller of hion/controller.h (its aliases; Observe, "
+                  "SetReference, Command, Predict)");
+  }
   HionController(const HionController&) = delete;
   HionController& operator=(const HionController&) = delete;
 

@@ -70,6 +70,8 @@
 #include <ceres/ceres.h>
 
 #include "hion/cost.h"
+#include "hion/finite.h"
+#include "hion/rk4.h"
 #include "hion/scalar.h"
 #include "hion/system.h"
 
@@ -307,30 +309,17 @@ template <class System, class T, class Stage>
 StateVector<T, System::kStates> IntegrateInterval(
     const System& system, double t0, double h, int substeps, StateVector<T, System::kStates> x,
     const ControlVector<T, System::kControls>& u, Stage&& stage) {
-  constexpr int N = System::kStates;
-  using Vec = StateVector<T, N>;
-  const auto axpy = [](const Vec& a, double s, const Vec& b) {
-    Vec out;
-    for (int i = 0; i < N; ++i) out[i] = a[i] + Constant<T>(s) * b[i];
-    return out;
-  };
+  using Vec = StateVector<T, System::kStates>;
   const double dt = h / substeps;
   for (int s = 0; s < substeps; ++s) {
-    const double t = t0 + h * s / substeps;
-    const Vec k1 = system.Dynamics(Constant<T>(t), x, u);
-    stage(dt / 6.0, t, x);
-    const Vec y2 = axpy(x, dt / 2.0, k1);
-    const Vec k2 = system.Dynamics(Constant<T>(t + dt / 2.0), y2, u);
-    stage(dt / 3.0, t + dt / 2.0, y2);
-    const Vec y3 = axpy(x, dt / 2.0, k2);
-    const Vec k3 = system.Dynamics(Constant<T>(t + dt / 2.0), y3, u);
-    stage(dt / 3.0, t + dt / 2.0, y3);
-    const Vec y4 = axpy(x, dt, k3);
-    const Vec k4 = system.Dynamics(Constant<T>(t + dt), y4, u);
-    stage(dt / 6.0, t + dt, y4);
-    for (int i = 0; i < N; ++i) {
-      x[i] += Constant<T>(dt / 6.0) * (k1[i] + Constant<T>(2) * (k2[i] + k3[i]) + k4[i]);
-    }
+    int stage_index = 0;  // Rk4Step evaluates the stages in order; their weights in the step
+    const auto f = [&](double t, const Vec& y) {
+      const Vec k = system.Dynamics(Constant<T>(t), y, u);
+      stage(stage_index == 0 || stage_index == 3 ? dt / 6.0 : dt / 3.0, t, y);
+      ++stage_index;
+      return k;
+    };
+    x = Rk4Step(f, t0 + h * s / substeps, dt, x);
   }
   return x;
 }
@@ -340,14 +329,6 @@ double MaxAbsDifference(const std::array<double, N>& a, const std::array<double,
   double m = 0.0;
   for (std::size_t i = 0; i < N; ++i) m = std::max(m, std::abs(a[i] - b[i]));
   return m;
-}
-
-template <class Array>
-bool AllFinite(const Array& a) {
-  for (double v : a) {
-    if (!std::isfinite(v)) return false;
-  }
-  return true;
 }
 
 /// Linear interpolation of node values at time t (clamped to the grid).
@@ -426,8 +407,8 @@ bool DirectTranscription<System, Cost>::Validate(const State& x_o, const Referen
     return false;
   };
   if (!(std::isfinite(horizon) && horizon > 0.0)) return fail("horizon must be finite and > 0");
-  if (!internal::AllFinite(x_o)) return fail("initial state x_o must be finite");
-  if (!internal::AllFinite(x_r)) return fail("reference x_r must be finite");
+  if (!AllFinite(x_o)) return fail("initial state x_o must be finite");
+  if (!AllFinite(x_r)) return fail("reference x_r must be finite");
   if (o.intervals < 1) return fail("intervals must be >= 1");
   if (o.substeps < 1 || o.evaluation_substeps < 1) return fail("substeps must be >= 1");
   if (!(o.constraint_tolerance > 0.0)) return fail("constraint_tolerance must be > 0");
@@ -456,13 +437,13 @@ bool DirectTranscription<System, Cost>::Validate(const State& x_o, const Referen
                   "co-states (or none)");
     }
     for (const State& x : guess->states) {
-      if (!internal::AllFinite(x)) return fail("guess states must be finite");
+      if (!AllFinite(x)) return fail("guess states must be finite");
     }
     for (const Control& u : guess->controls) {
-      if (!internal::AllFinite(u)) return fail("guess controls must be finite");
+      if (!AllFinite(u)) return fail("guess controls must be finite");
     }
     for (const State& l : guess->costates) {
-      if (!internal::AllFinite(l)) return fail("guess co-states must be finite");
+      if (!AllFinite(l)) return fail("guess co-states must be finite");
     }
     if (!(guess->penalty >= 0.0 && std::isfinite(guess->penalty))) {
       return fail("guess penalty must be finite and >= 0");
