@@ -4,7 +4,7 @@
 //  * IdealNmpc: its plans against DirectTranscription solved cold from the same state (first
 //    plan, warm-started plans, re-solves on a reference change and past the horizon); the
 //    receding-horizon guards; the closed loop of the comparison scenario against the
-//    calculus-of-variations limit of DESIGN.md §3;
+//    calculus-of-variations limit of docs/method.md §3;
 //  * Slmpc: the exact ZOH discretisation against a fine RK4 of the affine model and its cost;
 //    the Jet linearisation against central differences; on the (linear) double integrator, the
 //    plan against DirectTranscription restricted to the same five moves and against a
@@ -112,7 +112,7 @@ double MaxAbsDifference(const std::vector<Control>& a, const std::vector<Control
 }
 
 /// Calculus-of-variations lower limit of ∫ (x_0 − x_r)² + x_1²/10 over reference segments when
-/// the velocity may jump at each step (DESIGN.md §3): Σ e_i² tanh(√10 τ_i)/√10, with e_i the
+/// the velocity may jump at each step (docs/method.md §3): Σ e_i² tanh(√10 τ_i)/√10, with e_i the
 /// step and τ_i the segment's length (free end).
 double CatenaryLimit(const std::vector<std::pair<double, double>>& steps_and_lengths) {
   const double w = std::sqrt(10.0);

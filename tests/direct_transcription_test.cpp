@@ -3,7 +3,7 @@
 //
 //  * double integrator, L = u²/2 + q'² — a regular LQ problem whose PMP solution is derived
 //    below and checked on its own (ODEs, boundary conditions, envelope theorem, minimality);
-//  * Van der Pol, three singular costs — the calculus-of-variations limits of DESIGN.md §3,
+//  * Van der Pol, three singular costs — the calculus-of-variations limits of docs/method.md §3,
 //    approached as the control grid is refined;
 //
 // plus input validation, non-convergence reporting, warm starts and determinism.

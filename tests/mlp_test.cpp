@@ -1,5 +1,5 @@
 // The generator MLP: the topology against a plain, loop-by-loop re-implementation written here
-// from the description in DESIGN.md §2, and the Taylor-mode pass against nested ceres::Jet
+// from the description in docs/method.md §2, and the Taylor-mode pass against nested ceres::Jet
 // (orders <= 2) and finite differences (orders 3, 4).
 #include <gtest/gtest.h>
 

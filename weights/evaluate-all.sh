@@ -51,7 +51,7 @@ median / 95th percentile.
 - terminal error: |x_h,0(t_f) − x_r| of the predicted plan (bar: median ≤ 1e-3, p95 ≤ 1e-2)
 - J_h / J*: open-loop cost of the plan, ∫ L(x_h, u_h) dt by Simpson on 8000 intervals, over the
   direct-transcription optimum from the same (x_o, x_r)
-- J_h / J_lim: over the closed-form infimum (calculus of variations, DESIGN.md §3) where one exists;
+- J_h / J_lim: over the closed-form infimum (calculus of variations, docs/method.md §3) where one exists;
   the bar on the median applies to this ratio where it exists (it is the stricter one: J* of a
   finite grid lies above J_lim, see the J* / J_lim column), else to J_h / J*
 - PMP residual RMS on 2000 held-out points: terminal state / co-state equation / terminal co-state /

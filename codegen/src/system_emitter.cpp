@@ -19,7 +19,7 @@ struct SeriesRule {
   const char* const* text;         ///< codegen/templates/series/*.h
 };
 
-// Series rules for F_u (runtime/include/hion/taylor.h, DESIGN.md §4), keyed by name, in the
+// Series rules for F_u (runtime/include/hion/taylor.h, docs/method.md §4), keyed by name, in the
 // order they are emitted.
 const std::vector<SeriesRule>& SeriesRules() {
   static const std::vector<SeriesRule> rules = {

@@ -1,6 +1,6 @@
 // Hion — the multi-layer perceptron of T-mano's state and co-state generators.
 //
-// Topology (the reference implementation's, DESIGN.md §2):
+// Topology (the reference implementation's, docs/method.md §2):
 //
 //   h = SiLU(W_in x + b_in)                                        entry, in -> w
 //   repeat `blocks` times:  h = h + F(h),                          residual block

@@ -56,7 +56,7 @@ struct NetworkSpec {
   int blocks = 1;
 };
 
-/// Weight of each PMP residual group in the loss (paper Eq. 22; DESIGN.md §3).
+/// Weight of each PMP residual group in the loss (paper Eq. 22; docs/method.md §3).
 struct ResidualWeights {
   double terminal_state = 1.0;     ///< x_h^r(t_f) - x_r
   double costate = 1.0;            ///< lambda_h' + dH/dx

@@ -199,7 +199,7 @@ int RunMain(const std::string& tool, const std::function<int()>& main);
 // Outputs: the checks several tools make before any work.
 
 /// Whether two paths name the same file (the tool passes its own test, e.g. SamePath of
-/// hion/train/json_io.h, which resolves links and missing files).
+/// hion/model/formats.h, which resolves links and missing files).
 using SamePathTest = std::function<bool(const std::string& a, const std::string& b)>;
 
 /// An input of the tool, named for messages: {"the config", "cfg.json"}.
@@ -217,7 +217,7 @@ std::string OverwriteMessage(const std::string& flag, const std::string& output,
                              const NamedInput& input);
 
 /// Checks each output path (non-empty ones) with `check` (e.g. CheckOutputPath of
-/// hion/train/json_io.h: its directory exists and it is not a directory), before the work so a
+/// hion/model/formats.h: its directory exists and it is not a directory), before the work so a
 /// bad output fails at once, not after it. Stops at the first failure, with *error set by it.
 bool CheckOutputs(const std::vector<std::string>& outputs,
                   const std::function<bool(const std::string&, std::string*)>& check,
