@@ -5,6 +5,8 @@
 # In a CROSS build (configured with -DCMAKE_TOOLCHAIN_FILE=<hion>/toolchains/arm-cortex-m4f.cmake
 # or arm-cortex-m7.cmake):
 #
+#   hion_firmware_project("<what this build is>")   # after project(): refuses a host build,
+#                                       # Release by default, C++17 without extensions, CTest
 #   hion_firmware_import_runtime()      # defines hion::runtime (header-only runtime + Eigen)
 #   hion_add_firmware(<name> SOURCES <src>...
 #       [TARGETS m4f m7]                # build only for these cores (default: any)
@@ -64,6 +66,21 @@ endif()
 
 # hion::runtime for a cross build: runtime/CMakeLists.txt itself, with Eigen (header-only) found
 # on the host even though the toolchain restricts packages to the target's prefix.
+# The settings every cross project of Hion's starts with (see the file comment).
+macro(hion_firmware_project what)
+  if(NOT CMAKE_CROSSCOMPILING)
+    message(FATAL_ERROR "this is ${what}: configure with "
+      "-DCMAKE_TOOLCHAIN_FILE=<hion>/toolchains/arm-cortex-m4f.cmake (or arm-cortex-m7.cmake)")
+  endif()
+  if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  enable_testing()
+endmacro()
+
 macro(hion_firmware_import_runtime)
   if(NOT TARGET hion::runtime)
     find_package(Eigen3 3.3 REQUIRED NO_MODULE NO_CMAKE_FIND_ROOT_PATH)

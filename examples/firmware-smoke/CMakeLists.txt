@@ -11,19 +11,8 @@
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.20)
   project(hion_firmware_smoke C CXX)
-  if(NOT CMAKE_CROSSCOMPILING)
-    message(FATAL_ERROR "this is the cross build of the smoke test: configure with "
-      "-DCMAKE_TOOLCHAIN_FILE=<hion>/toolchains/arm-cortex-m4f.cmake (or arm-cortex-m7.cmake); "
-      "the host side is part of the Hion build")
-  endif()
-  if(NOT CMAKE_BUILD_TYPE)
-    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-  endif()
-  set(CMAKE_CXX_STANDARD 17)
-  set(CMAKE_CXX_STANDARD_REQUIRED ON)
-  set(CMAKE_CXX_EXTENSIONS OFF)
-  enable_testing()
   include(../../toolchains/HionFirmware.cmake)
+  hion_firmware_project("the cross build of the smoke test (the host side is part of the Hion build)")
   hion_firmware_import_runtime()
   hion_add_firmware(firmware_smoke SOURCES smoke.cpp LINK_LIBRARIES hion::runtime
                     COMPILE_OPTIONS -Wall -Wextra -Werror)

@@ -14,23 +14,13 @@
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.20)
   project(hion_firmware C CXX)
-  if(NOT CMAKE_CROSSCOMPILING)
-    message(FATAL_ERROR "this is the cross build of the firmware example: configure with "
-      "-DCMAKE_TOOLCHAIN_FILE=<hion>/toolchains/arm-cortex-m4f.cmake (or arm-cortex-m7.cmake)")
-  endif()
+  include(../../toolchains/HionFirmware.cmake)
+  hion_firmware_project("the cross build of the firmware example")
   if(NOT HION_CONTROLLER_INCLUDE_DIR OR NOT EXISTS "${HION_CONTROLLER_INCLUDE_DIR}/vdp_compare_controller.hpp")
     message(FATAL_ERROR "HION_CONTROLLER_INCLUDE_DIR must name the folder of the generated "
       "vdp_compare_controller.hpp (hion-codegen weights/vdp-compare.json --scalar float "
       "--namespace vdp_compare --target cortex-m -o DIR/vdp_compare_controller.hpp)")
   endif()
-  if(NOT CMAKE_BUILD_TYPE)
-    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-  endif()
-  set(CMAKE_CXX_STANDARD 17)
-  set(CMAKE_CXX_STANDARD_REQUIRED ON)
-  set(CMAKE_CXX_EXTENSIONS OFF)
-  enable_testing()
-  include(../../toolchains/HionFirmware.cmake)
   hion_firmware_import_runtime()
   foreach(period 500 2500)
     hion_add_firmware(hion_firmware_${period} SOURCES main.cpp LINK_LIBRARIES hion::runtime
