@@ -108,7 +108,7 @@ TEST(ScenarioReaderTest, RejectsBadFieldsNamingThem) {
   j = GoodScenario(); j["controller"]["actuator_limits"] = {{"u_min", {1.0}}, {"u_max", {1.0}}};
   ExpectRejected(j, "controller.actuator_limits.u_max", "above u_min");
   j = GoodScenario(); j["controller"]["actuator_limits"] = {{"u_min", {-1.0, 0.0}}, {"u_max", {1.0}}};
-  ExpectRejected(j, "controller.actuator_limits.u_min", "expected 1 numbers");
+  ExpectRejected(j, "controller.actuator_limits.u_min", "expected 1 number (one lower limit per control)");
   j = GoodScenario(); j["controller"]["saturated_commands"] = "replan";
   ExpectRejected(j, "controller.saturated_commands", "\"replan-from-model\"");
 }

@@ -1,18 +1,12 @@
 // Hion baselines — PINC configs and weights files (docs/formats.md, section "PINC").
 //
-// Strict like model/src/formats.cpp: one format string and version, no unknown fields, sizes
-// checked against the named system, the first problem reported with its JSON path. Text goes
-// through hion::train::ParseJsonText (duplicate keys, overflow, trailing content) and
-// hion::train::FormatJson (deterministic layout).
-#include <cerrno>
+// Strict like the T-mano formats, with the same reader (hion/model/json_reader.h): one format
+// string and version, no unknown fields, sizes checked against the named system, the first
+// problem reported with its JSON path. Text goes through model::ParseJsonText (duplicate keys,
+// overflow, trailing content) and model::FormatJson (deterministic layout).
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <initializer_list>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,7 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "hion/baselines/pinc.h"
+#include "hion/model/files.h"
 #include "hion/model/formats.h"
+#include "hion/model/json_reader.h"
+#include "hion/model/json_text.h"
 #include "hion/model/systems.h"
 
 namespace hion::baselines {
@@ -28,113 +25,26 @@ namespace {
 
 using Json = nlohmann::json;
 
-/// The first problem in a document; never leaves this file.
-struct InvalidDocument {
-  std::string message;
-};
+using model::Describe;
+using model::ElementPath;
+using model::Fail;
+using model::FieldPath;
+using model::InvalidDocument;
+using model::Join;
+using model::ReportErrors;
 
-std::string Where(const std::string& path) { return path.empty() ? "(top level)" : path; }
-[[noreturn]] void Fail(const std::string& path, const std::string& problem) {
-  throw InvalidDocument{Where(path) + ": " + problem};
-}
-/// A field name as paths show it: as is, or JSON-quoted when it holds control characters, so
-/// that a message stays one line.
-std::string KeyText(const std::string& name) {
-  for (const char c : name) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f)
-      return nlohmann::json(name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  }
-  return name;
-}
-
-std::string FieldPath(const std::string& path, const std::string& name) {
-  return path.empty() ? KeyText(name) : path + "." + KeyText(name);
-}
-std::string ElementPath(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
-
-std::string Describe(const Json& j) {
-  std::string text = j.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
-  if (j.is_array()) return "an array of " + std::to_string(j.size()) + " elements";
-  if (j.is_object()) return "an object";
-  return text;
-}
-
-template <class Body>
-bool ReportErrors(std::string* error, Body&& body) {
-  try {
-    body();
-    return true;
-  } catch (const InvalidDocument& e) {
-    if (error) *error = e.message;
-  } catch (const std::exception& e) {
-    if (error) *error = std::string("unexpected error: ") + e.what();
-  }
-  return false;
-}
-
-std::string Join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
-const Json& Object(const Json& j, const std::string& path,
-                   std::initializer_list<const char*> known) {
-  if (!j.is_object()) Fail(path, "expected an object; found " + Describe(j));
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    bool ok = false;
-    for (const char* k : known) ok = ok || it.key() == k;
-    if (!ok) {
-      std::vector<std::string> names(known.begin(), known.end());
-      Fail(FieldPath(path, it.key()), "unknown field (known: " + Join(names) + ")");
-    }
-  }
+/// `j`, checked to be an object whose fields are all in `known`.
+const Json& Object(const Json& j, const std::string& path, std::vector<std::string> known) {
+  model::ObjectReader(j, path, std::move(known)).RejectUnknownFields();
   return j;
 }
+/// Field `key` of the object `obj` at `path`; a missing one is an error.
 const Json& Required(const Json& obj, const std::string& path, const char* key) {
-  const auto it = obj.find(key);
-  if (it == obj.end()) Fail(FieldPath(path, key), "required field is missing");
-  return *it;
-}
-double Number(const Json& j, const std::string& path) {
-  if (!j.is_number()) Fail(path, "expected a number; found " + Describe(j));
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) Fail(path, "expected a finite number; found " + Describe(j));
-  return v;
-}
-long long Integer(const Json& j, const std::string& path, long long lo, long long hi) {
-  const std::string range = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-  if (!j.is_number()) Fail(path, "expected " + range + "; found " + Describe(j));
-  long long v = 0;
-  if (j.is_number_integer()) {
-    if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
-      Fail(path, "expected " + range + "; found " + Describe(j));
-    v = j.get<long long>();
-  } else {
-    const double d = j.get<double>();
-    if (d != std::floor(d)) Fail(path, "expected an integer; found " + Describe(j));
-    if (!(d >= static_cast<double>(lo) && d <= static_cast<double>(hi)))
-      Fail(path, "expected " + range + "; found " + Describe(j));
-    v = static_cast<long long>(d);
-  }
-  if (v < lo || v > hi) Fail(path, "expected " + range + "; found " + Describe(j));
-  return v;
-}
-std::string String(const Json& j, const std::string& path) {
-  if (!j.is_string()) Fail(path, "expected a string; found " + Describe(j));
-  return j.get<std::string>();
-}
-const Json& Array(const Json& j, const std::string& path) {
-  if (!j.is_array()) Fail(path, "expected an array; found " + Describe(j));
-  return j;
+  return model::ObjectReader(obj, path).Required(key);
 }
 
 void CheckHeader(const Json& top, const char* format) {
-  const std::string f = String(Required(top, "", "format"), "format");
+  const std::string f = model::ReadString(Required(top, "", "format"), "format");
   if (f != format) {
     std::string hint;
     if (f == kPincWeightsFormat) hint = " (this is a PINC weights file, not a PINC config)";
@@ -143,7 +53,7 @@ void CheckHeader(const Json& top, const char* format) {
       hint = " (this is a T-mano file; PINC files are read by hion-train-pinc and LoadPincModel)";
     Fail("format", std::string("expected \"") + format + "\"; found \"" + f + "\"" + hint);
   }
-  const long long v = Integer(Required(top, "", "version"), "version", 0, 1 << 30);
+  const long long v = model::ReadInteger(Required(top, "", "version"), "version", 0, 1 << 30);
   if (v != kPincFormatVersion)
     Fail("version", "unsupported version " + std::to_string(v) + " (this build reads version " +
                         std::to_string(kPincFormatVersion) + ")");
@@ -163,16 +73,16 @@ void SystemSizes(const std::string& name, const std::string& path, int* n, int* 
 
 std::vector<PincInterval> Intervals(const Json& j, const std::string& path, int count,
                                     const std::string& what) {
-  Array(j, path);
+  model::RequireArray(j, path);
   if (static_cast<int>(j.size()) != count)
     Fail(path, "expected " + std::to_string(count) + " intervals (one per " + what + "); found " +
                    std::to_string(j.size()));
   std::vector<PincInterval> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string p = ElementPath(path, i);
-    Array(j[i], p);
+    model::RequireArray(j[i], p);
     if (j[i].size() != 2) Fail(p, "expected [lo, hi]; found " + Describe(j[i]));
-    PincInterval r{Number(j[i][0], ElementPath(p, 0)), Number(j[i][1], ElementPath(p, 1))};
+    PincInterval r{model::ReadNumber(j[i][0], ElementPath(p, 0)), model::ReadNumber(j[i][1], ElementPath(p, 1))};
     if (!(r.lo < r.hi)) Fail(p, "expected lo < hi; found " + j[i].dump());
     if (!std::isfinite(r.hi - r.lo)) Fail(p, "interval too wide");
     out.push_back(r);
@@ -192,7 +102,7 @@ struct ModelHeader {
 
 ModelHeader ReadModelHeader(const Json& top, const std::string& path) {
   ModelHeader h;
-  h.system = String(Required(top, path, "system"), FieldPath(path, "system"));
+  h.system = model::ReadString(Required(top, path, "system"), FieldPath(path, "system"));
   std::map<std::string, double> defaults;
   SystemSizes(h.system, FieldPath(path, "system"), &h.states, &h.controls, &defaults);
   h.constants = defaults;
@@ -206,11 +116,11 @@ ModelHeader ReadModelHeader(const Json& top, const std::string& path) {
         Fail(FieldPath(p, c.key()),
              "unknown constant of " + h.system + " (known: " + Join(names) + ")");
       }
-      h.constants[c.key()] = Number(*c, FieldPath(p, c.key()));
+      h.constants[c.key()] = model::ReadNumber(*c, FieldPath(p, c.key()));
     }
   }
   const std::string wp = FieldPath(path, "window");
-  h.window = Number(Required(top, path, "window"), wp);
+  h.window = model::ReadNumber(Required(top, path, "window"), wp);
   if (!(h.window > 0)) Fail(wp, "expected a number > 0; found " + Describe(top["window"]));
   const std::string dp = FieldPath(path, "domain");
   const Json& d = Object(Required(top, path, "domain"), dp, {"state", "control"});
@@ -220,11 +130,11 @@ ModelHeader ReadModelHeader(const Json& top, const std::string& path) {
                                "control of " + h.system);
   const std::string np = FieldPath(path, "network");
   const Json& n = Object(Required(top, path, "network"), np, {"width", "depth", "blocks"});
-  h.network.width = static_cast<int>(Integer(Required(n, np, "width"), FieldPath(np, "width"),
+  h.network.width = static_cast<int>(model::ReadInteger(Required(n, np, "width"), FieldPath(np, "width"),
                                              model::kMinWidth, model::kMaxWidth));
-  h.network.depth = static_cast<int>(Integer(Required(n, np, "depth"), FieldPath(np, "depth"),
+  h.network.depth = static_cast<int>(model::ReadInteger(Required(n, np, "depth"), FieldPath(np, "depth"),
                                              model::kMinDepth, model::kMaxDepth));
-  h.network.blocks = static_cast<int>(Integer(Required(n, np, "blocks"), FieldPath(np, "blocks"),
+  h.network.blocks = static_cast<int>(model::ReadInteger(Required(n, np, "blocks"), FieldPath(np, "blocks"),
                                               model::kMinBlocks, model::kMaxBlocks));
   const std::int64_t w = h.network.width, e = w / 2, in = 1 + h.states + h.controls;
   const std::int64_t count = (in * w + w) + h.network.blocks * h.network.depth * (w * w + w) +
@@ -265,28 +175,28 @@ PincTrainingConfig ReadConfig(const Json& top, const std::string& path) {
   c.domain = h.domain;
   c.network = h.network;
   const std::string sp = FieldPath(path, "schedule");
-  const Json& s = Array(Required(top, path, "schedule"), sp);
+  const Json& s = model::RequireArray(Required(top, path, "schedule"), sp);
   if (s.empty()) Fail(sp, "expected at least one stage; found none");
   for (std::size_t i = 0; i < s.size(); ++i) {
     const std::string p = ElementPath(sp, i);
     const Json& st = Object(s[i], p, {"solver", "rounds", "iterations", "points"});
     model::StageSpec stage;
-    const std::string solver = String(Required(st, p, "solver"), FieldPath(p, "solver"));
+    const std::string solver = model::ReadString(Required(st, p, "solver"), FieldPath(p, "solver"));
     if (solver == "lbfgs") stage.solver = model::StageSpec::Solver::kLbfgs;
     else if (solver == "lm") stage.solver = model::StageSpec::Solver::kLevenbergMarquardt;
     else Fail(FieldPath(p, "solver"), "unknown solver \"" + solver + "\" (known: lbfgs, lm)");
     stage.rounds = static_cast<int>(
-        Integer(Required(st, p, "rounds"), FieldPath(p, "rounds"), 1, model::kMaxRounds));
-    stage.iterations = static_cast<int>(Integer(Required(st, p, "iterations"),
+        model::ReadInteger(Required(st, p, "rounds"), FieldPath(p, "rounds"), 1, model::kMaxRounds));
+    stage.iterations = static_cast<int>(model::ReadInteger(Required(st, p, "iterations"),
                                                 FieldPath(p, "iterations"), 1, model::kMaxIterations));
     stage.points = static_cast<int>(
-        Integer(Required(st, p, "points"), FieldPath(p, "points"), 1, model::kMaxPoints));
+        model::ReadInteger(Required(st, p, "points"), FieldPath(p, "points"), 1, model::kMaxPoints));
     c.schedule.push_back(stage);
   }
-  c.seed = static_cast<std::uint64_t>(Integer(Required(top, path, "seed"), FieldPath(path, "seed"),
+  c.seed = static_cast<std::uint64_t>(model::ReadInteger(Required(top, path, "seed"), FieldPath(path, "seed"),
                                               0, std::numeric_limits<long long>::max()));
   if (const auto it = top.find("threads"); it != top.end())
-    c.threads = static_cast<int>(Integer(*it, FieldPath(path, "threads"), 1, model::kMaxThreads));
+    c.threads = static_cast<int>(model::ReadInteger(*it, FieldPath(path, "threads"), 1, model::kMaxThreads));
   return c;
 }
 
@@ -308,12 +218,12 @@ Json ConfigToJson(const PincTrainingConfig& c, bool top_level) {
 }
 
 std::vector<double> Numbers(const Json& j, const std::string& path, int count) {
-  Array(j, path);
+  model::RequireArray(j, path);
   if (count >= 0 && static_cast<int>(j.size()) != count)
     Fail(path, "expected " + std::to_string(count) + " numbers; found " + std::to_string(j.size()));
   std::vector<double> v;
   v.reserve(j.size());
-  for (std::size_t i = 0; i < j.size(); ++i) v.push_back(Number(j[i], ElementPath(path, i)));
+  for (std::size_t i = 0; i < j.size(); ++i) v.push_back(model::ReadNumber(j[i], ElementPath(path, i)));
   return v;
 }
 
@@ -333,7 +243,7 @@ PincWeightsFile ReadWeights(const Json& top) {
                                      h.network.blocks * h.network.depth * (wd * wd + wd) +
                                      (wd * e + e) + (e * h.states + h.states));
   const Json& params = Required(top, "", "params");
-  Array(params, "params");
+  model::RequireArray(params, "params");
   if (static_cast<int>(params.size()) != count)
     Fail("params", "expected " + std::to_string(count) + " numbers for width " +
                        std::to_string(h.network.width) + ", depth " +
@@ -355,17 +265,17 @@ PincWeightsFile ReadWeights(const Json& top) {
                                                 "; a weights file must record the config of the "
                                                 "run that trained it");
   w.provenance.iterations = static_cast<int>(
-      Integer(Required(pv, "provenance", "iterations"), "provenance.iterations", 0, 1LL << 40));
-  w.provenance.residual_rms = Number(Required(pv, "provenance", "residual_rms"), "provenance.residual_rms");
+      model::ReadInteger(Required(pv, "provenance", "iterations"), "provenance.iterations", 0, 1LL << 40));
+  w.provenance.residual_rms = model::ReadNumber(Required(pv, "provenance", "residual_rms"), "provenance.residual_rms");
   const std::string hp = "provenance.held_out";
   const Json& ho = Object(Required(pv, "provenance", "held_out"), hp,
                           {"samples", "seed", "windows", "window_rms", "window_max", "rollout_rms",
                            "rollout_max"});
   PincAccuracy& a = w.provenance.held_out;
-  a.samples = static_cast<int>(Integer(Required(ho, hp, "samples"), hp + ".samples", 0, model::kMaxPoints));
-  a.seed = static_cast<std::uint64_t>(Integer(Required(ho, hp, "seed"), hp + ".seed", 0,
+  a.samples = static_cast<int>(model::ReadInteger(Required(ho, hp, "samples"), hp + ".samples", 0, model::kMaxPoints));
+  a.seed = static_cast<std::uint64_t>(model::ReadInteger(Required(ho, hp, "seed"), hp + ".seed", 0,
                                               std::numeric_limits<long long>::max()));
-  a.windows = static_cast<int>(Integer(Required(ho, hp, "windows"), hp + ".windows", 1, 1000));
+  a.windows = static_cast<int>(model::ReadInteger(Required(ho, hp, "windows"), hp + ".windows", 1, 1000));
   a.window_rms = Numbers(Required(ho, hp, "window_rms"), hp + ".window_rms", h.states);
   a.window_max = Numbers(Required(ho, hp, "window_max"), hp + ".window_max", h.states);
   a.rollout_rms = Numbers(Required(ho, hp, "rollout_rms"), hp + ".rollout_rms", h.states);
@@ -394,23 +304,6 @@ Json WeightsToJson(const PincWeightsFile& w) {
   return j;
 }
 
-bool ReadText(const std::string& path, std::string* text, std::string* error) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    if (error) *error = path + ": is a directory";
-    return false;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (error) *error = path + ": cannot open: " + std::strerror(errno);
-    return false;
-  }
-  std::ostringstream s;
-  s << in.rdbuf();
-  *text = s.str();
-  return true;
-}
-
 }  // namespace
 
 bool ParsePincTrainingConfig(const std::string& text, PincTrainingConfig* config,
@@ -426,7 +319,7 @@ bool ParsePincTrainingConfig(const std::string& text, PincTrainingConfig* config
 bool LoadPincTrainingConfig(const std::string& path, PincTrainingConfig* config,
                             std::string* error) {
   std::string text, why;
-  if (!ReadText(path, &text, error)) return false;
+  if (!model::ReadFile(path, &text, error)) return false;
   if (!ParsePincTrainingConfig(text, config, &why)) {
     if (error) *error = path + ": " + why;
     return false;
@@ -436,7 +329,7 @@ bool LoadPincTrainingConfig(const std::string& path, PincTrainingConfig* config,
 
 bool LoadPincWeightsFile(const std::string& path, PincWeightsFile* weights, std::string* error) {
   std::string text, why;
-  if (!ReadText(path, &text, error)) return false;
+  if (!model::ReadFile(path, &text, error)) return false;
   Json j;
   PincWeightsFile w;
   if (!model::ParseJsonText(text, &j, &why) || !ReportErrors(&why, [&] { w = ReadWeights(j); })) {
@@ -458,7 +351,7 @@ bool PincTrainingConfigToText(const PincTrainingConfig& config, std::string* tex
                               std::string* error) {
   return ReportErrors(error, [&] {
     std::string why;
-    if (!model::FormatJson(ConfigToJson(config, true), text, &why)) throw InvalidDocument{why};
+    if (!model::FormatJson(ConfigToJson(config, true), text, &why)) throw InvalidDocument{"", why};
   });
 }
 
@@ -467,7 +360,7 @@ bool PincWeightsFileToText(const PincWeightsFile& weights, std::string* text, st
     const Json j = WeightsToJson(weights);
     ReadWeights(j);  // never write what the reader would reject (NaN, wrong counts, ...)
     std::string why;
-    if (!model::FormatJson(j, text, &why)) throw InvalidDocument{why};
+    if (!model::FormatJson(j, text, &why)) throw InvalidDocument{"", why};
   });
 }
 

@@ -21,6 +21,11 @@
 
 namespace hion::experiments {
 
+using model::Fail;
+using model::ReadString;
+using model::ObjectReader;
+using model::InvalidDocument;
+
 std::vector<std::string> ControllerKindNames() {
   std::vector<std::string> names;
   for (const auto& kind : ControllerKinds<DoubleIntegrator>()) names.push_back(kind.first);
@@ -122,7 +127,7 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
   ControllerFactory<System> factory = nullptr;
   for (const auto& kind : ControllerKinds<System>())
     if (kind.first == run.controller_kind) factory = kind.second;
-  if (factory == nullptr) FailAt("controller.kind", "unknown kind \"" + run.controller_kind + "\"");
+  if (factory == nullptr) Fail("controller.kind", "unknown kind \"" + run.controller_kind + "\"");
   ControllerBuild<System> build = factory(context);
   Cost cost;
   std::string cost_source = "scenario";
@@ -132,7 +137,7 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
     cost = *build.cost;
     cost_source = "controller";
   } else {
-    FailAt("cost", "required: controller kind \"" + run.controller_kind + "\" has no cost of its own to measure J with");
+    Fail("cost", "required: controller kind \"" + run.controller_kind + "\" has no cost of its own to measure J with");
   }
   std::shared_ptr<sim::AnyController<N, M, 1>> controller = std::move(build.controller);
   const System plant = context.plant;
@@ -226,10 +231,10 @@ std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSp
                                            const ControllerContext<System>& context) {
   constexpr int N = System::kStates, M = System::kControls;
   using Cost = typename model::Setup<System>::Cost;
-  ObjectFields f(run.controller, "controller");
-  f.Known("kind");
-  const std::string weights = ReadString(f.Require("weights", "a hion-weights file"), "controller.weights");
-  f.Finish();
+  ObjectReader f(run.controller, "controller");
+  f.Allow("kind");
+  const std::string weights = ReadString(f.Required("weights", "a hion-weights file"), "controller.weights");
+  f.RejectUnknownFields();
   auto loaded = std::make_shared<LoadedWeights<System>>(LoadWeightsFor(context, "controller.weights", weights));
   const Cost cost = run.cost ? CostFromSpec<System>(*run.cost) : loaded->setup.cost;
   const std::string cost_source = run.cost ? "scenario" : "controller";
@@ -333,7 +338,7 @@ bool PrepareScenario(const Scenario& scenario, const ExperimentOptions& options,
           prepared.runs.push_back(run.mode == Mode::kClosedLoop ? PrepareClosedLoop(scenario, run, context)
                                                                 : PrepareOpenLoop(scenario, run, context));
         } catch (const MissingInput& missing) {
-          if (!run.skip_if_missing) throw ScenarioError{missing.message};
+          if (!run.skip_if_missing) throw InvalidDocument{"", missing.message};
           std::fprintf(stderr, "hion-sim: skipping run \"%s\": %s\n", run.label.c_str(), missing.message.c_str());
           RunOutput skipped;
           skipped.label = run.label;
@@ -342,8 +347,8 @@ bool PrepareScenario(const Scenario& scenario, const ExperimentOptions& options,
           prepared.runs.push_back([skipped]() { return skipped; });
         }
       });
-      if (!known) throw ScenarioError{"plant.system: unknown system \"" + run.system + "\""};
-    } catch (const ScenarioError& e) {
+      if (!known) Fail("plant.system", "unknown system \"" + run.system + "\"");
+    } catch (const InvalidDocument& e) {
       if (error != nullptr) *error = run.context + e.message;
       return false;
     } catch (const std::exception& e) {

@@ -3,53 +3,41 @@
 
 #include <cmath>
 #include <filesystem>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <tuple>
 
-#include "hion/experiments/json_reader.h"
+#include "hion/model/files.h"
 #include "hion/model/formats.h"
+#include "hion/model/json_reader.h"
+#include "hion/model/json_text.h"
 #include "hion/model/systems.h"
 
 namespace hion::experiments {
 namespace {
 
+using model::Describe;
+using model::ElementPath;
+using model::Fail;
+using model::FieldPath;
+using model::ReadBool;
+using model::ReadChoice;
+using model::ReadInteger;
+using model::ReadNumber;
+using model::ReadNumbers;
+using model::ReadPositive;
+using model::ReadString;
+using model::ObjectReader;
+using model::InvalidDocument;
+
 using Json = nlohmann::json;
 
-std::string Join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
-  return out;
-}
+using model::Join;
 
 int StatesOf(const std::string& system) {
   int n = -1;
   model::DispatchSystem(system, [&](auto s) { n = decltype(s)::kStates; });
   return n;
 }
-
-}  // namespace
-
-// The "cost" block, checked by the trainer's own reader of a problem's cost (so the rules and
-// messages are those of docs/formats.md), with the paths moved to where the block is.
-model::CostSpec ReadCostBlock(const Json& block, const std::string& path, const std::string& system) {
-  const Json config = {{"format", model::kConfigFormat},
-                       {"version", model::kFormatVersion},
-                       {"problem", {{"system", system}, {"cost", block}}}};
-  model::TrainingConfig parsed;
-  std::string why;
-  if (!model::ParseTrainingConfig(config, &parsed, &why)) {
-    const std::string prefix = "problem.cost";
-    if (why.compare(0, prefix.size(), prefix) == 0) throw ScenarioError{path + why.substr(prefix.size())};
-    FailAt(path, why);
-  }
-  return parsed.problem.cost;
-}
-
-namespace {
 
 bool ValidLabel(const std::string& label) {
   if (label.empty() || label.size() > 64) return false;
@@ -61,180 +49,187 @@ bool ValidLabel(const std::string& label) {
 /// A duration in seconds >= 0 that is a whole number of ticks.
 double ReadWholeTicks(const Json& j, const std::string& path, double tick) {
   const double v = ReadNumber(j, path);
-  if (v < 0.0) FailAt(path, "expected a number >= 0; found " + DescribeJson(j));
+  if (v < 0.0) Fail(path, "expected a number >= 0; found " + Describe(j));
   const double k = v / tick;
   if (std::abs(k - std::round(k)) > 1e-6 * std::max(1.0, k))
-    FailAt(path, "expected a whole number of ticks (" + DescribeJson(Json(tick)) + " s); found " + DescribeJson(j));
+    Fail(path, "expected a whole number of ticks (" + Describe(Json(tick)) + " s); found " + Describe(j));
   return v;
 }
 
 /// [from, until) with 0 <= from < until.
 std::pair<double, double> ReadInterval(const Json& j, const std::string& path) {
   const auto v = ReadNumbers(j, path, 2, "[from, until) in seconds");
-  if (v[0] < 0.0) FailAt(ElementPath(path, 0), "expected a time >= 0; found " + DescribeJson(j[0]));
-  if (!(v[1] > v[0])) FailAt(ElementPath(path, 1), "expected until > from; found " + DescribeJson(j[1]));
+  if (v[0] < 0.0) Fail(ElementPath(path, 0), "expected a time >= 0; found " + Describe(j[0]));
+  if (!(v[1] > v[0])) Fail(ElementPath(path, 1), "expected until > from; found " + Describe(j[1]));
   return {v[0], v[1]};
 }
 
 /// The "faults" block of a closed-loop run (docs/experiments.md, Faults), after its timing.
 sim::FaultSpec ReadFaults(const Json& j, const RunSpec& run) {
   sim::FaultSpec spec;
-  ObjectFields f(j, "faults");
-  if (const Json* v = f.Take("seed"))
+  ObjectReader f(j, "faults");
+  if (const Json* v = f.Find("seed"))
     spec.seed = static_cast<std::uint64_t>(ReadInteger(*v, "faults.seed", 0, std::int64_t(1) << 53));
-  if (const Json* v = f.Take("active")) std::tie(spec.active_from, spec.active_until) = ReadInterval(*v, "faults.active");
-  if (const Json* v = f.Take("noise_sigma")) {
+  if (const Json* v = f.Find("active")) std::tie(spec.active_from, spec.active_until) = ReadInterval(*v, "faults.active");
+  if (const Json* v = f.Find("noise_sigma")) {
     spec.noise_sigma = ReadNumber(*v, "faults.noise_sigma");
-    if (spec.noise_sigma < 0.0) FailAt("faults.noise_sigma", "expected a number >= 0; found " + DescribeJson(*v));
+    if (spec.noise_sigma < 0.0) Fail("faults.noise_sigma", "expected a number >= 0; found " + Describe(*v));
   }
-  if (const Json* v = f.Take("delay")) {
+  if (const Json* v = f.Find("delay")) {
     spec.delay = ReadWholeTicks(*v, "faults.delay", run.tick);
-    if (spec.delay > run.duration) FailAt("faults.delay", "longer than the duration");
-    if (spec.delay / run.tick > 1e6) FailAt("faults.delay", "more than 1e6 ticks");
+    if (spec.delay > run.duration) Fail("faults.delay", "longer than the duration");
+    if (spec.delay / run.tick > 1e6) Fail("faults.delay", "more than 1e6 ticks");
   }
-  if (const Json* v = f.Take("delay_stamp")) {
+  if (const Json* v = f.Find("delay_stamp")) {
     const std::string stamp = ReadChoice(*v, "faults.delay_stamp", {"measurement", "arrival"});
     spec.delay_stamp = stamp == "arrival" ? sim::DelayStamp::kArrival : sim::DelayStamp::kMeasurement;
   }
-  if (const Json* v = f.Take("dropout")) {
+  if (const Json* v = f.Find("dropout")) {
     spec.dropout = ReadNumber(*v, "faults.dropout");
     if (spec.dropout < 0.0 || spec.dropout > 1.0)
-      FailAt("faults.dropout", "expected a probability in [0, 1]; found " + DescribeJson(*v));
+      Fail("faults.dropout", "expected a probability in [0, 1]; found " + Describe(*v));
   }
-  if (const Json* v = f.Take("jitter")) {
+  if (const Json* v = f.Find("jitter")) {
     spec.jitter = ReadWholeTicks(*v, "faults.jitter", run.tick);
     if (spec.jitter > 0.0 && !(2.0 * spec.jitter < run.sample_ticks * run.tick - 0.5 * run.tick))
-      FailAt("faults.jitter", "expected 2 jitter < sampling_period (" +
-                                  DescribeJson(Json(run.sample_ticks * run.tick)) +
-                                  " s), so that observations stay in order; found " + DescribeJson(*v));
+      Fail("faults.jitter", "expected 2 jitter < sampling_period (" +
+                                  Describe(Json(run.sample_ticks * run.tick)) +
+                                  " s), so that observations stay in order; found " + Describe(*v));
   }
-  if (const Json* v = f.Take("saturation")) spec.saturation = ReadPositive(*v, "faults.saturation");
-  if (const Json* v = f.Take("nan_burst")) std::tie(spec.nan_from, spec.nan_until) = ReadInterval(*v, "faults.nan_burst");
-  f.Finish();
+  if (const Json* v = f.Find("saturation")) spec.saturation = ReadPositive(*v, "faults.saturation");
+  if (const Json* v = f.Find("nan_burst")) std::tie(spec.nan_from, spec.nan_until) = ReadInterval(*v, "faults.nan_burst");
+  f.RejectUnknownFields();
   return spec;
+}
+
+/// "references": [time, value] steps from t = 0 with strictly increasing times.
+void ReadReferences(const Json& refs, RunSpec* run) {
+  if (!refs.is_array() || refs.empty())
+    Fail("references", "expected a non-empty array of [time, value]; found " + Describe(refs));
+  for (std::size_t i = 0; i < refs.size(); ++i) {
+    const std::string path = ElementPath("references", i);
+    const auto step = ReadNumbers(refs[i], path, 2, "[time, value]: this build has one referenced state");
+    if (step[0] < 0.0) Fail(ElementPath(path, 0), "expected a time >= 0; found " + Describe(refs[i][0]));
+    if (i == 0 && step[0] != 0.0)
+      Fail(ElementPath(path, 0), "the first reference must apply from t = 0; found " + Describe(refs[i][0]));
+    if (i > 0 && !(step[0] > run->references.back().first))
+      Fail(ElementPath(path, 0), "times must increase strictly; found " + Describe(refs[i][0]) +
+                                       " after " + Describe(refs[i - 1][0]));
+    run->references.emplace_back(step[0], step[1]);
+  }
+  if (run->mode == Mode::kOpenLoop && run->references.size() != 1)
+    Fail("references", "open-loop mode takes exactly one reference (the plan's x_r); found " +
+                             std::to_string(run->references.size()));
+}
+
+/// A closed-loop run's "timing": the tick, plant substeps and sampling period (after "duration").
+void ReadTiming(const Json& timing, RunSpec* run) {
+  ObjectReader t(timing, "timing");
+  if (const Json* v = t.Find("tick")) run->tick = ReadPositive(*v, "timing.tick");
+  if (run->tick > run->duration) Fail("timing.tick", "the tick is longer than the duration");
+  const double ticks = run->duration / run->tick;
+  if (ticks > 1e8) Fail("timing.tick", "more than 1e8 ticks in the duration");
+  if (std::abs(ticks - std::round(ticks)) > 1e-6 * std::max(1.0, ticks))
+    Fail("duration", "expected a whole number of ticks (" + Describe(Json(run->tick)) + " s)");
+  if (const Json* v = t.Find("plant_substeps"))
+    run->plant_substeps = static_cast<int>(ReadInteger(*v, "timing.plant_substeps", 1, 100000));
+  const Json& period = t.Required("sampling_period", "seconds between observations, or \"every tick\"");
+  if (period.is_string()) {
+    ReadChoice(period, "timing.sampling_period", {"every tick"});
+    run->every_tick = true;
+    run->sample_ticks = 1;
+  } else {
+    const double delta = ReadPositive(period, "timing.sampling_period");
+    const double k = delta / run->tick;
+    if (std::abs(k - std::round(k)) > 1e-6 * std::max(1.0, k) || std::round(k) < 1)
+      Fail("timing.sampling_period", "expected a whole number of ticks (" + Describe(Json(run->tick)) +
+                                           " s); found " + Describe(period));
+    run->sample_ticks = static_cast<int>(std::lround(k));
+  }
+  t.RejectUnknownFields();
 }
 
 /// One run's document (the scenario with the run's changes merged in), without the fields only
 /// the top level has.
 RunSpec ReadRun(const Json& doc) {
   RunSpec run;
-  ObjectFields f(doc, "");
-  if (const Json* v = f.Take("label")) {
+  ObjectReader f(doc, "");
+  if (const Json* v = f.Find("label")) {
     run.label = ReadString(*v, "label");
     if (!ValidLabel(run.label))
-      FailAt("label", "expected 1 to 64 characters from A-Z a-z 0-9 . _ -; found " + DescribeJson(*v));
+      Fail("label", "expected 1 to 64 characters from A-Z a-z 0-9 . _ -; found " + Describe(*v));
   }
-  if (const Json* v = f.Take("skip_if_missing")) run.skip_if_missing = ReadBool(*v, "skip_if_missing");
+  if (const Json* v = f.Find("skip_if_missing")) run.skip_if_missing = ReadBool(*v, "skip_if_missing");
   const std::string mode =
-      ReadChoice(f.Require("mode", "\"closed-loop\" or \"open-loop\""), "mode", {"closed-loop", "open-loop"});
+      ReadChoice(f.Required("mode", "\"closed-loop\" or \"open-loop\""), "mode", {"closed-loop", "open-loop"});
   run.mode = mode == "open-loop" ? Mode::kOpenLoop : Mode::kClosedLoop;
 
   {
-    ObjectFields plant(f.Require("plant", "it names the system simulated"), "plant");
-    run.system = ReadString(plant.Require("system", "known: " + Join(model::SystemNames())), "plant.system");
+    ObjectReader plant(f.Required("plant", "it names the system simulated"), "plant");
+    run.system = ReadString(plant.Required("system", "known: " + Join(model::SystemNames())), "plant.system");
     std::map<std::string, double> defaults;
     if (!model::DispatchSystem(run.system, [&](auto s) { defaults = model::DefaultConstants(s); }))
-      FailAt("plant.system", "unknown system \"" + run.system + "\" (known: " + Join(model::SystemNames()) + ")");
-    if (const Json* c = plant.Take("constants")) {
-      if (!c->is_object()) FailAt("plant.constants", "expected an object; found " + DescribeJson(*c));
+      Fail("plant.system", "unknown system \"" + run.system + "\" (known: " + Join(model::SystemNames()) + ")");
+    if (const Json* c = plant.Find("constants")) {
+      if (!c->is_object()) Fail("plant.constants", "expected an object; found " + Describe(*c));
       for (auto it = c->begin(); it != c->end(); ++it) {
         const std::string path = "plant.constants." + it.key();
         if (defaults.count(it.key()) == 0) {
           std::vector<std::string> names;
           for (const auto& d : defaults) names.push_back(d.first);
-          FailAt(path, "unknown constant of " + run.system + " (known: " +
+          Fail(path, "unknown constant of " + run.system + " (known: " +
                            (names.empty() ? std::string("none") : Join(names)) + ")");
         }
         run.plant_constants[it.key()] = ReadNumber(*it, path);
       }
     }
-    plant.Finish();
+    plant.RejectUnknownFields();
   }
   const int n = StatesOf(run.system);
-  run.initial_state = ReadNumbers(f.Require("initial_state"), "initial_state", static_cast<std::size_t>(n),
+  run.initial_state = ReadNumbers(f.Required("initial_state"), "initial_state", static_cast<std::size_t>(n),
                                   "one per state of " + run.system);
 
-  {
-    const Json& refs = f.Require("references", "a list of [time, value] steps");
-    if (!refs.is_array() || refs.empty())
-      FailAt("references", "expected a non-empty array of [time, value]; found " + DescribeJson(refs));
-    for (std::size_t i = 0; i < refs.size(); ++i) {
-      const std::string path = ElementPath("references", i);
-      const auto step = ReadNumbers(refs[i], path, 2, "[time, value]: this build has one referenced state");
-      if (step[0] < 0.0) FailAt(ElementPath(path, 0), "expected a time >= 0; found " + DescribeJson(refs[i][0]));
-      if (i == 0 && step[0] != 0.0)
-        FailAt(ElementPath(path, 0), "the first reference must apply from t = 0; found " + DescribeJson(refs[i][0]));
-      if (i > 0 && !(step[0] > run.references.back().first))
-        FailAt(ElementPath(path, 0), "times must increase strictly; found " + DescribeJson(refs[i][0]) +
-                                         " after " + DescribeJson(refs[i - 1][0]));
-      run.references.emplace_back(step[0], step[1]);
-    }
-    if (run.mode == Mode::kOpenLoop && run.references.size() != 1)
-      FailAt("references", "open-loop mode takes exactly one reference (the plan's x_r); found " +
-                               std::to_string(run.references.size()));
-  }
+  ReadReferences(f.Required("references", "a list of [time, value] steps"), &run);
 
-  if (const Json* c = f.Take("cost")) run.cost = ReadCostBlock(*c, "cost", run.system);
+  if (const Json* c = f.Find("cost")) run.cost = model::ReadCostBlock(*c, "cost", run.system);
 
   {
-    const Json& c = f.Require("controller", "it says which controller runs");
-    ObjectFields controller(c, "controller");
+    const Json& c = f.Required("controller", "it says which controller runs");
+    ObjectReader controller(c, "controller");
     const std::vector<std::string> kinds = ControllerKindNames();
-    run.controller_kind = ReadChoice(controller.Require("kind", "known: " + Join(kinds)), "controller.kind", kinds);
+    run.controller_kind = ReadChoice(controller.Required("kind", "known: " + Join(kinds)), "controller.kind", kinds);
     run.controller = c;  // the kind's factory reads the rest, strictly, before anything runs
   }
 
-  const Json* duration = f.Take("duration");
-  const Json* timing = f.Take("timing");
-  const Json* open_loop = f.Take("open_loop");
-  const Json* faults = f.Take("faults");
+  const Json* duration = f.Find("duration");
+  const Json* timing = f.Find("timing");
+  const Json* open_loop = f.Find("open_loop");
+  const Json* faults = f.Find("faults");
   if (run.mode == Mode::kClosedLoop) {
-    if (open_loop != nullptr) FailAt("open_loop", "only allowed with \"mode\": \"open-loop\"");
-    if (duration == nullptr) FailAt("duration", "required field is missing; seconds of closed loop");
+    if (open_loop != nullptr) Fail("open_loop", "only allowed with \"mode\": \"open-loop\"");
+    if (duration == nullptr) Fail("duration", "required field is missing; seconds of closed loop");
     run.duration = ReadPositive(*duration, "duration");
-    if (timing == nullptr) FailAt("timing", "required field is missing; it gives tick and sampling_period");
-    ObjectFields t(*timing, "timing");
-    if (const Json* v = t.Take("tick")) run.tick = ReadPositive(*v, "timing.tick");
-    if (run.tick > run.duration) FailAt("timing.tick", "the tick is longer than the duration");
-    const double ticks = run.duration / run.tick;
-    if (ticks > 1e8) FailAt("timing.tick", "more than 1e8 ticks in the duration");
-    if (std::abs(ticks - std::round(ticks)) > 1e-6 * std::max(1.0, ticks))
-      FailAt("duration", "expected a whole number of ticks (" + DescribeJson(Json(run.tick)) + " s)");
-    if (const Json* v = t.Take("plant_substeps"))
-      run.plant_substeps = static_cast<int>(ReadInteger(*v, "timing.plant_substeps", 1, 100000));
-    const Json& period = t.Require("sampling_period", "seconds between observations, or \"every tick\"");
-    if (period.is_string()) {
-      ReadChoice(period, "timing.sampling_period", {"every tick"});
-      run.every_tick = true;
-      run.sample_ticks = 1;
-    } else {
-      const double delta = ReadPositive(period, "timing.sampling_period");
-      const double k = delta / run.tick;
-      if (std::abs(k - std::round(k)) > 1e-6 * std::max(1.0, k) || std::round(k) < 1)
-        FailAt("timing.sampling_period", "expected a whole number of ticks (" + DescribeJson(Json(run.tick)) +
-                                             " s); found " + DescribeJson(period));
-      run.sample_ticks = static_cast<int>(std::lround(k));
-    }
-    t.Finish();
+    if (timing == nullptr) Fail("timing", "required field is missing; it gives tick and sampling_period");
+    ReadTiming(*timing, &run);
     // null (a run's merge patch removing the scenario's faults) means none.
     if (faults != nullptr && !faults->is_null()) run.faults = ReadFaults(*faults, run);
   } else {
-    if (faults != nullptr) FailAt("faults", "only allowed with \"mode\": \"closed-loop\"");
-    if (duration != nullptr) FailAt("duration", "not used in open-loop mode: the plan spans the controller's t_f");
-    if (timing != nullptr) FailAt("timing", "not used in open-loop mode");
+    if (faults != nullptr) Fail("faults", "only allowed with \"mode\": \"closed-loop\"");
+    if (duration != nullptr) Fail("duration", "not used in open-loop mode: the plan spans the controller's t_f");
+    if (timing != nullptr) Fail("timing", "not used in open-loop mode");
     if (run.controller_kind != "hion")
-      FailAt("controller.kind", "open-loop mode evaluates a Hion plan: expected \"hion\"; found \"" +
+      Fail("controller.kind", "open-loop mode evaluates a Hion plan: expected \"hion\"; found \"" +
                                     run.controller_kind + "\"");
     if (open_loop != nullptr) {
-      ObjectFields o(*open_loop, "open_loop");
-      if (const Json* v = o.Take("grid_intervals"))
+      ObjectReader o(*open_loop, "open_loop");
+      if (const Json* v = o.Find("grid_intervals"))
         run.grid_intervals = static_cast<int>(ReadInteger(*v, "open_loop.grid_intervals", 2, 1000000));
-      if (const Json* v = o.Take("oracle_intervals"))
+      if (const Json* v = o.Find("oracle_intervals"))
         run.oracle_intervals = static_cast<int>(ReadInteger(*v, "open_loop.oracle_intervals", 1, 100000));
-      o.Finish();
+      o.RejectUnknownFields();
     }
   }
-  f.Finish();
+  f.RejectUnknownFields();
   return run;
 }
 
@@ -242,20 +237,20 @@ RunSpec ReadRun(const Json& doc) {
 const std::set<std::string> kTopLevelOnly = {"format", "version", "name", "description", "runs"};
 
 void ReadScenario(const Json& j, const std::string& default_name, Scenario* out) {
-  if (!j.is_object()) FailAt("", "expected an object; found " + DescribeJson(j));
+  if (!j.is_object()) Fail("", "expected an object; found " + Describe(j));
   const auto format = j.find("format");
-  if (format == j.end()) FailAt("format", "required field is missing; expected \"hion-scenario\"");
+  if (format == j.end()) Fail("format", "required field is missing; expected \"hion-scenario\"");
   if (ReadString(*format, "format") != kScenarioFormat) {
     std::string hint;
     if (*format == model::kWeightsFormat) hint = " (this is a weights file, not a scenario)";
     if (*format == model::kConfigFormat) hint = " (this is a training config, not a scenario)";
-    FailAt("format", "expected \"hion-scenario\"; found " + DescribeJson(*format) + hint);
+    Fail("format", "expected \"hion-scenario\"; found " + Describe(*format) + hint);
   }
   const auto version = j.find("version");
-  if (version == j.end()) FailAt("version", "required field is missing; expected 1");
+  if (version == j.end()) Fail("version", "required field is missing; expected 1");
   const std::int64_t v = ReadInteger(*version, "version", 0, 1 << 30);
   if (v != kScenarioVersion)
-    FailAt("version", "unsupported version " + std::to_string(v) + " (this build reads version 1)");
+    Fail("version", "unsupported version " + std::to_string(v) + " (this build reads version 1)");
   Scenario s;
   s.name = default_name;
   if (j.contains("name")) s.name = ReadString(j["name"], "name");
@@ -270,23 +265,23 @@ void ReadScenario(const Json& j, const std::string& default_name, Scenario* out)
   }
   const Json& runs = j["runs"];
   if (!runs.is_array() || runs.empty())
-    FailAt("runs", "expected a non-empty array of run objects; found " + DescribeJson(runs));
+    Fail("runs", "expected a non-empty array of run objects; found " + Describe(runs));
   s.multiple_runs = true;
   std::set<std::string> labels;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string path = ElementPath("runs", i);
     const Json& patch = runs[i];
-    if (!patch.is_object()) FailAt(path, "expected an object; found " + DescribeJson(patch));
-    if (!patch.contains("label")) FailAt(FieldPath(path, "label"), "required field is missing; it names the run's files");
+    if (!patch.is_object()) Fail(path, "expected an object; found " + Describe(patch));
+    if (!patch.contains("label")) Fail(FieldPath(path, "label"), "required field is missing; it names the run's files");
     const std::string label = ReadString(patch["label"], FieldPath(path, "label"));
     if (!ValidLabel(label))
-      FailAt(FieldPath(path, "label"), "expected 1 to 64 characters from A-Z a-z 0-9 . _ -; found " +
-                                           DescribeJson(patch["label"]));
-    if (!labels.insert(label).second) FailAt(FieldPath(path, "label"), "label \"" + label + "\" is used twice");
+      Fail(FieldPath(path, "label"), "expected 1 to 64 characters from A-Z a-z 0-9 . _ -; found " +
+                                           Describe(patch["label"]));
+    if (!labels.insert(label).second) Fail(FieldPath(path, "label"), "label \"" + label + "\" is used twice");
     Json merged = base;
     for (auto it = patch.begin(); it != patch.end(); ++it) {
       if (kTopLevelOnly.count(it.key()))
-        FailAt(FieldPath(path, it.key()), "belongs to the whole scenario; a run cannot change it");
+        Fail(FieldPath(path, it.key()), "belongs to the whole scenario; a run cannot change it");
       // A controller with a kind is a new controller; without one it changes the base's fields.
       if (it.key() == "controller" && it->is_object() && it->contains("kind")) {
         merged["controller"] = *it;
@@ -298,8 +293,8 @@ void ReadScenario(const Json& j, const std::string& default_name, Scenario* out)
     }
     try {
       s.runs.push_back(ReadRun(merged));
-    } catch (const ScenarioError& e) {
-      throw ScenarioError{path + " (label \"" + label + "\"), with the run's changes applied: " + e.message};
+    } catch (const InvalidDocument& e) {
+      throw InvalidDocument{e.path, path + " (label \"" + label + "\"), with the run's changes applied: " + e.message};
     }
     s.runs.back().context = path + " (label \"" + label + "\"): ";
   }
@@ -310,37 +305,16 @@ void ReadScenario(const Json& j, const std::string& default_name, Scenario* out)
 
 bool ParseScenario(const nlohmann::json& document, const std::string& name, const std::string& directory,
                    Scenario* out, std::string* error) {
-  try {
-    Scenario s;
-    ReadScenario(document, name, &s);
-    s.directory = directory;
-    *out = std::move(s);
-    return true;
-  } catch (const ScenarioError& e) {
-    if (error != nullptr) *error = e.message;
-  } catch (const std::exception& e) {
-    if (error != nullptr) *error = std::string("internal error while reading the scenario: ") + e.what();
-  }
-  return false;
+  Scenario s;
+  if (!model::ReportErrors(error, [&] { ReadScenario(document, name, &s); })) return false;
+  s.directory = directory;
+  *out = std::move(s);
+  return true;
 }
 
 bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {
   std::string text;
-  {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-      if (error != nullptr) *error = path + ": is a directory";
-      return false;
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      if (error != nullptr) *error = path + ": cannot open: " + std::strerror(errno);
-      return false;
-    }
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    text = buffer.str();
-  }
+  if (!model::ReadFile(path, &text, error)) return false;
   nlohmann::json j;
   std::string why;
   if (!model::ParseJsonText(text, &j, &why)) {

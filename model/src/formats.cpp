@@ -1,18 +1,8 @@
 // Hion model — reading and writing training configs and weights files (docs/formats.md).
 #include "hion/model/formats.h"
 
-#include <dirent.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
 #include <initializer_list>
 #include <limits>
 #include <type_traits>
@@ -22,248 +12,15 @@
 #include "hion/cost.h"
 #include "hion/mlp.h"
 #include "hion/tmano.h"
+#include "hion/model/files.h"
+#include "hion/model/json_reader.h"
+#include "hion/model/json_text.h"
 #include "hion/model/systems.h"
 
 namespace hion::model {
 namespace {
 
 using Json = nlohmann::json;
-
-// ---------------------------------------------------------------------------------------------
-// Errors and paths
-
-// The first problem found in a document. Thrown deep inside the readers and caught at the public
-// boundary, so that each reader is a plain sequence of "read a field, check it" instead of a bool
-// threaded through every call. It never leaves this file.
-struct InvalidDocument {
-  std::string message;
-};
-
-std::string Where(const std::string& path) { return path.empty() ? "(top level)" : path; }
-
-[[noreturn]] void Fail(const std::string& path, const std::string& problem) {
-  throw InvalidDocument{Where(path) + ": " + problem};
-}
-
-// A field name as paths show it: as is, or JSON-quoted when it holds control characters (a
-// newline in a key must not split a message, nor start a line of its own).
-std::string KeyText(const std::string& name) {
-  const bool plain = std::none_of(name.begin(), name.end(), [](char c) {
-    const auto u = static_cast<unsigned char>(c);
-    return u < 0x20 || u == 0x7f;
-  });
-  return plain ? name : Json(name).dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
-std::string FieldPath(const std::string& path, const std::string& name) {
-  return path.empty() ? KeyText(name) : path + "." + KeyText(name);
-}
-
-std::string ElementPath(const std::string& path, std::size_t index) {
-  return path + "[" + std::to_string(index) + "]";
-}
-
-void SetError(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-}
-
-// Runs a reader or writer, turning every exception into `error`.
-template <class Body>
-bool ReportErrors(std::string* error, Body&& body) {
-  try {
-    body();
-    return true;
-  } catch (const InvalidDocument& e) {
-    SetError(error, e.message);
-  } catch (const std::exception& e) {
-    SetError(error, std::string("internal error: ") + e.what());
-  }
-  return false;
-}
-
-std::string Join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
-  return out;
-}
-
-// "1 number", "2 numbers".
-std::string Count(std::size_t count, const std::string& noun) {
-  return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
-}
-
-// A double as the writer spells it (text that reads back to the same bits), or nan/inf.
-std::string NumberText(double value) {
-  if (std::isnan(value)) return "NaN";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  return Json(value).dump();
-}
-
-// How a value appears in messages: scalars by value, containers by kind.
-std::string Describe(const Json& j) {
-  switch (j.type()) {
-    case Json::value_t::null:
-      return "null";
-    case Json::value_t::object:
-      return "an object";
-    case Json::value_t::array:
-      return "an array of " + Count(j.size(), "element");
-    case Json::value_t::string: {
-      const std::string& s = j.get_ref<const std::string&>();
-      if (s.size() > 60) return "a string of " + std::to_string(s.size()) + " bytes";
-      return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
-    }
-    case Json::value_t::number_float:
-      return NumberText(j.get<double>());
-    default:
-      return j.dump();  // booleans and integers
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Typed field readers. Each checks the JSON type and the range, then converts; none throws
-// anything but InvalidDocument.
-
-const Json& RequireObject(const Json& j, const std::string& path) {
-  if (!j.is_object()) Fail(path, "expected an object; found " + Describe(j));
-  return j;
-}
-
-const Json& RequireArray(const Json& j, const std::string& path) {
-  if (!j.is_array()) Fail(path, "expected an array; found " + Describe(j));
-  return j;
-}
-
-void RequireSize(const Json& array, const std::string& path, std::size_t expected,
-                 const std::string& what) {
-  if (array.size() != expected) {
-    Fail(path, "expected " + what + "; found " + std::to_string(array.size()));
-  }
-}
-
-double ReadNumber(const Json& j, const std::string& path) {
-  if (!j.is_number()) Fail(path, "expected a number; found " + Describe(j));
-  const double value = j.get<double>();
-  // Text never holds NaN or infinities (ParseJsonText rejects overflowing literals), but a
-  // document built in memory can.
-  if (!std::isfinite(value)) Fail(path, "expected a finite number; found " + Describe(j));
-  return value;
-}
-
-double ReadNonNegative(const Json& j, const std::string& path) {
-  const double value = ReadNumber(j, path);
-  if (value < 0) Fail(path, "expected a number >= 0; found " + Describe(j));
-  return value;
-}
-
-double ReadPositive(const Json& j, const std::string& path) {
-  const double value = ReadNumber(j, path);
-  if (!(value > 0)) Fail(path, "expected a number > 0; found " + Describe(j));
-  return value;
-}
-
-// Doubles represent every integer up to 2^53 exactly; beyond it "integral" means little.
-constexpr double kMaxExactInteger = 9007199254740992.0;
-
-// An integer in [min, max]. JSON does not distinguish 20 from 20.0, so integral floats are
-// accepted; 20.5 is not.
-std::int64_t ReadInteger(const Json& j, const std::string& path, std::int64_t min, std::int64_t max,
-                         const std::string& what = "an integer") {
-  const std::string range = what + " in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
-  if (!j.is_number()) Fail(path, "expected " + range + "; found " + Describe(j));
-  bool in_range = false;
-  std::int64_t value = 0;
-  if (j.is_number_unsigned()) {
-    const std::uint64_t u = j.get<std::uint64_t>();
-    in_range = u <= static_cast<std::uint64_t>(max) && static_cast<std::int64_t>(u) >= min;
-    value = static_cast<std::int64_t>(u);
-  } else if (j.is_number_integer()) {
-    value = j.get<std::int64_t>();
-    in_range = value >= min && value <= max;
-  } else {
-    const double d = j.get<double>();
-    if (!std::isfinite(d) || std::floor(d) != d) {
-      Fail(path, "expected " + what + "; found " + Describe(j));
-    }
-    in_range = std::fabs(d) <= kMaxExactInteger && d >= static_cast<double>(min) &&
-               d <= static_cast<double>(max);
-    if (in_range) value = static_cast<std::int64_t>(d);
-  }
-  if (!in_range) Fail(path, "expected " + range + "; found " + Describe(j));
-  return value;
-}
-
-int ReadInt(const Json& j, const std::string& path, int min, int max,
-            const std::string& what = "an integer") {
-  return static_cast<int>(ReadInteger(j, path, min, max, what));
-}
-
-// Any unsigned 64-bit integer, as seeds are.
-std::uint64_t ReadUnsigned64(const Json& j, const std::string& path) {
-  const std::string expected = "expected an integer in [0, 2^64 - 1]; found ";
-  if (j.is_number_unsigned()) return j.get<std::uint64_t>();
-  if (j.is_number_integer()) {
-    const std::int64_t value = j.get<std::int64_t>();
-    if (value < 0) Fail(path, expected + Describe(j));
-    return static_cast<std::uint64_t>(value);
-  }
-  if (j.is_number_float()) {
-    const double d = j.get<double>();
-    if (std::isfinite(d) && std::floor(d) == d && d >= 0 && d <= kMaxExactInteger) {
-      return static_cast<std::uint64_t>(d);
-    }
-  }
-  Fail(path,
-       expected + Describe(j) +
-           (j.is_number_float() ? " (write large integers without a fraction or exponent)" : ""));
-}
-
-bool ReadBool(const Json& j, const std::string& path) {
-  if (!j.is_boolean()) Fail(path, "expected true or false; found " + Describe(j));
-  return j.get<bool>();
-}
-
-std::string ReadString(const Json& j, const std::string& path) {
-  if (!j.is_string()) Fail(path, "expected a string; found " + Describe(j));
-  return j.get<std::string>();
-}
-
-// The fields of one JSON object, with the list of names it may contain.
-class ObjectReader {
- public:
-  ObjectReader(const Json& j, std::string path, std::vector<std::string> known)
-      : object_(RequireObject(j, path)), path_(std::move(path)), known_(std::move(known)) {}
-
-  const std::string& path() const { return path_; }
-  std::string PathOf(const std::string& name) const { return FieldPath(path_, name); }
-
-  /// Rejects any field not in the known list: a misspelt optional field would otherwise be
-  /// ignored and its default used without a word.
-  void RejectUnknownFields() const {
-    for (auto it = object_.begin(); it != object_.end(); ++it) {
-      if (std::find(known_.begin(), known_.end(), it.key()) == known_.end()) {
-        Fail(PathOf(it.key()), "unknown field (known: " + Join(known_) + ")");
-      }
-    }
-  }
-
-  /// The field, or null if absent.
-  const Json* Find(const std::string& name) const {
-    const auto it = object_.find(name);
-    return it == object_.end() ? nullptr : &*it;
-  }
-
-  const Json& Required(const std::string& name, const std::string& hint = "") const {
-    const Json* value = Find(name);
-    if (value == nullptr) Fail(PathOf(name), "required field is missing" + hint);
-    return *value;
-  }
-
- private:
-  const Json& object_;
-  std::string path_;
-  std::vector<std::string> known_;
-};
 
 // ---------------------------------------------------------------------------------------------
 // Compile-time dispatch on the run-time sizes the runtime's templates need.
@@ -536,7 +293,7 @@ ProblemSpec ReadProblem(const Json& j, const std::string& path) {
   fields.RejectUnknownFields();
   const std::string known = " (known: " + Join(SystemNames()) + ")";
   ProblemSpec spec;
-  spec.system = ReadString(fields.Required("system", "; a problem must name its system" + known),
+  spec.system = ReadString(fields.Required("system", "a problem must name its system" + known),
                            fields.PathOf("system"));
   const bool found =
       DispatchSystem(spec.system, [&](auto system) { ReadProblemFor(system, fields, &spec); });
@@ -608,7 +365,7 @@ void ReadGenerator(const ObjectReader& top, const std::string& name, const Probl
 
 void CheckFormatAndVersion(const ObjectReader& top, const std::string& expected) {
   const std::string quoted = Describe(Json(expected));
-  const Json& format = top.Required("format", "; expected " + quoted);
+  const Json& format = top.Required("format", "expected " + quoted);
   if (format != Json(expected)) {
     std::string hint;
     if (format == Json(kWeightsFormat)) hint = " (this is a weights file, not a training config)";
@@ -616,7 +373,7 @@ void CheckFormatAndVersion(const ObjectReader& top, const std::string& expected)
     Fail(top.PathOf("format"), "expected " + quoted + "; found " + Describe(format) + hint);
   }
   const std::string path = top.PathOf("version");
-  const Json& version_json = top.Required("version", "; expected " + std::to_string(kFormatVersion));
+  const Json& version_json = top.Required("version", "expected " + std::to_string(kFormatVersion));
   if (!version_json.is_number()) {  // not "an integer in [-2^63, 2^63 - 1]", which says little
     Fail(path, "expected an integer (this build reads version " + std::to_string(kFormatVersion) +
                    "); found " + Describe(version_json));
@@ -649,7 +406,7 @@ StageSpec ReadStage(const Json& j, const std::string& path) {
   const ObjectReader fields(j, path, {"solver", "rounds", "iterations", "points", "time_power"});
   fields.RejectUnknownFields();
   StageSpec stage;
-  const std::string solver = ReadString(fields.Required("solver", "; expected \"lbfgs\" or \"lm\""),
+  const std::string solver = ReadString(fields.Required("solver", "expected \"lbfgs\" or \"lm\""),
                                         fields.PathOf("solver"));
   if (solver == "lbfgs") {
     stage.solver = StageSpec::Solver::kLbfgs;
@@ -841,7 +598,7 @@ WeightsFile ReadWeights(const Json& j) {
   provenance.RejectUnknownFields();
   Provenance& p = w.provenance;
   p.config =
-      ReadConfig(provenance.Required("config", "; the config of the run that wrote the file"),
+      ReadConfig(provenance.Required("config", "the config of the run that wrote the file"),
                  provenance.PathOf("config"));
   if (const Json* parent = provenance.Find("parent")) {
     p.parent = ReadString(*parent, provenance.PathOf("parent"));
@@ -860,235 +617,6 @@ WeightsFile ReadWeights(const Json& j) {
   }
   CheckProvenanceMatches(w);
   return w;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Text
-
-// Builds the document from nlohmann's SAX events, rejecting what its DOM parser lets through
-// (duplicate keys) and knowing, at any moment, the path of the field being read, so syntax
-// errors can say where they are.
-class StrictDomBuilder {
- public:
-  static constexpr std::size_t kMaxNesting = 64;
-
-  explicit StrictDomBuilder(Json* root) : root_(root) {}
-  const std::string& error() const { return error_; }
-
-  bool null() { return Insert(Json(nullptr)); }
-  bool boolean(bool value) { return Insert(Json(value)); }
-  bool number_integer(Json::number_integer_t value) { return Insert(Json(value)); }
-  bool number_unsigned(Json::number_unsigned_t value) { return Insert(Json(value)); }
-  bool number_float(Json::number_float_t value, const Json::string_t& /*text*/) {
-    return Insert(Json(value));
-  }
-  bool string(Json::string_t& value) { return Insert(Json(std::move(value))); }
-  bool binary(Json::binary_t& value) { return Insert(Json(Json::binary_t(std::move(value)))); }
-
-  bool start_object(std::size_t /*elements*/) { return Open(Json::object()); }
-  bool start_array(std::size_t /*elements*/) { return Open(Json::array()); }
-  bool end_object() { return Close(); }
-  bool end_array() { return Close(); }
-
-  bool key(Json::string_t& key) {
-    Frame& frame = frames_.back();
-    if (frame.node->contains(key)) {
-      error_ = Where(FieldPath(frame.path, key)) + ": duplicate field";
-      return false;
-    }
-    frame.key = std::move(key);
-    frame.has_key = true;
-    return true;
-  }
-
-  bool parse_error(std::size_t position, const std::string& /*last_token*/,
-                   const Json::exception& e) {
-    // Drop nlohmann's "[json.exception.parse_error.101] " tag; keep its line and column.
-    std::string what = e.what();
-    const std::size_t tag_end = what.find("] ");
-    if (what.rfind("[json.exception.", 0) == 0 && tag_end != std::string::npos) {
-      what.erase(0, tag_end + 2);
-    }
-    const char* kind = e.id == 406 ? "number out of range" : "not valid JSON";
-    error_ = Where(NextPath()) + ": " + kind + " at byte " + std::to_string(position) + ": " + what;
-    return false;
-  }
-
- private:
-  struct Frame {
-    Json* node = nullptr;
-    std::string path;
-    std::size_t next_index = 0;
-    std::string key;
-    bool has_key = false;
-  };
-
-  // Path of the value about to be read.
-  std::string NextPath() const {
-    if (frames_.empty()) return "";
-    const Frame& frame = frames_.back();
-    if (frame.node->is_array()) return ElementPath(frame.path, frame.next_index);
-    return frame.has_key ? FieldPath(frame.path, frame.key) : frame.path;
-  }
-
-  // Places `value` where the next value goes and returns it. Pointers to open containers stay
-  // valid: a container only grows while it is the innermost open one.
-  Json* Place(Json&& value) {
-    if (frames_.empty()) {
-      *root_ = std::move(value);
-      return root_;
-    }
-    Frame& frame = frames_.back();
-    if (frame.node->is_array()) {
-      ++frame.next_index;
-      frame.node->push_back(std::move(value));
-      return &frame.node->back();
-    }
-    frame.has_key = false;
-    Json& slot = (*frame.node)[frame.key];
-    slot = std::move(value);
-    return &slot;
-  }
-
-  bool Insert(Json&& value) {
-    Place(std::move(value));
-    return true;
-  }
-
-  bool Open(Json&& container) {
-    std::string path = NextPath();
-    if (frames_.size() >= kMaxNesting) {
-      error_ = Where(path) + ": nested deeper than " + std::to_string(kMaxNesting) + " levels";
-      return false;
-    }
-    Frame frame;
-    frame.node = Place(std::move(container));
-    frame.path = std::move(path);
-    frames_.push_back(std::move(frame));
-    return true;
-  }
-
-  bool Close() {
-    frames_.pop_back();
-    return true;
-  }
-
-  Json* root_;
-  std::vector<Frame> frames_;
-  std::string error_;
-};
-
-// A scalar as nlohmann writes it: doubles by Grisu2 (at most 17 significant digits, reads back
-// to the same bits), strings escaped. Throws type_error on invalid UTF-8.
-std::string ScalarText(const Json& j) {
-  return j.dump(-1, ' ', /*ensure_ascii=*/false, Json::error_handler_t::strict);
-}
-
-constexpr std::size_t kLineWidth = 100;
-
-// Appends `j` to `*out`, whose last line holds what precedes the value. Objects: one field a
-// line, "format" and "version" first, the rest in sorted order. Arrays of scalars: packed into
-// lines of at most kLineWidth columns (a default model's 2,413 parameters take a few hundred
-// lines, not 2,413). Other arrays: one element a line.
-void AppendFormatted(const Json& j, std::size_t indent, std::string* out) {
-  const std::string inner(indent + 2, ' ');
-  const std::string outer(indent, ' ');
-  if (j.is_object()) {
-    if (j.empty()) {
-      *out += "{}";
-      return;
-    }
-    std::vector<std::string> keys;
-    for (const char* first : {"format", "version"}) {
-      if (j.contains(first)) keys.emplace_back(first);
-    }
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      if (it.key() != "format" && it.key() != "version") keys.push_back(it.key());
-    }
-    *out += "{";
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      *out += (i == 0 ? "\n" : ",\n") + inner + ScalarText(Json(keys[i])) + ": ";
-      AppendFormatted(j.at(keys[i]), indent + 2, out);
-    }
-    *out += "\n" + outer + "}";
-  } else if (j.is_array()) {
-    if (j.empty()) {
-      *out += "[]";
-      return;
-    }
-    const bool scalars =
-        std::none_of(j.begin(), j.end(), [](const Json& e) { return e.is_structured(); });
-    if (!scalars) {
-      *out += "[";
-      for (std::size_t i = 0; i < j.size(); ++i) {
-        *out += (i == 0 ? "\n" : ",\n") + inner;
-        AppendFormatted(j[i], indent + 2, out);
-      }
-      *out += "\n" + outer + "]";
-      return;
-    }
-    std::vector<std::string> items;
-    std::size_t one_line = 2;  // "[" and "]"
-    for (const Json& e : j) {
-      items.push_back(ScalarText(e));
-      one_line += items.back().size() + 2;
-    }
-    const std::size_t column = out->size() - (out->rfind('\n') + 1);
-    if (column + one_line + 1 <= kLineWidth) {  // + 1: a following comma
-      *out += "[";
-      for (std::size_t i = 0; i < items.size(); ++i) *out += (i == 0 ? "" : ", ") + items[i];
-      *out += "]";
-      return;
-    }
-    *out += "[\n" + inner;
-    std::size_t line = inner.size();
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      const bool last = i + 1 == items.size();
-      const std::size_t needed = items[i].size() + (last ? 0 : 1);
-      if (line > inner.size() && line + 1 + needed > kLineWidth) {
-        *out += "\n" + inner;
-        line = inner.size();
-      } else if (line > inner.size()) {
-        *out += " ";
-        ++line;
-      }
-      *out += items[i] + (last ? "" : ",");
-      line += needed;
-    }
-    *out += "\n" + outer + "]";
-  } else {
-    *out += ScalarText(j);
-  }
-}
-
-bool ReadFile(const std::string& path, std::string* contents, std::string* error) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    SetError(error, path + ": cannot open: " + std::strerror(errno));
-    return false;
-  }
-  struct stat status {};
-  if (::fstat(fd, &status) == 0 && S_ISDIR(status.st_mode)) {
-    ::close(fd);
-    SetError(error, path + ": is a directory");
-    return false;
-  }
-  contents->clear();
-  char buffer[1 << 16];
-  for (;;) {
-    const ssize_t got = ::read(fd, buffer, sizeof buffer);
-    if (got == 0) break;
-    if (got < 0) {
-      if (errno == EINTR) continue;
-      const int saved = errno;
-      ::close(fd);
-      SetError(error, path + ": cannot read: " + std::strerror(saved));
-      return false;
-    }
-    contents->append(buffer, static_cast<std::size_t>(got));
-  }
-  ::close(fd);
-  return true;
 }
 
 // Reads, parses and validates a file with `parse`; messages start with the path.
@@ -1113,8 +641,8 @@ bool SaveFile(const std::string& path, const Spec& spec, std::string* error, Par
     const Json j = to_json(spec);
     Spec check;
     std::string invalid;
-    if (!parse(j, &check, &invalid)) throw InvalidDocument{"not saved: " + invalid};
-    if (!FormatJson(j, &text, &invalid)) throw InvalidDocument{"not saved: " + invalid};
+    if (!parse(j, &check, &invalid)) throw InvalidDocument{"", "not saved: " + invalid};
+    if (!FormatJson(j, &text, &invalid)) throw InvalidDocument{"", "not saved: " + invalid};
   });
   if (!ok) {
     SetError(error, path + ": " + why);
@@ -1128,44 +656,22 @@ bool SaveFile(const std::string& path, const Spec& spec, std::string* error, Par
 // ---------------------------------------------------------------------------------------------
 // Public API
 
-bool ParseJsonText(const std::string& text, nlohmann::json* out, std::string* error) {
-  Json j;
-  std::string message;
-  const bool ok = ReportErrors(&message, [&] {
-    StrictDomBuilder builder(&j);
-    if (!Json::sax_parse(text, &builder, Json::input_format_t::json, /*strict=*/true,
-                         /*ignore_comments=*/false)) {
-      throw InvalidDocument{builder.error().empty() ? "(top level): not valid JSON"
-                                                    : builder.error()};
-    }
-  });
-  if (!ok) {
-    SetError(error, message);
-    return false;
-  }
-  *out = std::move(j);
-  return true;
-}
-
-bool FormatJson(const nlohmann::json& j, std::string* text, std::string* error) {
-  std::string out;
-  const bool ok = ReportErrors(error, [&] {
-    try {
-      AppendFormatted(j, 0, &out);
-    } catch (const Json::type_error& e) {
-      throw InvalidDocument{std::string("cannot format: ") + e.what()};
-    }
-    out.push_back('\n');
-  });
-  if (ok) *text = std::move(out);
-  return ok;
-}
-
 bool ParseTrainingConfig(const nlohmann::json& j, TrainingConfig* out, std::string* error) {
   TrainingConfig config;
   if (!ReportErrors(error, [&] { config = ReadConfig(j, ""); })) return false;
   *out = std::move(config);
   return true;
+}
+
+CostSpec ReadCostBlock(const nlohmann::json& j, const std::string& path,
+                       const std::string& system) {
+  CostSpec cost;
+  const bool found = DispatchSystem(system, [&](auto s) {
+    using System = decltype(s);
+    cost = ReadCost(j, path, system, System::kStates, System::kControls);
+  });
+  if (!found) Fail(path, "unknown system " + Describe(Json(system)));
+  return cost;
 }
 
 bool LoadTrainingConfig(const std::string& path, TrainingConfig* out, std::string* error) {
@@ -1227,156 +733,6 @@ nlohmann::json WeightsFileToJson(const WeightsFile& weights) {
                        {"stationarity", p.residuals.stationarity}}}};
   return j;
 }
-
-namespace {
-
-// Splits `path` for WriteFileAtomically(): the directory part with its slash ("" for none), the
-// file name, the directory to open. False (with a message) when the path names no file or names
-// something a rename must not replace: a directory (the rename would fail half way, after the
-// work), a device, FIFO or socket (as root, `-o /dev/null` would replace /dev/null).
-bool SplitOutputPath(const std::string& path, std::string* prefix, std::string* base,
-                     std::string* directory, std::string* error) {
-  const std::size_t slash = path.find_last_of('/');
-  *prefix = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-  *base = path.substr(prefix->size());
-  *directory = prefix->empty() ? "." : *prefix;
-  if (base->empty() || *base == "." || *base == "..") {
-    SetError(error, path + ": not a file name");
-    return false;
-  }
-  struct stat status {};
-  if (::stat(path.c_str(), &status) == 0) {
-    if (S_ISDIR(status.st_mode)) {
-      SetError(error, path + ": is a directory");
-      return false;
-    }
-    if (!S_ISREG(status.st_mode)) {
-      SetError(error, path + ": not a regular file (a device, FIFO or socket is never replaced)");
-      return false;
-    }
-  }
-  return true;
-}
-
-// Removes the temporary files of earlier writers of `base` in `directory` that were killed
-// before their rename (".BASE.tmp-PID-N" whose process no longer exists). Best effort.
-void RemoveStaleTemporaries(const std::string& prefix, const std::string& base,
-                            const std::string& directory) {
-  DIR* dir = ::opendir(directory.c_str());
-  if (dir == nullptr) return;
-  const std::string start = "." + base + ".tmp-";
-  std::vector<std::string> stale;
-  while (const dirent* entry = ::readdir(dir)) {
-    const std::string name = entry->d_name;
-    if (name.compare(0, start.size(), start) != 0) continue;
-    const std::string rest = name.substr(start.size());  // PID-N
-    const std::size_t dash = rest.find('-');
-    const auto digits = [](const std::string& s) {
-      return !s.empty() && s.size() <= 18 &&
-             std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-    };
-    if (dash == std::string::npos || !digits(rest.substr(0, dash)) || !digits(rest.substr(dash + 1)))
-      continue;
-    const long long pid = std::stoll(rest.substr(0, dash));
-    if (pid <= 0 || pid == ::getpid() || pid > std::numeric_limits<pid_t>::max()) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) stale.push_back(prefix + name);
-  }
-  ::closedir(dir);
-  for (const std::string& file : stale) ::unlink(file.c_str());
-}
-
-}  // namespace
-
-bool CheckOutputPath(const std::string& path, std::string* error) {
-  std::string prefix, base, directory;
-  if (!SplitOutputPath(path, &prefix, &base, &directory, error)) return false;
-  // The probe is the temporary file WriteFileAtomically() would create, so the answer is the
-  // file system's own (also for root, read-only mounts and /proc), not a guess from the mode.
-  static std::atomic<unsigned> counter{0};
-  std::string probe;
-  int fd = -1;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    probe = prefix + "." + base + ".tmp-" + std::to_string(::getpid()) + "-" +
-            std::to_string(counter++);
-    fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
-  }
-  if (fd < 0) {
-    SetError(error, path + ": cannot create a temporary file in " + directory + ": " +
-                        std::strerror(errno));
-    return false;
-  }
-  ::close(fd);
-  ::unlink(probe.c_str());
-  return true;
-}
-
-bool SamePath(const std::string& a, const std::string& b) {
-  struct stat sa {}, sb {};
-  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0) {
-    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-  }
-  std::error_code ea, eb;
-  const std::filesystem::path ca = std::filesystem::weakly_canonical(a, ea);
-  const std::filesystem::path cb = std::filesystem::weakly_canonical(b, eb);
-  return !ea && !eb ? ca == cb : a == b;
-}
-
-bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error) {
-  std::string prefix, base, directory;
-  if (!SplitOutputPath(path, &prefix, &base, &directory, error)) return false;
-  const auto fail = [&](const std::string& what, int errno_value) {
-    SetError(error, path + ": " + what + ": " + std::strerror(errno_value));
-    return false;
-  };
-
-  // Same directory, so the rename cannot cross file systems; hidden, and named after the target
-  // and this process so a leftover is recognisable; O_EXCL so two writers never share one.
-  static std::atomic<unsigned> counter{0};
-  std::string temp;
-  int fd = -1;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    temp = prefix + "." + base + ".tmp-" + std::to_string(::getpid()) + "-" +
-           std::to_string(counter++);
-    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
-  }
-  if (fd < 0) return fail("cannot create a temporary file in " + directory, errno);
-
-  const auto discard = [&](const std::string& what) {
-    const int saved = errno;
-    if (fd >= 0) ::close(fd);
-    ::unlink(temp.c_str());
-    return fail(what, saved);
-  };
-  const char* data = contents.data();
-  std::size_t left = contents.size();
-  while (left > 0) {
-    const ssize_t written = ::write(fd, data, left);
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      return discard("cannot write " + temp);
-    }
-    data += written;
-    left -= static_cast<std::size_t>(written);
-  }
-  if (::fsync(fd) != 0) return discard("cannot sync " + temp);
-  const int closed = ::close(fd);
-  fd = -1;
-  if (closed != 0) return discard("cannot close " + temp);
-  if (::rename(temp.c_str(), path.c_str()) != 0) return discard("cannot rename " + temp);
-  RemoveStaleTemporaries(prefix, base, directory);
-
-  // Makes the rename itself durable. Best effort: the new file is complete and in place, and
-  // some file systems cannot sync a directory.
-  const int directory_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (directory_fd >= 0) {
-    (void)::fsync(directory_fd);
-    ::close(directory_fd);
-  }
-  return true;
-}
-
 bool SaveTrainingConfig(const std::string& path, const TrainingConfig& config, std::string* error) {
   return SaveFile(path, config, error, ParseTrainingConfig, TrainingConfigToJson);
 }

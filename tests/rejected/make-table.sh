@@ -8,5 +8,5 @@ build=$(cd "${1:-$repo/build}" && pwd)
 limit=$((512 * 1024 * 1024))
 command -v prlimit > /dev/null || limit=0
 exec cmake -DMODE=write -DREJ_REPO="$repo" -DREJ_SOURCE="$here" -DREJ_WORK="$build/rejected-table" \
-  -DREJ_TOOL_PATH="$build/trainer:$build/codegen:$build/sim:$build/baselines" \
+  -DREJ_TOOL_PATH="$build/trainer:$build/codegen:$build/experiments:$build/baselines" \
   -DREJ_MEMORY_LIMIT="$limit" -DREJ_TABLE="$repo/docs/rejected-inputs.md" -P "$here/make_table.cmake"

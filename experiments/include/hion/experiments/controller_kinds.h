@@ -6,7 +6,7 @@
 //   template <class System>
 //   ControllerBuild<System> MakeXxx(const ControllerContext<System>& context);
 //
-// which reads its fields strictly (ObjectFields: a typo is an error naming the field), loads what
+// which reads its fields strictly (model::ObjectReader: a typo is an error naming the field), loads what
 // it needs, and returns the controller behind the AnyController interface plus the cost it
 // optimises; and ONE line in ControllerKinds() below that names it. Nothing else in hion-sim
 // changes: the runner, the metrics, the CSV and the plots work on AnyController.
@@ -36,9 +36,9 @@
 #include "hion/baselines/slmpc.h"
 #include "hion/sim/any_controller.h"
 #include "hion/sim/hion_controller.h"
-#include "hion/experiments/json_reader.h"
 #include "hion/experiments/scenario.h"
 #include "hion/model/formats.h"
+#include "hion/model/json_reader.h"
 #include "hion/model/setup.h"
 #include "hion/model/systems.h"
 
@@ -104,7 +104,7 @@ struct LoadedWeights {
 };
 
 /// Loads the weights file `name` (field `field`) for the plant's system. Throws MissingInput if it
-/// does not exist, ScenarioError if it is invalid or trained for another system.
+/// does not exist, model::InvalidDocument if it is invalid or trained for another system.
 template <class System>
 LoadedWeights<System> LoadWeightsFor(const ControllerContext<System>& context, const std::string& field,
                                      const std::string& name) {
@@ -112,10 +112,10 @@ LoadedWeights<System> LoadWeightsFor(const ControllerContext<System>& context, c
   out.path = ResolveInputPath(context, field, name);
   model::WeightsFile w;
   std::string error;
-  if (!model::LoadWeightsFile(out.path, &w, &error)) FailAt(field, error);
+  if (!model::LoadWeightsFile(out.path, &w, &error)) model::Fail(field, error);
   if (w.problem.system != System::kName)
-    FailAt(field, out.path + " is a controller for " + w.problem.system + "; the plant is " + System::kName);
-  if (!out.setup.Build(w.problem, w.state_network, w.costate_network, &error)) FailAt(field, error);
+    model::Fail(field, out.path + " is a controller for " + w.problem.system + "; the plant is " + System::kName);
+  if (!out.setup.Build(w.problem, w.state_network, w.costate_network, &error)) model::Fail(field, error);
   out.params = model::FlatParams(w);
   out.horizon = w.problem.horizon;
   out.observed = w.problem.sampling.observed;
@@ -136,16 +136,16 @@ typename model::Setup<System>::Cost CostFromSpec(const model::CostSpec& spec) {
 /// The plant's system with the controller's "model_constants" (optional; default: the plant's
 /// own constants, a perfect model) applied. For controllers that carry a model (baselines).
 template <class System>
-System ModelOf(const ControllerContext<System>& context, ObjectFields* fields) {
+System ModelOf(const ControllerContext<System>& context, model::ObjectReader* fields) {
   System model = context.plant;
-  if (const nlohmann::json* c = fields->Take("model_constants")) {
+  if (const nlohmann::json* c = fields->Find("model_constants")) {
     const std::string path = fields->PathOf("model_constants");
-    if (!c->is_object()) FailAt(path, "expected an object; found " + DescribeJson(*c));
+    if (!c->is_object()) model::Fail(path, "expected an object; found " + model::Describe(*c));
     const auto known = model::DefaultConstants(System{});
     std::map<std::string, double> values;
     for (auto it = c->begin(); it != c->end(); ++it) {
-      if (known.count(it.key()) == 0) FailAt(FieldPath(path, it.key()), std::string("unknown constant of ") + System::kName);
-      values[it.key()] = ReadNumber(*it, FieldPath(path, it.key()));
+      if (known.count(it.key()) == 0) model::Fail(model::FieldPath(path, it.key()), std::string("unknown constant of ") + System::kName);
+      values[it.key()] = model::ReadNumber(*it, model::FieldPath(path, it.key()));
     }
     model::ApplyConstants(values, &model);
   }
@@ -157,28 +157,28 @@ System ModelOf(const ControllerContext<System>& context, ObjectFields* fields) {
 /// scenario's "cost"; "horizon" (s) overrides the horizon of "cost_from". For baselines.
 template <class System>
 std::pair<typename model::Setup<System>::Cost, std::optional<double>> CostOf(
-    const ControllerContext<System>& context, ObjectFields* fields) {
+    const ControllerContext<System>& context, model::ObjectReader* fields) {
   using Cost = typename model::Setup<System>::Cost;
   std::optional<Cost> cost;
   std::optional<double> horizon;
-  const nlohmann::json* block = fields->Take("cost");
-  const nlohmann::json* from = fields->Take("cost_from");
+  const nlohmann::json* block = fields->Find("cost");
+  const nlohmann::json* from = fields->Find("cost_from");
   if (block != nullptr && from != nullptr)
-    FailAt(fields->PathOf("cost_from"), "give either \"cost\" or \"cost_from\", not both");
+    model::Fail(fields->PathOf("cost_from"), "give either \"cost\" or \"cost_from\", not both");
   if (block != nullptr) {
-    cost = CostFromSpec<System>(ReadCostBlock(*block, fields->PathOf("cost"), System::kName));
+    cost = CostFromSpec<System>(model::ReadCostBlock(*block, fields->PathOf("cost"), System::kName));
   } else if (from != nullptr) {
     const std::string path = fields->PathOf("cost_from");
-    const auto loaded = LoadWeightsFor(context, path, ReadString(*from, path));
+    const auto loaded = LoadWeightsFor(context, path, model::ReadString(*from, path));
     cost = loaded.setup.cost;
     horizon = loaded.horizon;
   } else if (context.run.cost) {
     cost = CostFromSpec<System>(*context.run.cost);
   } else {
-    FailAt(fields->PathOf("cost"), "required: this controller needs a cost (\"cost\" or \"cost_from\" here, "
+    model::Fail(fields->PathOf("cost"), "required: this controller needs a cost (\"cost\" or \"cost_from\" here, "
                                    "or the scenario's \"cost\")");
   }
-  if (const nlohmann::json* h = fields->Take("horizon")) horizon = ReadPositive(*h, fields->PathOf("horizon"));
+  if (const nlohmann::json* h = fields->Find("horizon")) horizon = model::ReadPositive(*h, fields->PathOf("horizon"));
   return {*cost, horizon};
 }
 
@@ -194,34 +194,34 @@ std::pair<typename model::Setup<System>::Cost, std::optional<double>> CostOf(
 template <class System>
 ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   using Model = typename model::Setup<System>::Model;
-  ObjectFields f(context.run.controller, "controller");
-  f.Known("kind");
-  const std::string weights = ReadString(f.Require("weights", "a hion-weights file"), "controller.weights");
+  model::ObjectReader f(context.run.controller, "controller");
+  f.Allow("kind");
+  const std::string weights = model::ReadString(f.Required("weights", "a hion-weights file"), "controller.weights");
   std::string hold = "midpoint", beyond = "replan-from-prediction";
-  if (const auto* v = f.Take("hold")) hold = ReadChoice(*v, "controller.hold", {"midpoint", "none"});
-  if (const auto* v = f.Take("beyond_horizon"))
-    beyond = ReadChoice(*v, "controller.beyond_horizon", {"replan-from-prediction", "hold-end", "extrapolate"});
+  if (const auto* v = f.Find("hold")) hold = model::ReadChoice(*v, "controller.hold", {"midpoint", "none"});
+  if (const auto* v = f.Find("beyond_horizon"))
+    beyond = model::ReadChoice(*v, "controller.beyond_horizon", {"replan-from-prediction", "hold-end", "extrapolate"});
   std::string late = "as-stamped";
-  if (const auto* v = f.Take("late_observations"))
-    late = ReadChoice(*v, "controller.late_observations", {"as-stamped", "rebase"});
+  if (const auto* v = f.Find("late_observations"))
+    late = model::ReadChoice(*v, "controller.late_observations", {"as-stamped", "rebase"});
   std::array<double, System::kControls> u_min, u_max;
   u_min.fill(-std::numeric_limits<double>::infinity());
   u_max.fill(std::numeric_limits<double>::infinity());
-  if (const nlohmann::json* limits = f.Take("actuator_limits")) {
-    ObjectFields lf(*limits, "controller.actuator_limits");
-    const std::vector<double> lo = ReadNumbers(lf.Require("u_min"), lf.PathOf("u_min"), System::kControls, "one lower limit per control");
-    const std::vector<double> hi = ReadNumbers(lf.Require("u_max"), lf.PathOf("u_max"), System::kControls, "one upper limit per control");
-    lf.Finish();
+  if (const nlohmann::json* limits = f.Find("actuator_limits")) {
+    model::ObjectReader lf(*limits, "controller.actuator_limits");
+    const std::vector<double> lo = model::ReadNumbers(lf.Required("u_min"), lf.PathOf("u_min"), System::kControls, "one lower limit per control");
+    const std::vector<double> hi = model::ReadNumbers(lf.Required("u_max"), lf.PathOf("u_max"), System::kControls, "one upper limit per control");
+    lf.RejectUnknownFields();
     for (int c = 0; c < System::kControls; ++c) {
-      if (!(lo[c] < hi[c])) FailAt(lf.PathOf("u_max"), "must be above u_min for every control");
+      if (!(lo[c] < hi[c])) model::Fail(lf.PathOf("u_max"), "must be above u_min for every control");
       u_min[c] = lo[c];
       u_max[c] = hi[c];
     }
   }
   std::string saturated = "replan-from-model";
-  if (const auto* v = f.Take("saturated_commands"))
-    saturated = ReadChoice(*v, "controller.saturated_commands", {"clamp", "replan-from-model"});
-  f.Finish();
+  if (const auto* v = f.Find("saturated_commands"))
+    saturated = model::ReadChoice(*v, "controller.saturated_commands", {"clamp", "replan-from-model"});
+  f.RejectUnknownFields();
   auto loaded = LoadWeightsFor(context, "controller.weights", weights);
   typename sim::HionController<Model>::Options options;
   options.hold = hold == "midpoint" ? context.run.tick : 0.0;
@@ -263,20 +263,20 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
 template <class System>
 ControllerBuild<System> MakeIdealNmpc(const ControllerContext<System>& context) {
   using Cost = typename model::Setup<System>::Cost;
-  ObjectFields f(context.run.controller, "controller");
-  f.Known("kind");
+  model::ObjectReader f(context.run.controller, "controller");
+  f.Allow("kind");
   const System model = ModelOf(context, &f);
   const auto [cost, horizon] = CostOf(context, &f);
   baselines::IdealNmpcOptions options;
   options.horizon = horizon.value_or(options.horizon);
   options.intervals = static_cast<int>(std::lround(options.horizon / context.run.tick));
-  if (const auto* v = f.Take("intervals"))
-    options.intervals = static_cast<int>(ReadInteger(*v, "controller.intervals", 1, 1000000));
-  if (const auto* v = f.Take("substeps"))
-    options.substeps = static_cast<int>(ReadInteger(*v, "controller.substeps", 1, 1000));
-  if (const auto* v = f.Take("warm_start")) options.warm_start = ReadBool(*v, "controller.warm_start");
-  f.Finish();
-  if (options.intervals < 1) FailAt("controller.horizon", "shorter than one tick");
+  if (const auto* v = f.Find("intervals"))
+    options.intervals = static_cast<int>(model::ReadInteger(*v, "controller.intervals", 1, 1000000));
+  if (const auto* v = f.Find("substeps"))
+    options.substeps = static_cast<int>(model::ReadInteger(*v, "controller.substeps", 1, 1000));
+  if (const auto* v = f.Find("warm_start")) options.warm_start = model::ReadBool(*v, "controller.warm_start");
+  f.RejectUnknownFields();
+  if (options.intervals < 1) model::Fail("controller.horizon", "shorter than one tick");
   ControllerBuild<System> out;
   out.cost = cost;
   out.description = {{"kind", "ideal-nmpc"}, {"horizon", options.horizon},
@@ -293,19 +293,19 @@ ControllerBuild<System> MakeIdealNmpc(const ControllerContext<System>& context) 
 template <class System>
 ControllerBuild<System> MakeSlmpc(const ControllerContext<System>& context) {
   using Cost = typename model::Setup<System>::Cost;
-  ObjectFields f(context.run.controller, "controller");
-  f.Known("kind");
+  model::ObjectReader f(context.run.controller, "controller");
+  f.Allow("kind");
   const System model = ModelOf(context, &f);
   const auto [cost, horizon] = CostOf(context, &f);
   baselines::SlmpcOptions options;
   options.horizon = horizon.value_or(options.horizon);
   options.sample_period = context.run.sample_ticks * context.run.tick;
   std::string point = "move-start";
-  if (const auto* v = f.Take("iterations"))
-    options.iterations = static_cast<int>(ReadInteger(*v, "controller.iterations", 1, 1000));
-  if (const auto* v = f.Take("linearisation_point"))
-    point = ReadChoice(*v, "controller.linearisation_point", {"move-start", "move-middle"});
-  f.Finish();
+  if (const auto* v = f.Find("iterations"))
+    options.iterations = static_cast<int>(model::ReadInteger(*v, "controller.iterations", 1, 1000));
+  if (const auto* v = f.Find("linearisation_point"))
+    point = model::ReadChoice(*v, "controller.linearisation_point", {"move-start", "move-middle"});
+  f.RejectUnknownFields();
   options.linearisation_point = point == "move-middle"
                                     ? baselines::LinearisationPoint::kIntervalMidpoint
                                     : baselines::LinearisationPoint::kIntervalStart;
@@ -326,23 +326,23 @@ template <class System>
 ControllerBuild<System> MakePinc(const ControllerContext<System>& context) {
   using Cost = typename model::Setup<System>::Cost;
   using Mpc = baselines::PincMpc<System, Cost>;
-  ObjectFields f(context.run.controller, "controller");
-  f.Known("kind");
-  const std::string name = ReadString(f.Require("model", "a hion-pinc-weights file"), "controller.model");
+  model::ObjectReader f(context.run.controller, "controller");
+  f.Allow("kind");
+  const std::string name = model::ReadString(f.Required("model", "a hion-pinc-weights file"), "controller.model");
   const auto [cost, horizon] = CostOf(context, &f);
   baselines::PincMpcOptions options;
-  if (const auto* v = f.Take("terminal_weight"))
-    options.terminal_weight = ReadPositive(*v, "controller.terminal_weight");
-  f.Finish();
+  if (const auto* v = f.Find("terminal_weight"))
+    options.terminal_weight = model::ReadPositive(*v, "controller.terminal_weight");
+  f.RejectUnknownFields();
   baselines::PincModel model;
   std::string error;
   const std::string path = ResolveInputPath(context, "controller.model", name);
-  if (!baselines::LoadPincModel(path, &model, &error)) FailAt("controller.model", error);
+  if (!baselines::LoadPincModel(path, &model, &error)) model::Fail("controller.model", error);
   if (model.system != System::kName)
-    FailAt("controller.model", path + " is a PINC model of " + model.system + "; the plant is " + System::kName);
+    model::Fail("controller.model", path + " is a PINC model of " + model.system + "; the plant is " + System::kName);
   const double pinc_horizon = Mpc::kMoves * model.window;
   if (horizon && std::abs(*horizon - pinc_horizon) > 1e-9)
-    FailAt("controller.horizon", "PINC's horizon is its " + std::to_string(Mpc::kMoves) +
+    model::Fail("controller.horizon", "PINC's horizon is its " + std::to_string(Mpc::kMoves) +
                                      " windows of " + std::to_string(model.window) + " s");
   ControllerBuild<System> out;
   out.cost = cost;
@@ -350,12 +350,12 @@ ControllerBuild<System> MakePinc(const ControllerContext<System>& context) {
                      {"window", model.window}, {"moves", Mpc::kMoves},
                      {"terminal_weight", options.terminal_weight}};
   auto controller = std::make_unique<sim::ControllerAdapter<Mpc>>(model, cost, options);
-  if (!controller->controller().valid()) FailAt("controller.model", controller->controller().error());
+  if (!controller->controller().valid()) model::Fail("controller.model", controller->controller().error());
   out.controller = std::move(controller);
   return out;
 }
 
-/// A factory: builds the controller of `context.run` or throws ScenarioError / MissingInput.
+/// A factory: builds the controller of `context.run` or throws model::InvalidDocument / MissingInput.
 template <class System>
 using ControllerFactory = ControllerBuild<System> (*)(const ControllerContext<System>&);
 

@@ -86,11 +86,6 @@ struct Scenario {
 bool ParseScenario(const nlohmann::json& document, const std::string& name,
                    const std::string& directory, Scenario* out, std::string* error);
 
-/// Reads a "cost" block (docs/formats.md, Cost) for `system` with the trainer's rules; messages
-/// name fields under `path`. Throws ScenarioError (hion/experiments/json_reader.h): for factories.
-model::CostSpec ReadCostBlock(const nlohmann::json& block, const std::string& path,
-                              const std::string& system);
-
 /// The controller kinds this build can run ("hion", ...): hion/experiments/controller_kinds.h.
 std::vector<std::string> ControllerKindNames();
 

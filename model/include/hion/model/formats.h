@@ -23,6 +23,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hion/model/files.h"      // ReadFile, WriteFileAtomically, CheckOutputPath, SamePath
+#include "hion/model/json_text.h"  // ParseJsonText, FormatJson
 #include "hion/model/spec.h"
 
 namespace hion::model {
@@ -49,23 +51,15 @@ inline constexpr int kMaxIterations = 100'000'000;
 inline constexpr int kMaxPoints = 10'000'000;
 inline constexpr int kMaxThreads = 1024;
 
-/// Parses JSON text strictly: rejects duplicate keys (nlohmann would silently keep the last),
-/// nesting deeper than 64 levels, trailing content and numbers that overflow a double. The
-/// message names the byte position and the field being read, e.g.
-///   problem.cost: not valid JSON at byte 412: ... unexpected end of input; expected '}'
-bool ParseJsonText(const std::string& text, nlohmann::json* out, std::string* error);
-
-/// Formats `j` as a file, deterministically: two-space indentation; in objects "format" and
-/// "version" first, then the other keys sorted; arrays of scalars packed into lines of at most
-/// 100 columns; a final newline. Doubles are written as nlohmann writes them (Grisu2: at most
-/// 17 significant digits, usually the shortest), which reads back to the same bits. Fails
-/// (instead of throwing) on strings that are not valid UTF-8.
-bool FormatJson(const nlohmann::json& j, std::string* text, std::string* error);
-
 /// Validates a "hion-config" document and stores it in `*out`, with the documented defaults
 /// for absent optional fields (docs/formats.md). Duplicate keys cannot be seen in a parsed
 /// document; LoadTrainingConfig() rejects them.
 bool ParseTrainingConfig(const nlohmann::json& j, TrainingConfig* out, std::string* error);
+
+/// Reads the "cost" block of a problem of `system` found at `path` of another document (a
+/// scenario's), with the rules and messages of a config's problem.cost. For readers built on
+/// hion/model/json_reader.h: throws InvalidDocument (naming the field under `path`).
+CostSpec ReadCostBlock(const nlohmann::json& j, const std::string& path, const std::string& system);
 
 /// Reads and validates a config file; messages start with `path`.
 bool LoadTrainingConfig(const std::string& path, TrainingConfig* out, std::string* error);
@@ -84,24 +78,6 @@ bool LoadWeightsFile(const std::string& path, WeightsFile* out, std::string* err
 
 /// The weights as a "hion-weights" document. The inverse of ParseWeightsFile().
 nlohmann::json WeightsFileToJson(const WeightsFile& weights);
-
-/// Replaces the file at `path` by `contents` so that readers see either the old file or the
-/// whole new one: writes a temporary file in the same directory, fsyncs it and renames it over
-/// `path` (then fsyncs the directory, best effort). On failure nothing is created at `path`, an
-/// existing file there is untouched and the temporary file is removed. The new file gets mode
-/// 0666 minus the umask; a symbolic link at `path` is replaced, not followed. Refuses a `path`
-/// that is a directory, device, FIFO or socket. The temporary file is ".NAME.tmp-PID-N"; one left
-/// by a killed writer is removed by the next successful write of the same file.
-bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error);
-
-/// Whether WriteFileAtomically(path, ...) can work, asked before a long computation: the path
-/// names a file (not a directory, device, FIFO or socket) and a temporary file can be created
-/// next to it (created and removed at once). Messages as WriteFileAtomically() gives them.
-bool CheckOutputPath(const std::string& path, std::string* error);
-
-/// Whether `a` and `b` name the same file: the same inode when both exist, else the same
-/// path after resolving "." , ".." and symbolic links of the existing part.
-bool SamePath(const std::string& a, const std::string& b);
 
 /// Validates `config` as ParseTrainingConfig() would (an invalid config is never written), then
 /// writes it atomically.

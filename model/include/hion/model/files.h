@@ -1,0 +1,35 @@
+// Hion model — reading files whole and replacing them atomically, for every tool that reads or
+// writes a Hion file. Host (POSIX) only. No function throws but with std::bad_alloc; each
+// returns false with a message starting with the path in `error`, which may be null.
+#ifndef HION_MODEL_FILES_H_
+#define HION_MODEL_FILES_H_
+
+#include <string>
+
+namespace hion::model {
+
+/// Reads the whole file at `path` into `*contents`. Fails on a directory ("PATH: is a
+/// directory") and on an unreadable file ("PATH: cannot open: No such file or directory").
+bool ReadFile(const std::string& path, std::string* contents, std::string* error);
+
+/// Replaces the file at `path` by `contents` so that readers see either the old file or the
+/// whole new one: writes a temporary file in the same directory, fsyncs it and renames it over
+/// `path` (then fsyncs the directory, best effort). On failure nothing is created at `path`, an
+/// existing file there is untouched and the temporary file is removed. The new file gets mode
+/// 0666 minus the umask; a symbolic link at `path` is replaced, not followed. Refuses a `path`
+/// that is a directory, device, FIFO or socket. The temporary file is ".NAME.tmp-PID-N"; one left
+/// by a killed writer is removed by the next successful write of the same file.
+bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error);
+
+/// Whether WriteFileAtomically(path, ...) can work, asked before a long computation: the path
+/// names a file (not a directory, device, FIFO or socket) and a temporary file can be created
+/// next to it (created and removed at once). Messages as WriteFileAtomically() gives them.
+bool CheckOutputPath(const std::string& path, std::string* error);
+
+/// Whether `a` and `b` name the same file: the same inode when both exist, else the same
+/// path after resolving "." , ".." and symbolic links of the existing part.
+bool SamePath(const std::string& a, const std::string& b);
+
+}  // namespace hion::model
+
+#endif  // HION_MODEL_FILES_H_
