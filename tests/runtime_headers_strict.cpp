@@ -3,6 +3,7 @@
 #include "hion/cost.h"
 #include "hion/initialization.h"
 #include "hion/mlp.h"
+#include "hion/random.h"
 #include "hion/receding_controller.h"
 #include "hion/scalar.h"
 #include "hion/system.h"

@@ -9,23 +9,20 @@
 #include <vector>
 
 #include "hion/initialization.h"
+#include "hion/random.h"
 
 namespace hion::testing {
 
-/// Uniform and normal draws from raw mt19937_64 output, so tests see the same numbers everywhere.
+/// The tests' random stream: hion::RandomStream (hion/random.h) with its NormalAwayFromZero()
+/// variant of Box–Muller, the numbers the tests' inputs and tolerances were chosen with.
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed) : engine_(seed) {}
-  double Uniform(double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-  }
-  double Normal() {  // Box-Muller
-    const double u1 = Uniform(0x1.0p-53, 1.0), u2 = Uniform(0.0, 1.0);
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
+  explicit Rng(std::uint64_t seed) : stream_(seed) {}
+  double Uniform(double lo, double hi) { return stream_.Uniform(lo, hi); }
+  double Normal() { return stream_.NormalAwayFromZero(); }
 
  private:
-  std::mt19937_64 engine_;
+  RandomStream stream_;
 };
 
 /// Random weights for both generators of a T-mano model.

@@ -24,10 +24,10 @@
 // observation: jitter picks the tick, dropout may lose it, delay picks the measured state, then
 // NaN burst (by measurement time), then noise.
 //
-// Determinism: every fault draws from its own std::mt19937_64 stream seeded from (seed, fault)
-// through SplitMix64, and the raw 64-bit outputs are turned into numbers here (53-bit uniforms,
-// Box–Muller), not by <random>'s distributions, whose algorithms differ between standard
-// libraries. The same spec gives the same run everywhere, and switching one fault on or off does
+// Determinism: every fault draws from its own hion::RandomStream (hion/random.h: std::mt19937_64's
+// raw output turned into 53-bit uniforms and Box–Muller normals, not by <random>'s distributions,
+// whose algorithms differ between standard libraries) seeded from (seed, fault) through
+// SplitMix64. The same spec gives the same run everywhere, and switching one fault on or off does
 // not change the realisation of another (the dropout pattern of "dropout 20 %" is the same with
 // or without noise).
 //
@@ -40,11 +40,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <random>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "hion/random.h"
 #include "hion/sim/closed_loop.h"
 
 namespace hion::sim {
@@ -93,33 +93,11 @@ struct FaultCounts {
 
 namespace internal {
 
-/// SplitMix64's output function (as trainer/include/hion/train/collocation.h).
-inline std::uint64_t FaultMix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-/// One fault's random stream: portable uniforms and normals from mt19937_64's raw bits.
-class FaultStream {
+/// One fault's random stream (hion/random.h), seeded from the spec's seed and the fault's id.
+class FaultStream : public RandomStream {
  public:
-  FaultStream(std::uint64_t seed, std::uint64_t fault) : engine_(FaultMix(FaultMix(seed) ^ FaultMix(fault))) {}
-  /// Uniform on [0, 1) with 53 random bits.
-  double Unit() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  /// Standard normal by Box–Muller (one of the pair).
-  double Normal() {
-    const double u1 = 1.0 - Unit();  // (0, 1]: the log is finite
-    const double u2 = Unit();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-  }
-  /// A whole number uniform on [−k, k].
-  long Symmetric(long k) {
-    return k <= 0 ? 0 : static_cast<long>(std::floor(Unit() * (2 * k + 1))) - k;
-  }
-
- private:
-  std::mt19937_64 engine_;
+  FaultStream(std::uint64_t seed, std::uint64_t fault)
+      : RandomStream(SplitMix64(SplitMix64(seed) ^ SplitMix64(fault))) {}
 };
 
 /// Stream ids: fixed, so that a fault's realisation does not depend on which others are on.
