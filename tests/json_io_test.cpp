@@ -4,6 +4,7 @@
 // runtime's fixed-size TMano generator types for parameter counts, the file system itself for
 // the atomic write, and docs/formats.md, whose examples must be accepted as they are.
 #include "hion/model/formats.h"
+#include "hion/model/json_reader.h"
 
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -1225,6 +1226,106 @@ TEST(JsonIoDocumentation, ExamplesAreValid) {
     ++examples;
   }
   EXPECT_GE(examples, 2);
+}
+
+// The shared reader (hion/model/json_reader.h) that the config, weights, PINC and scenario
+// formats use. Oracles: the messages docs/formats.md documents, written out here by hand.
+
+// The message ReportErrors() makes of what `body` throws; "" if it returns.
+template <class Body>
+std::string ReaderMessage(Body&& body) {
+  std::string error;
+  return ReportErrors(&error, body) ? "" : error;
+}
+
+TEST(JsonReader, ObjectReaderNamesUnknownFieldsWithEveryNameAskedFor) {
+  const Json j = Json::parse(R"({"a": 1, "b": 2, "c\nd": 3})");
+  EXPECT_EQ(ReaderMessage([&] {
+              const ObjectReader fields(j, "top", {"a"});
+              fields.Find("b");
+              fields.Find("a");  // asked twice, listed once
+              fields.RejectUnknownFields();
+            }),
+            "top.\"c\\nd\": unknown field (known: a, b)");
+  EXPECT_EQ(ReaderMessage([&] { ObjectReader(j, "").Required("e", "it says why"); }),
+            "e: required field is missing; it says why");
+  EXPECT_EQ(ReaderMessage([&] { ObjectReader(Json::array({1}), "x"); }),
+            "x: expected an object; found an array of 1 element");
+  EXPECT_EQ(ReaderMessage([&] {
+              const ObjectReader fields(j, "");
+              fields.Allow("a");
+              fields.Allow("b");
+              fields.Allow("c\nd");
+              fields.RejectUnknownFields();
+            }),
+            "");
+}
+
+TEST(JsonReader, TypedReadersCheckTypeAndRange) {
+  EXPECT_EQ(ReaderMessage([] { ReadInteger(Json(2.5), "n", 0, 9); }), "n: expected an integer; found 2.5");
+  EXPECT_EQ(ReaderMessage([] { ReadInteger(Json(10), "n", 0, 9); }),
+            "n: expected an integer in [0, 9]; found 10");
+  EXPECT_EQ(ReaderMessage([] { ReadInteger(Json("3"), "n", 0, 9); }),
+            "n: expected an integer in [0, 9]; found \"3\"");
+  EXPECT_EQ(ReadInteger(Json(3.0), "n", 0, 9), 3);
+  EXPECT_EQ(ReaderMessage([] { ReadChoice(Json("mid"), "hold", {"midpoint", "none"}); }),
+            "hold: expected one of \"midpoint\", \"none\"; found \"mid\"");
+  EXPECT_EQ(ReaderMessage([] { ReadPositive(Json(0.0), "h"); }), "h: expected a number > 0; found 0.0");
+  EXPECT_EQ(ReaderMessage([] { ReadNumber(Json(std::nan("")), "x"); }),
+            "x: expected a finite number; found NaN");
+  EXPECT_EQ(ReaderMessage([] { ReadBool(Json(nullptr), "b"); }), "b: expected true or false; found null");
+  EXPECT_EQ(ReaderMessage([] { ReadNumber(Json(std::string(61, 'x')), "s"); }),
+            "s: expected a number; found a string of 61 bytes");
+  EXPECT_EQ(ReaderMessage([] { ReadUnsigned64(Json(-1), "seed"); }),
+            "seed: expected an integer in [0, 2^64 - 1]; found -1");
+  EXPECT_EQ(ReadUnsigned64(Json(std::uint64_t{18446744073709551615u}), "seed"),
+            18446744073709551615u);
+}
+
+TEST(JsonReader, NumberArraysHaveTheirSizeExplained) {
+  EXPECT_EQ(ReaderMessage([] { ReadNumbers(Json::array({1, 2, 3}), "x0", 2, "one per state"); }),
+            "x0: expected 2 numbers (one per state); found 3");
+  EXPECT_EQ(ReaderMessage([] { ReadNumbers(Json(1), "u", 1, "one per control"); }),
+            "u: expected an array of 1 number (one per control); found 1");
+  EXPECT_EQ(ReaderMessage([] { ReadNumbers(Json::array({1, "2"}), "x0", 2, "one per state"); }),
+            "x0[1]: expected a number; found \"2\"");
+  EXPECT_EQ(ReadNumbers(Json::array({1, 2.5}), "x0", 2, "one per state"), (std::vector<double>{1, 2.5}));
+}
+
+TEST(JsonReader, ReportErrorsTurnsEveryExceptionIntoAMessage) {
+  std::string error;
+  EXPECT_FALSE(ReportErrors(&error, [] { throw std::bad_alloc(); }));
+  EXPECT_EQ(error, "internal error: std::bad_alloc");
+  EXPECT_FALSE(ReportErrors(nullptr, [] { Fail("", "x"); }));  // a null error is allowed
+  try {
+    Fail("a.b", "bad");
+    ADD_FAILURE() << "Fail returned";
+  } catch (const InvalidDocument& e) {
+    EXPECT_EQ(e.path, "a.b");
+    EXPECT_EQ(e.message, "a.b: bad");
+  }
+}
+
+TEST(JsonReader, CostBlockIsReadWithTheConfigRulesUnderItsOwnPath) {
+  const Json good = Json::parse(R"({"referenced": [0], "state_weight": [0, 1], "error_weight": [1]})");
+  CostSpec cost;
+  EXPECT_EQ(ReaderMessage([&] { cost = ReadCostBlock(good, "runs[0].cost", "van_der_pol"); }), "");
+  EXPECT_EQ(cost.referenced, std::vector<int>{0});
+  EXPECT_EQ(cost.state_weight, (std::vector<double>{0, 1}));
+  EXPECT_EQ(cost.control_weight, std::vector<double>{0});
+  Json bad = good;
+  bad["state_weight"] = {0, 1, 2};
+  EXPECT_EQ(ReaderMessage([&] { ReadCostBlock(bad, "cost", "van_der_pol"); }),
+            "cost.state_weight: expected 2 numbers (one per state of van_der_pol); found 3");
+  // The same block inside a config gives the same message at the config's path.
+  Json config = {{"format", kConfigFormat}, {"version", kFormatVersion},
+                 {"problem", {{"system", "van_der_pol"}, {"cost", bad}}}};
+  TrainingConfig parsed;
+  std::string error;
+  EXPECT_FALSE(ParseTrainingConfig(config, &parsed, &error));
+  EXPECT_EQ(error, "problem.cost.state_weight: expected 2 numbers (one per state of van_der_pol); found 3");
+  EXPECT_EQ(ReaderMessage([&] { ReadCostBlock(good, "cost", "pendulum"); }),
+            "cost: unknown system \"pendulum\"");
 }
 
 }  // namespace
