@@ -6,25 +6,24 @@
 
 #include <cmath>
 #include <cstdint>
-#include <random>
+
+#include "hion/random.h"
 
 namespace hion {
 
 /// Fills `params` (net.num_params() values) like PyTorch's nn.Linear default: every weight and
 /// bias of a layer with fan-in `in` uniform in [-1/sqrt(in), 1/sqrt(in)].
 ///
-/// Uses only std::mt19937_64's raw output (fully specified by the standard), never a
-/// std::*_distribution (implementation-defined), so a seed gives the same weights on every
-/// platform and standard library.
+/// Draws from hion::RandomStream (hion/random.h: std::mt19937_64's raw output, never a
+/// std::*_distribution), so a seed gives the same weights on every platform and standard library.
 template <class Net, class T>
 void InitializeUniform(const Net& net, std::uint64_t seed, T* params) {
-  std::mt19937_64 engine(seed);
+  RandomStream stream(seed);
   net.ForEachLayer([&](int out, int in) {
     const double bound = 1.0 / std::sqrt(static_cast<double>(in));
     for (int i = 0; i < out * in + out; ++i) {
       // 53 random bits -> [0, 1) exactly representable, then to [-bound, bound).
-      const double unit = static_cast<double>(engine() >> 11) * 0x1.0p-53;
-      *params++ = static_cast<T>((2.0 * unit - 1.0) * bound);
+      *params++ = static_cast<T>((2.0 * stream.Unit() - 1.0) * bound);
     }
   });
 }
