@@ -7,6 +7,9 @@
 //
 //   problem.cost.state_weight: expected 2 numbers (one per state of van_der_pol); found 3
 //
+// The reader is the one all Hion formats share (hion/model/json_reader.h); text goes through
+// hion/model/json_text.h and files through hion/model/files.h, included here for callers.
+//
 // The writers emit every field, including defaults, so a file never depends on the defaults of
 // the build that reads it. Output is deterministic (same data, same bytes), and every double
 // reads back bit for bit.
@@ -14,7 +17,7 @@
 // Host only. The functions that return bool never throw: nlohmann's exceptions (and even
 // std::bad_alloc) become messages in `error`, which may be null. A failed Parse/Load leaves
 // `*out` unchanged. The ...ToJson functions only build a document and throw nothing but
-// std::bad_alloc.
+// std::bad_alloc. ReadCostBlock(), for other formats' readers, throws InvalidDocument.
 #ifndef HION_MODEL_FORMATS_H_
 #define HION_MODEL_FORMATS_H_
 
@@ -23,8 +26,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hion/model/files.h"      // ReadFile, WriteFileAtomically, CheckOutputPath, SamePath
-#include "hion/model/json_text.h"  // ParseJsonText, FormatJson
+#include "hion/model/files.h"        // ReadFile, WriteFileAtomically, CheckOutputPath, SamePath
+#include "hion/model/json_reader.h"  // InvalidDocument (ReadCostBlock)
+#include "hion/model/json_text.h"    // ParseJsonText, FormatJson
 #include "hion/model/spec.h"
 
 namespace hion::model {
