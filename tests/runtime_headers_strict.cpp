@@ -5,6 +5,7 @@
 #include "hion/mlp.h"
 #include "hion/controller.h"
 #include "hion/finite.h"
+#include "hion/random.h"
 #include "hion/receding_controller.h"
 #include "hion/rk4.h"
 #include "hion/scalar.h"
