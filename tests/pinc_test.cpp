@@ -269,6 +269,24 @@ TEST(PincShippedWeightsTest, OneWindowMatchesRk4OnTheTrainingBox) {
   EXPECT_LE(worst[1], kPincTestWindowMax[1]);
 }
 
+// The held-out accuracy stored in the shipped weights is what EvaluatePinc() measures today, to
+// the bit: a retrain of weights/pinc-vdp.config.json must give the same bytes, and this is the
+// part of the file that depends on the ODE integration rather than on training.
+TEST(PincShippedWeightsTest, StoredHeldOutAccuracyIsReproducedExactly) {
+  PincWeightsFile shipped;
+  std::string error;
+  ASSERT_TRUE(LoadPincWeightsFile(std::string(HION_WEIGHTS_DIR) + "/pinc-vdp.json", &shipped,
+                                  &error)) << error;
+  const PincAccuracy& stored = shipped.provenance.held_out;
+  PincAccuracy now;
+  ASSERT_TRUE(EvaluatePinc(shipped.model, stored.samples, stored.seed, stored.windows, &now, &error))
+      << error;
+  EXPECT_EQ(now.window_rms, stored.window_rms);
+  EXPECT_EQ(now.window_max, stored.window_max);
+  EXPECT_EQ(now.rollout_rms, stored.rollout_rms);
+  EXPECT_EQ(now.rollout_max, stored.rollout_max);
+}
+
 TEST(PincMpcTest, GuardsNoPlanFailedSolvesAndInvalidModels) {
   const PincModel m = ShippedModel();
   Mpc mpc(m, TrackingAndSpeedCost(), PincMpcOptions());
