@@ -37,14 +37,16 @@ struct Arguments {
   bool quiet = false;
 };
 
+// What --help says besides the flags (its line breaks are kept).
+constexpr char kDescription[] = R"(
+Progress goes to stderr: one line per round, and every 10 s within long rounds. The held-out
+accuracy (against RK4 of the ODE) is measured at the end and stored in the weights file's
+provenance. Formats: docs/formats.md.)";
+
 hion::cli::Tool MakeTool(Arguments* a) {
-  hion::cli::ToolInfo info;
-  info.name = "hion-train-pinc";
-  info.summary = "Fits a PINC model (hion/baselines/pinc.h) to the physics of a config.";
-  info.description =
-      "Progress goes to stderr: one line per round, and every 10 s within long rounds. The "
-      "held-out accuracy (against RK4 of the ODE) is measured at the end and stored in the weights "
-      "file's provenance. Formats: docs/formats.md.";
+  hion::cli::ToolInfo info("hion-train-pinc",
+      "Fits a PINC model (hion/baselines/pinc.h) to the physics of a config.",
+      kDescription);
   info.examples = {"hion-train-pinc weights/pinc-vdp.config.json -o pinc.json"};
   info.success = "the weights were written";
   info.failure = "a bad config, or training or I/O failed (no weights written)";

@@ -51,14 +51,16 @@ struct Arguments {
   Options options;
 };
 
+// What --help says besides the flags (its line breaks are kept).
+constexpr char kDescription[] = R"(
+The header is written to a temporary file in the same directory and renamed: on failure no output
+is created and an existing one is left as it was. Flags also take the --flag=value form. See
+docs/codegen.md.)";
+
 hion::cli::Tool MakeTool(Arguments* a) {
-  hion::cli::ToolInfo info;
-  info.name = "hion-codegen";
-  info.summary = "Turns a weights file into one self-contained, allocation-free C++17 controller header.";
-  info.description =
-      "The header is written to a temporary file in the same directory and renamed: on failure no "
-      "output is created and an existing one is left as it was. Flags also take the --flag=value "
-      "form. See docs/codegen.md.";
+  hion::cli::ToolInfo info("hion-codegen",
+      "Turns a weights file into one self-contained, allocation-free C++17 controller header.",
+      kDescription);
   info.examples = {"hion-codegen weights/vdp-compare.json -o vdp.hpp --scalar float --namespace vdp",
                    "hion-codegen weights/vdp-compare.json -o vdp_m4.hpp --scalar float --target cortex-m"};
   info.success = "the header was written";

@@ -25,15 +25,17 @@ struct Options {
   int steps = 10;
 };
 
+// What --help says besides the flags (its line breaks are kept).
+constexpr char kDescription[] = R"(
+State, velocity, acceleration, control and co-state over the horizon, with the residual of the
+plant's own ODE along the plan (zero by construction of T-mano), and the plan's open-loop cost
+against the direct-transcription optimum. Second-order systems with two states only. Without
+arguments it prints the plan of the default weights.)";
+
 hion::cli::Tool MakeTool(Options* opt) {
-  hion::cli::ToolInfo info;
-  info.name = "hion-plan";
-  info.summary = "Prints the plan a trained T-mano controller predicts from one observation.";
-  info.description =
-      "State, velocity, acceleration, control and co-state over the horizon, with the residual of "
-      "the plant's own ODE along the plan (zero by construction of T-mano), and the plan's "
-      "open-loop cost against the direct-transcription optimum. Second-order systems with two "
-      "states only. Without arguments it prints the plan of the default weights.";
+  hion::cli::ToolInfo info("hion-plan",
+      "Prints the plan a trained T-mano controller predicts from one observation.",
+      kDescription);
   info.examples = {"hion-plan", "hion-plan weights/vdp-compare.json --x0 1.5 --ref 0 --steps 20"};
   info.success = "the plan was printed";
   info.failure = "a bad weights file, or a system that is not printed";

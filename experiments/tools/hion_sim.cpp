@@ -90,16 +90,18 @@ struct Arguments {
   bool quiet = false, check = false;
 };
 
+// What --help says besides the flags (its line breaks are kept).
+constexpr char kDescription[] = R"(
+Writes OUTDIR/trajectory.csv (or trajectory-LABEL.csv per run when the scenario has "runs") and
+OUTDIR/metrics.json, and prints one line per run. The scenario is validated completely before
+anything runs, and the outputs are written to temporary files and renamed, so a bad scenario
+writes nothing. Relative paths in the scenario are tried from its directory, then from --repo.
+Format: docs/experiments.md.)";
+
 hion::cli::Tool MakeTool(Arguments* a) {
-  hion::cli::ToolInfo info;
-  info.name = "hion-sim";
-  info.summary = "Runs a scenario file (closed loop or open loop) and writes its trajectories and metrics.";
-  info.description =
-      "Writes OUTDIR/trajectory.csv (or trajectory-LABEL.csv per run when the scenario has \"runs\") "
-      "and OUTDIR/metrics.json, and prints one line per run. The scenario is validated completely "
-      "before anything runs, and the outputs are written to temporary files and renamed, so a bad "
-      "scenario writes nothing. Relative paths in the scenario are tried from its directory, then "
-      "from --repo. Format: docs/experiments.md.";
+  hion::cli::ToolInfo info("hion-sim",
+      "Runs a scenario file (closed loop or open loop) and writes its trajectories and metrics.",
+      kDescription);
   info.synopsis = {"SCENARIO.json -o OUTDIR [--repo DIR] [--quiet]", "--check SCENARIO.json [--repo DIR]"};
   info.examples = {"hion-sim examples/experiments/scenarios/fig11-comparison.json -o out/fig11",
                    "hion-sim --check SCENARIO.json"};

@@ -23,13 +23,15 @@ struct Arguments {
   EvaluationOptions options;
 };
 
+// What --help says besides the flags (its line breaks are kept).
+constexpr char kDescription[] = R"(
+Prints the terminal error, the open-loop cost against the direct-transcription optimum (and the
+closed-form limit where one exists) and the PMP residual RMS (docs/training.md).)";
+
 hion::cli::Tool MakeTool(Arguments* a) {
-  hion::cli::ToolInfo info;
-  info.name = "hion-evaluate";
-  info.summary = "Measures a trained controller on held-out samples of its own distribution.";
-  info.description =
-      "Prints the terminal error, the open-loop cost against the direct-transcription optimum "
-      "(and the closed-form limit where one exists) and the PMP residual RMS (docs/training.md).";
+  hion::cli::ToolInfo info("hion-evaluate",
+      "Measures a trained controller on held-out samples of its own distribution.",
+      kDescription);
   info.examples = {"hion-evaluate weights/vdp-compare.json",
                    "hion-evaluate my-controller.json --samples 200 --json evaluation.json"};
   info.success = "the report was printed (and --json written)";

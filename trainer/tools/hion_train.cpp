@@ -26,16 +26,17 @@ struct Arguments {
   bool quiet = false;
 };
 
+// What --help says besides the flags (its line breaks are kept).
+constexpr char kDescription[] = R"(
+--init fine-tunes existing weights under the config (another cost, constants, horizon or
+distribution; the architecture must match). Checkpoints are written between rounds and removed
+when the weights are written; --resume continues one exactly, to the bytes of an uninterrupted
+run. Progress goes to stderr. Formats: docs/formats.md; training: docs/training.md.)";
+
 hion::cli::Tool MakeTool(Arguments* a) {
-  hion::cli::ToolInfo info;
-  info.name = "hion-train";
-  info.summary = "Fits a T-mano controller to the PMP conditions of a training config.";
-  info.description =
-      "--init fine-tunes existing weights under the config (another cost, constants, horizon or "
-      "distribution; the architecture must match). Checkpoints are written between rounds and "
-      "removed when the weights are written; --resume continues one exactly, to the bytes of an "
-      "uninterrupted run. Progress goes to stderr. Formats: docs/formats.md; training: "
-      "docs/training.md.";
+  hion::cli::ToolInfo info("hion-train",
+      "Fits a T-mano controller to the PMP conditions of a training config.",
+      kDescription);
   info.examples = {"hion-train weights/vdp-compare.config.json -o my-controller.json",
                    "hion-train changed.config.json -o tuned.json --init my-controller.json",
                    "hion-train cfg.json -o out.json --resume out.json.checkpoint"};

@@ -121,6 +121,14 @@ enum class UsageStyle {
 
 /// What a tool says about itself: its help, version and message formats.
 struct ToolInfo {
+  ToolInfo() = default;
+  /// The three texts every tool has; `description` may start with a line break (dropped), so
+  /// that a raw string literal can hold it as it reads in --help.
+  ToolInfo(std::string name_, std::string summary_, std::string description_ = "")
+      : name(std::move(name_)), summary(std::move(summary_)),
+        description(description_.rfind('\n', 0) == 0 ? description_.substr(1)
+                                                      : std::move(description_)) {}
+
   std::string name;                   ///< "hion-train": the program name and message prefix
   std::string summary;                ///< one line, after the synopsis in --help
   std::string description;            ///< paragraphs after the summary; may be empty
