@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <utility>
 
+#include "hion/finite.h"
+
 namespace hion::train {
 namespace {
 
@@ -128,13 +130,9 @@ class RoundCallback final : public ceres::IterationCallback {
   double seconds_counted_ = 0.0;
 };
 
-bool AllParamsFinite(const std::vector<double>& params) {
-  return std::all_of(params.begin(), params.end(), [](double v) { return std::isfinite(v); });
-}
-
 /// Why a finished solve counts as diverged, or null when it does not.
 const char* DivergenceOf(const ceres::Solver::Summary& summary, const std::vector<double>& params) {
-  if (!AllParamsFinite(params)) return "non-finite weights";
+  if (!AllFinite(params)) return "non-finite weights";
   if (!std::isfinite(summary.final_cost)) return "non-finite cost";
   if (summary.termination_type == ceres::FAILURE) return "the solver failed";
   return nullptr;
