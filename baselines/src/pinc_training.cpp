@@ -109,13 +109,7 @@ bool TrainSystem(const System& system, const PincTrainingConfig& config,
   };
   const auto progress = [&](const train::ScheduleIteration& it, bool round_done) {
     PincProgress p;
-    p.stage = it.stage;
-    p.stages = static_cast<int>(config.schedule.size());
-    p.round = it.round;
-    p.rounds = config.schedule[it.stage].rounds;
-    p.iteration = it.iteration;
-    p.cost = it.cost;
-    p.elapsed = it.elapsed;
+    static_cast<train::ScheduleProgress&>(p) = train::ProgressOf(it, config.schedule);
     p.round_done = round_done;
     on_progress(p);
   };
@@ -131,8 +125,7 @@ bool TrainSystem(const System& system, const PincTrainingConfig& config,
   }
   train::ScheduleDivergence diverged;
   if (!train::RunSchedule(config.schedule, config.threads, hooks, &state, &diverged)) {
-    *error = "training diverged at stage " + std::to_string(diverged.stage) + ", round " +
-             std::to_string(diverged.round) + ": " + diverged.ceres_message;
+    *error = train::DescribeDivergence(diverged, config.schedule);
     return false;
   }
   model->params = std::move(state.params);

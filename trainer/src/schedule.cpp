@@ -199,4 +199,26 @@ bool RunSchedule(const std::vector<model::StageSpec>& schedule, int threads,
   return true;
 }
 
+ScheduleProgress ProgressOf(const ScheduleIteration& it, const std::vector<model::StageSpec>& schedule) {
+  ScheduleProgress p;
+  p.stage = it.stage;
+  p.stages = static_cast<int>(schedule.size());
+  p.round = it.round;
+  p.rounds = schedule[it.stage].rounds;
+  p.iteration = it.iteration;
+  p.cost = it.cost;
+  p.elapsed = it.elapsed;
+  p.eta = it.eta;
+  return p;
+}
+
+std::string DescribeDivergence(const ScheduleDivergence& divergence,
+                               const std::vector<model::StageSpec>& schedule) {
+  return "training diverged (" + divergence.what + ") at stage " +
+         std::to_string(divergence.stage + 1) + "/" + std::to_string(schedule.size()) +
+         ", round " + std::to_string(divergence.round + 1) + "/" +
+         std::to_string(schedule[divergence.stage].rounds) +
+         " (Ceres: " + divergence.ceres_message + ")";
+}
+
 }  // namespace hion::train

@@ -90,14 +90,7 @@ bool RunTrainingSchedule(const S& setup, const model::TrainingConfig& config, Tr
   if (observer.on_progress) {
     hooks.on_iteration = [&](const ScheduleIteration& it) {
       TrainingProgress p;
-      p.stage = it.stage;
-      p.stages = static_cast<int>(config.schedule.size());
-      p.round = it.round;
-      p.rounds = config.schedule[it.stage].rounds;
-      p.iteration = it.iteration;
-      p.cost = it.cost;
-      p.elapsed = it.elapsed;
-      p.eta = it.eta;
+      static_cast<ScheduleProgress&>(p) = ProgressOf(it, config.schedule);
       if (SecondsSince(last_groups) >= observer.progress_seconds) {
         p.groups = GroupReport(setup, horizon, points, it.params);
         p.has_groups = true;
@@ -115,11 +108,7 @@ bool RunTrainingSchedule(const S& setup, const model::TrainingConfig& config, Tr
   ScheduleDivergence diverged;
   if (!RunSchedule(config.schedule, config.threads, hooks, state, &diverged)) {
     // 1-based, as the progress lines count.
-    *error = "training diverged (" + diverged.what + ") at stage " +
-             std::to_string(diverged.stage + 1) + "/" + std::to_string(config.schedule.size()) +
-             ", round " + std::to_string(diverged.round + 1) + "/" +
-             std::to_string(config.schedule[diverged.stage].rounds) +
-             " (Ceres: " + diverged.ceres_message + ")";
+    *error = DescribeDivergence(diverged, config.schedule);
     return false;
   }
   if (points.empty()) {  // resumed after the last round: report on the last round's points

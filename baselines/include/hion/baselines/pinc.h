@@ -59,6 +59,7 @@
 #include "hion/system.h"
 #include "hion/taylor.h"
 #include "hion/train/mlp_reverse.h"
+#include "hion/train/trainer.h"
 #include "hion/model/spec.h"
 
 namespace hion::baselines {
@@ -242,10 +243,7 @@ struct PincWeightsFile {
 };
 
 /// Progress of a training run, reported after every round and every few seconds.
-struct PincProgress {
-  int stage = 0, stages = 0, round = 0, rounds = 0, iteration = 0;
-  double cost = 0.0;      ///< Ceres' cost ½ Σ r² (= ½ mean squared scaled residual)
-  double elapsed = 0.0;   ///< seconds
+struct PincProgress : train::ScheduleProgress {  ///< cost: ½ mean squared scaled residual
   bool round_done = false;
 };
 

@@ -68,6 +68,14 @@ bool RunSchedule(const std::vector<model::StageSpec>& schedule, int threads,
                  const ScheduleHooks& hooks, TrainingState* state,
                  ScheduleDivergence* divergence);
 
+/// The progress report of iteration `it` of a run of `schedule`.
+ScheduleProgress ProgressOf(const ScheduleIteration& it, const std::vector<model::StageSpec>& schedule);
+
+/// "training diverged (what) at stage s/S, round r/R (Ceres: message)", 1-based as the progress
+/// lines count: the one wording of both trainers' error.
+std::string DescribeDivergence(const ScheduleDivergence& divergence,
+                               const std::vector<model::StageSpec>& schedule);
+
 }  // namespace hion::train
 
 #endif  // HION_TRAIN_SCHEDULE_H_

@@ -32,14 +32,18 @@ struct TrainingState {
   double seconds = 0.0;              ///< wall time so far (reported, never written to weights)
 };
 
+/// Where a schedule run (schedule.h) is, as both trainers report it (hion-train's and PINC's).
+struct ScheduleProgress {
+  int stage = 0, stages = 0, round = 0, rounds = 0, iteration = 0;  ///< stage, round: 0-based
+  double cost = 0.0;     ///< Ceres cost ½ Σ r² (for hion-train half the paper's weighted loss)
+  double elapsed = 0.0;  ///< seconds
+  double eta = 0.0;      ///< seconds, from the iterations still scheduled
+};
+
 /// What the trainer reports while it runs.
-struct TrainingProgress {
-  int stage = 0, stages = 0, round = 0, rounds = 0, iteration = 0;
-  double cost = 0.0;             ///< Ceres cost: half the paper's weighted loss
-  model::ResidualReport groups;         ///< RMS per residual group (unscaled), when computed
+struct TrainingProgress : ScheduleProgress {
+  model::ResidualReport groups;  ///< RMS per residual group (unscaled), when computed
   bool has_groups = false;
-  double elapsed = 0.0;          ///< seconds
-  double eta = 0.0;              ///< seconds, from the iterations still scheduled
 };
 
 /// Callbacks of a training run; all optional.
