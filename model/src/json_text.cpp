@@ -23,6 +23,10 @@ class StrictDomBuilder {
 
   explicit StrictDomBuilder(Json* root) : root_(root) {}
   const std::string& error() const { return error_; }
+  /// Where the syntax error was (nlohmann's byte count) and the path being read there; 0 and ""
+  /// when the parse failed for another reason or did not fail.
+  std::size_t error_position() const { return error_position_; }
+  const std::string& error_path() const { return error_path_; }
 
   bool null() { return Insert(Json(nullptr)); }
   bool boolean(bool value) { return Insert(Json(value)); }
@@ -59,6 +63,8 @@ class StrictDomBuilder {
       what.erase(0, tag_end + 2);
     }
     const char* kind = e.id == 406 ? "number out of range" : "not valid JSON";
+    error_position_ = position;
+    error_path_ = NextPath();
     error_ = Where(NextPath()) + ": " + kind + " at byte " + std::to_string(position) + ": " + what;
     return false;
   }
@@ -125,6 +131,8 @@ class StrictDomBuilder {
   Json* root_;
   std::vector<Frame> frames_;
   std::string error_;
+  std::size_t error_position_ = 0;
+  std::string error_path_;
 };
 
 // A scalar as nlohmann writes it: doubles by Grisu2 (at most 17 significant digits, reads back
@@ -215,13 +223,26 @@ void AppendFormatted(const Json& j, std::size_t indent, std::string* out) {
 bool ParseJsonText(const std::string& text, nlohmann::json* out, std::string* error) {
   Json j;
   std::string message;
+  // nlohmann's lexer takes a NUL byte for the end of the input, so "{}\0anything" would pass:
+  // parse up to the first NUL and refuse the NUL itself (JSON text has none: in a string it
+  // must be written \u0000), whether it ends a whole document or cuts one short.
+  const std::size_t nul = text.find('\0');
+  const std::size_t length = nul == std::string::npos ? text.size() : nul;
+  const std::string nul_problem = "not valid JSON at byte " + std::to_string(length + 1) +
+                                  ": a NUL byte (JSON text holds none; in a string write \\u0000)";
   const bool ok = ReportErrors(&message, [&] {
     StrictDomBuilder builder(&j);
-    if (!Json::sax_parse(text, &builder, Json::input_format_t::json, /*strict=*/true,
-                         /*ignore_comments=*/false)) {
+    if (!Json::sax_parse(text.data(), text.data() + length, &builder, Json::input_format_t::json,
+                         /*strict=*/true, /*ignore_comments=*/false)) {
+      // nlohmann counts the end of the input as one more byte read.
+      if (nul != std::string::npos && builder.error_position() > length)
+        throw InvalidDocument{"", Where(builder.error_path()) + ": " + nul_problem};
       throw InvalidDocument{"", builder.error().empty() ? "(top level): not valid JSON"
                                                     : builder.error()};
     }
+    if (nul != std::string::npos)
+      throw InvalidDocument{"", "(top level): " + nul_problem + " after the document; nothing but "
+                                "white space may follow it"};
   });
   if (!ok) {
     SetError(error, message);

@@ -11,7 +11,8 @@
 namespace hion::model {
 
 /// Parses JSON text strictly: rejects duplicate keys (nlohmann would silently keep the last),
-/// nesting deeper than 64 levels, trailing content and numbers that overflow a double. The
+/// nesting deeper than 64 levels, trailing content (a NUL byte included: nlohmann alone would
+/// stop reading there) and numbers that overflow a double. The
 /// message names the byte position and the field being read, e.g.
 ///   problem.cost: not valid JSON at byte 412: ... unexpected end of input; expected '}'
 /// A failed parse leaves `*out` unchanged; `error` may be null.
