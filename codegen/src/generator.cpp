@@ -31,52 +31,6 @@ using text::FitsScalar;
 using text::ShortestDecimal;
 using text::Str;
 
-const std::set<std::string>& Keywords() {
-  // C++20 keywords (a C++17 header must not use those either: users compile it as C++20 too),
-  // alternative tokens, and identifiers with a special meaning that are poor namespace names.
-  static const std::set<std::string> keywords = {
-      "alignas", "alignof", "and", "and_eq", "asm", "atomic_cancel", "atomic_commit",
-      "atomic_noexcept", "auto", "bitand", "bitor", "bool", "break", "case", "catch", "char",
-      "char8_t", "char16_t", "char32_t", "class", "compl", "concept", "const", "consteval",
-      "constexpr", "constinit", "const_cast", "continue", "co_await", "co_return", "co_yield",
-      "decltype", "default", "delete", "do", "double", "dynamic_cast", "else", "enum",
-      "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if", "inline",
-      "int", "long", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr",
-      "operator", "or", "or_eq", "private", "protected", "public", "reflexpr", "register",
-      "reinterpret_cast", "requires", "return", "short", "signed", "sizeof", "static",
-      "static_assert", "static_cast", "struct", "switch", "synchronized", "template", "this",
-      "thread_local", "throw", "true", "try", "typedef", "typeid", "typename", "union",
-      "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq",
-      "final", "override", "import", "module"};
-  return keywords;
-}
-
-bool ValidIdentifier(const std::string& id, const std::string& whole, std::string* error) {
-  const auto fail = [&](const std::string& why) {
-    *error = "--namespace: '" + CommentSafe(whole) + "' is not a valid namespace name: " + why;
-    return false;
-  };
-  if (id.empty()) return fail("empty identifier");
-  for (std::size_t i = 0; i < id.size(); ++i) {
-    const char c = id[i];
-    const bool letter = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
-    const bool digit = c >= '0' && c <= '9';
-    if (i == 0 && digit) return fail("'" + id + "' starts with a digit");
-    if (!letter && !digit) {
-      const auto u = static_cast<unsigned char>(c);
-      std::string shown = (u >= 0x20 && u < 0x7f) ? std::string(1, c) : "byte " + Str(u);
-      return fail("character '" + shown + "' is not allowed in a C++ identifier (letters, digits, _)");
-    }
-  }
-  if (Keywords().count(id) != 0) return fail("'" + id + "' is a C++ keyword");
-  if (id.find("__") != std::string::npos || (id.size() >= 2 && id[0] == '_' && id[1] >= 'A' &&
-                                             id[1] <= 'Z'))
-    return fail("'" + id + "' is reserved for the implementation (contains __ or starts with _ "
-                "and a capital letter)");
-  if (id[0] == '_') return fail("'" + id + "' starts with _ (reserved in the global namespace)");
-  return true;
-}
-
 bool CheckFinite(const std::vector<double>& values, const std::string& what, std::string* error) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
@@ -103,36 +57,6 @@ bool ParseTargetForm(const std::string& name, TargetForm* form) {
   } else if (name == "cortex-m") {
     *form = TargetForm::kCortexM;
   } else {
-    return false;
-  }
-  return true;
-}
-
-bool ValidateNamespace(const std::string& name, std::string* error) {
-  std::string scratch;
-  if (error == nullptr) error = &scratch;
-  if (name.empty()) {
-    *error = "--namespace: the name is empty";
-    return false;
-  }
-  std::size_t start = 0;
-  std::vector<std::string> parts;
-  for (;;) {
-    const std::size_t sep = name.find("::", start);
-    parts.push_back(name.substr(start, sep == std::string::npos ? std::string::npos : sep - start));
-    if (sep == std::string::npos) break;
-    start = sep + 2;
-  }
-  for (const std::string& part : parts)
-    if (!ValidIdentifier(part, name, error)) return false;
-  if (parts.front() == "std" || parts.front() == "posix") {
-    *error = "--namespace: '" + name + "' is reserved for the standard library";
-    return false;
-  }
-  if (parts.size() == 1 && parts.front() == "hion") {
-    *error = "--namespace: 'hion' is the runtime's namespace; the generated names (Scalar, "
-             "Output, Evaluate, detail, ...) could clash with it (use e.g. hion_controller or "
-             "hion::controllers)";
     return false;
   }
   return true;

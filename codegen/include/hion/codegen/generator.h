@@ -117,8 +117,13 @@ bool GenerateHeader(const model::WeightsFile& weights, const Options& options,
                     std::string* header, std::string* error);
 
 /// Checks that `name` can name the generated namespace: one identifier or several joined by
-/// `::`, none of them a C++ keyword (or alternative token), `std`, or reserved for the
-/// implementation (`__x`, `_X`).
+/// `::` (at most 16, of at most 63 characters each, 255 in all), none of them a C++ keyword (or
+/// alternative token), `std`, reserved for the implementation (`__x`, `_X`), a macro of the
+/// standard library, POSIX <math.h> or the compiler (`NULL`, `NAN`, `M_PI`, `EOF`, `assert`,
+/// `linux`) or of a family the C standard reserves for macros (`E[0-9A-Z]...`, `SIG...`, ...),
+/// or a name the generated header declares (`Scalar`, `Output`, `kStates`, ...); the first not a
+/// function or type of the C library (`exp`, `size_t`, `memcpy`), nor `hion` itself, and
+/// `hion::X` only with a lower-case X that is none of Hion's own namespaces.
 bool ValidateNamespace(const std::string& name, std::string* error);
 
 /// `value` as a C++ hexadecimal floating literal that reads back exactly (`0x1.8p+1`, `-0x0p+0`,
