@@ -333,10 +333,12 @@ bool PrepareScenario(const Scenario& scenario, const ExperimentOptions& options,
       const bool known = model::DispatchSystem(run.system, [&](auto system) {
         using System = decltype(system);
         model::ApplyConstants(run.plant_constants, &system);
-        const ControllerContext<System> context{run, system, scenario.directory, options.repo_directory};
+        const ControllerContext<System> context{run, system, scenario.directory, options.repo_directory,
+                                                &prepared.inputs};
         try {
           prepared.runs.push_back(run.mode == Mode::kClosedLoop ? PrepareClosedLoop(scenario, run, context)
                                                                 : PrepareOpenLoop(scenario, run, context));
+          prepared.output_names.push_back(CsvName(scenario, run));
         } catch (const MissingInput& missing) {
           if (!run.skip_if_missing) throw InvalidDocument{"", missing.message};
           std::fprintf(stderr, "hion-sim: skipping run \"%s\": %s\n", run.label.c_str(), missing.message.c_str());
@@ -356,6 +358,7 @@ bool PrepareScenario(const Scenario& scenario, const ExperimentOptions& options,
       return false;
     }
   }
+  prepared.output_names.push_back("metrics.json");
   *out = std::move(prepared);
   return true;
 }
@@ -394,32 +397,11 @@ bool WriteOutputs(const std::string& directory, const Scenario& scenario, const 
     if (error != nullptr) *error = directory + ": cannot create the output directory: " + ec.message();
     return false;
   }
-  const std::string suffix = ".tmp." + std::to_string(::getpid());
-  std::vector<fs::path> temporaries;
-  const auto remove_temporaries = [&]() {
-    for (const fs::path& t : temporaries) fs::remove(t, ec);
-  };
-  for (const auto& [name, contents] : files) {
-    const fs::path temporary = fs::path(directory) / ("." + name + suffix);
-    temporaries.push_back(temporary);
-    std::ofstream f(temporary, std::ios::binary | std::ios::trunc);
-    f.write(contents->data(), static_cast<std::streamsize>(contents->size()));
-    f.close();
-    if (!f) {
-      remove_temporaries();
-      if (error != nullptr) *error = temporary.string() + ": cannot write";
-      return false;
-    }
-  }
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    fs::rename(temporaries[i], fs::path(directory) / files[i].first, ec);
-    if (ec) {
-      if (error != nullptr) *error = (fs::path(directory) / files[i].first).string() + ": cannot rename: " + ec.message();
-      remove_temporaries();
-      return false;
-    }
-  }
-  return true;
+  // All or none: model::WriteFilesAtomically writes every temporary file before it renames one.
+  std::vector<model::FileToWrite> writes;
+  for (const auto& [name, contents] : files)
+    writes.push_back({(fs::path(directory) / name).string(), *contents});
+  return model::WriteFilesAtomically(writes, error);
 }
 
 }  // namespace hion::experiments

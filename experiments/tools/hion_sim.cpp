@@ -7,8 +7,9 @@
 // Writes OUTDIR/trajectory.csv (or trajectory-LABEL.csv per run when the scenario has "runs")
 // and OUTDIR/metrics.json; prints one line per run. The scenario is validated completely (every
 // controller built, every weights file loaded) before anything runs, and the outputs are
-// written to temporary files and renamed, so a bad scenario writes nothing. Relative paths in
-// the scenario are tried from its directory, then from --repo (default: this source tree).
+// written all or none (hion::model::WriteFilesAtomically), never over an input, so a bad
+// scenario writes nothing. Relative paths in the scenario are tried from its directory, then
+// from --repo (default: this source tree).
 // Format: docs/experiments.md. Exit 0 on success, 1 on a bad scenario or a failed run, 2 on
 // usage. `hion-sim --help` lists the flags.
 #include <fcntl.h>
@@ -24,6 +25,7 @@
 #include "hion/cli/cli.h"
 #include "hion/experiments/experiment.h"
 #include "hion/experiments/scenario.h"
+#include "hion/model/files.h"
 
 namespace {
 
@@ -154,6 +156,15 @@ int Main(int argc, char** argv) {
     return 0;
   }
   if (!hion::cli::CheckOutputs({out_dir}, CheckOutputDirectory, &error)) return tool.Fail(error);
+  // An input named like an output (OUTDIR/metrics.json as the scenario, a weights file called
+  // OUTDIR/trajectory.csv) would be destroyed by the run: refuse before it.
+  std::vector<hion::cli::NamedInput> inputs = {{"the scenario", scenario_path}};
+  for (const std::string& path : prepared.inputs) inputs.push_back({"the controller file", path});
+  for (const std::string& name : prepared.output_names) {
+    const std::string output = (std::filesystem::path(out_dir) / name).string();
+    if (const auto* input = hion::cli::OverwrittenInput(output, inputs, hion::model::SamePath))
+      return tool.UsageError(hion::cli::OverwriteMessage("-o", output, *input));
+  }
   std::vector<hion::experiments::RunOutput> outputs;
   if (!hion::experiments::RunScenario(prepared, &outputs, &error))
     return tool.Fail(scenario_path + ": " + error);

@@ -80,17 +80,19 @@ bool SplitOutputPath(const std::string& path, std::string* prefix, std::string* 
 }
 
 // Removes the temporary files of earlier writers of `base` in `directory` that were killed
-// before their rename (".BASE.tmp-PID-N" whose process no longer exists). Best effort.
+// before their rename (".BASE.tmp-PID-N", and ".BASE.old-PID-N" kept during a set's renames,
+// whose process no longer exists). Best effort.
 void RemoveStaleTemporaries(const std::string& prefix, const std::string& base,
                             const std::string& directory) {
   DIR* dir = ::opendir(directory.c_str());
   if (dir == nullptr) return;
-  const std::string start = "." + base + ".tmp-";
+  const std::string start = "." + base + ".tmp-", kept = "." + base + ".old-";
   std::vector<std::string> stale;
   while (const dirent* entry = ::readdir(dir)) {
     const std::string name = entry->d_name;
-    if (name.compare(0, start.size(), start) != 0) continue;
-    const std::string rest = name.substr(start.size());  // PID-N
+    if (name.compare(0, start.size(), start) != 0 && name.compare(0, kept.size(), kept) != 0)
+      continue;
+    const std::string rest = name.substr(start.size());  // PID-N (".old-" is as long)
     const std::size_t dash = rest.find('-');
     const auto digits = [](const std::string& s) {
       return !s.empty() && s.size() <= 18 &&
@@ -106,6 +108,9 @@ void RemoveStaleTemporaries(const std::string& prefix, const std::string& base,
   for (const std::string& file : stale) ::unlink(file.c_str());
 }
 
+int CreateTemporary(const std::string& prefix, const std::string& base, const char* kind,
+                    std::string* temp);
+
 }  // namespace
 
 bool CheckOutputPath(const std::string& path, std::string* error) {
@@ -113,15 +118,8 @@ bool CheckOutputPath(const std::string& path, std::string* error) {
   if (!SplitOutputPath(path, &prefix, &base, &directory, error)) return false;
   // The probe is the temporary file WriteFileAtomically() would create, so the answer is the
   // file system's own (also for root, read-only mounts and /proc), not a guess from the mode.
-  static std::atomic<unsigned> counter{0};
   std::string probe;
-  int fd = -1;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    probe = prefix + "." + base + ".tmp-" + std::to_string(::getpid()) + "-" +
-            std::to_string(counter++);
-    fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
-  }
+  const int fd = CreateTemporary(prefix, base, ".tmp-", &probe);
   if (fd < 0) {
     SetError(error, path + ": cannot create a temporary file in " + directory + ": " +
                         std::strerror(errno));
@@ -143,59 +141,158 @@ bool SamePath(const std::string& a, const std::string& b) {
   return !ea && !eb ? ca == cb : a == b;
 }
 
-bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error) {
-  std::string prefix, base, directory;
-  if (!SplitOutputPath(path, &prefix, &base, &directory, error)) return false;
+namespace {
+
+// A file of WriteFilesAtomically() on its way: its temporary file is complete and synced.
+struct PendingFile {
+  std::string path, prefix, base, directory, temp;
+  std::string backup;  // a hard link to the file it replaces, while the set is renamed
+};
+
+// Creates the temporary file of `path` next to it, exclusively, under a name no other file has;
+// -1 with errno set when none can be created.
+int CreateTemporary(const std::string& prefix, const std::string& base, const char* kind,
+                    std::string* temp) {
+  // Same directory, so the rename cannot cross file systems; hidden, and named after the target
+  // and this process so a leftover is recognisable; O_EXCL | O_NOFOLLOW so that nothing planted
+  // under the name (a file, a symbolic link to one) is ever opened: the next name is tried.
+  static std::atomic<unsigned> counter{0};
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    *temp = prefix + "." + base + kind + std::to_string(::getpid()) + "-" +
+            std::to_string(counter++);
+    fd = ::open(temp->c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
+  }
+  return fd;
+}
+
+// Writes `contents` to a new temporary file for `path`, with the permission bits of the file
+// it will replace, and syncs it. On failure the temporary file is removed.
+bool WriteTemporary(const std::string& path, const std::string& contents, PendingFile* out,
+                    std::string* error) {
+  PendingFile& p = *out;
+  p.path = path;
+  if (!SplitOutputPath(path, &p.prefix, &p.base, &p.directory, error)) return false;
   const auto fail = [&](const std::string& what, int errno_value) {
     SetError(error, path + ": " + what + ": " + std::strerror(errno_value));
     return false;
   };
-
-  // Same directory, so the rename cannot cross file systems; hidden, and named after the target
-  // and this process so a leftover is recognisable; O_EXCL so two writers never share one.
-  static std::atomic<unsigned> counter{0};
-  std::string temp;
-  int fd = -1;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    temp = prefix + "." + base + ".tmp-" + std::to_string(::getpid()) + "-" +
-           std::to_string(counter++);
-    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
-  }
-  if (fd < 0) return fail("cannot create a temporary file in " + directory, errno);
+  int fd = CreateTemporary(p.prefix, p.base, ".tmp-", &p.temp);
+  if (fd < 0) return fail("cannot create a temporary file in " + p.directory, errno);
 
   const auto discard = [&](const std::string& what) {
     const int saved = errno;
     if (fd >= 0) ::close(fd);
-    ::unlink(temp.c_str());
+    ::unlink(p.temp.c_str());
     return fail(what, saved);
   };
+  // The replacement keeps the permissions the user gave the file (not set-id bits: a tool's
+  // output is no program); a new file has 0666 minus the umask, as open() made it.
+  struct stat old {};
+  if (::stat(path.c_str(), &old) == 0 && S_ISREG(old.st_mode) &&
+      ::fchmod(fd, old.st_mode & 0777) != 0)
+    return discard("cannot set the mode of " + p.temp);
   const char* data = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {
     const ssize_t written = ::write(fd, data, left);
     if (written < 0) {
       if (errno == EINTR) continue;
-      return discard("cannot write " + temp);
+      return discard("cannot write " + p.temp);
     }
     data += written;
     left -= static_cast<std::size_t>(written);
   }
-  if (::fsync(fd) != 0) return discard("cannot sync " + temp);
+  if (::fsync(fd) != 0) return discard("cannot sync " + p.temp);
   const int closed = ::close(fd);
   fd = -1;
-  if (closed != 0) return discard("cannot close " + temp);
-  if (::rename(temp.c_str(), path.c_str()) != 0) return discard("cannot rename " + temp);
-  RemoveStaleTemporaries(prefix, base, directory);
+  if (closed != 0) return discard("cannot close " + p.temp);
+  return true;
+}
 
-  // Makes the rename itself durable. Best effort: the new file is complete and in place, and
-  // some file systems cannot sync a directory.
-  const int directory_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (directory_fd >= 0) {
-    (void)::fsync(directory_fd);
-    ::close(directory_fd);
+// Puts back what the renames of pending[0, renamed) replaced and removes every temporary file
+// and backup: the state before WriteFilesAtomically().
+void RollBack(std::vector<PendingFile>* pending, std::size_t renamed) {
+  for (std::size_t i = 0; i < pending->size(); ++i) {
+    PendingFile& p = (*pending)[i];
+    if (i < renamed) {
+      if (!p.backup.empty()) {
+        ::rename(p.backup.c_str(), p.path.c_str());
+      } else {
+        ::unlink(p.path.c_str());
+      }
+    } else {
+      ::unlink(p.temp.c_str());
+      if (!p.backup.empty()) ::unlink(p.backup.c_str());
+    }
+  }
+}
+
+}  // namespace
+
+bool WriteFilesAtomically(const std::vector<FileToWrite>& files, std::string* error) {
+  std::vector<PendingFile> pending(files.size());
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (!WriteTemporary(files[i].path, files[i].contents, &pending[i], error)) {
+      pending.resize(i);  // pending[i] has removed its own temporary file
+      RollBack(&pending, 0);
+      return false;
+    }
+  }
+  // With more than one file, a rename that fails after others succeeded must be undone: keep
+  // each file about to be replaced as a hard link until all are in place.
+  if (pending.size() > 1) {
+    for (PendingFile& p : pending) {
+      struct stat status {};
+      if (::lstat(p.path.c_str(), &status) != 0) continue;  // nothing to keep
+      std::string backup;
+      const int fd = CreateTemporary(p.prefix, p.base, ".old-", &backup);
+      const int saved = errno;
+      if (fd >= 0) {
+        ::close(fd);
+        ::unlink(backup.c_str());  // the name is ours now; link() needs it free
+      }
+      if (fd < 0 || ::link(p.path.c_str(), backup.c_str()) != 0) {
+        const int why = fd < 0 ? saved : errno;
+        RollBack(&pending, 0);
+        SetError(error, p.path + ": cannot keep the file being replaced until the other outputs "
+                                 "are written: " + std::strerror(why));
+        return false;
+      }
+      p.backup = backup;
+    }
+  }
+  for (std::size_t i = 0; i < pending.size(); ++i) {
+    if (::rename(pending[i].temp.c_str(), pending[i].path.c_str()) != 0) {
+      const int saved = errno;
+      const std::string what = pending[i].temp;
+      RollBack(&pending, i);
+      SetError(error, pending[i].path + ": cannot rename " + what + ": " + std::strerror(saved));
+      return false;
+    }
+  }
+  for (const PendingFile& p : pending) {
+    if (!p.backup.empty()) ::unlink(p.backup.c_str());
+    RemoveStaleTemporaries(p.prefix, p.base, p.directory);
+  }
+  // Makes the renames durable. Best effort: the new files are complete and in place, and some
+  // file systems cannot sync a directory.
+  std::vector<std::string> synced;
+  for (const PendingFile& p : pending) {
+    if (std::find(synced.begin(), synced.end(), p.directory) != synced.end()) continue;
+    synced.push_back(p.directory);
+    const int directory_fd = ::open(p.directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (directory_fd >= 0) {
+      (void)::fsync(directory_fd);
+      ::close(directory_fd);
+    }
   }
   return true;
+}
+
+bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error) {
+  return WriteFilesAtomically({FileToWrite{path, contents}}, error);
 }
 
 }  // namespace hion::model

@@ -21,6 +21,7 @@
 #define HION_EXPERIMENTS_CONTROLLER_KINDS_H_
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -56,6 +57,7 @@ struct ControllerContext {
   System plant;                       ///< the plant as simulated (plant.constants applied)
   std::string scenario_directory;     ///< relative paths are tried from here first,
   std::string repo_directory;         ///< then from here (the Hion source tree)
+  std::vector<std::string>* inputs = nullptr;  ///< where ResolveInputPath() records what it found
 };
 
 /// What a controller kind's factory returns.

@@ -52,6 +52,10 @@ struct RunOutput {
 struct PreparedScenario {
   const Scenario* scenario = nullptr;
   std::vector<std::function<RunOutput()>> runs;
+  /// The files the runs read (weights, PINC models), as resolved: an output must be none of them.
+  std::vector<std::string> inputs;
+  /// The names of the files WriteOutputs() will write into the output directory.
+  std::vector<std::string> output_names;
 };
 
 /// Checks everything a run needs (controller fields, weights files, sizes) and builds it. False

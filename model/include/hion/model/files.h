@@ -5,6 +5,7 @@
 #define HION_MODEL_FILES_H_
 
 #include <string>
+#include <vector>
 
 namespace hion::model {
 
@@ -15,11 +16,27 @@ bool ReadFile(const std::string& path, std::string* contents, std::string* error
 /// Replaces the file at `path` by `contents` so that readers see either the old file or the
 /// whole new one: writes a temporary file in the same directory, fsyncs it and renames it over
 /// `path` (then fsyncs the directory, best effort). On failure nothing is created at `path`, an
-/// existing file there is untouched and the temporary file is removed. The new file gets mode
-/// 0666 minus the umask; a symbolic link at `path` is replaced, not followed. Refuses a `path`
-/// that is a directory, device, FIFO or socket. The temporary file is ".NAME.tmp-PID-N"; one left
-/// by a killed writer is removed by the next successful write of the same file.
+/// existing file there is untouched and the temporary file is removed. The temporary file is
+/// created exclusively (O_EXCL | O_NOFOLLOW: a file or symbolic link planted under its name makes
+/// the next name be tried, never followed or reused). The new file gets the permission bits
+/// (0777) of the regular file it replaces, else 0666 minus the umask; a symbolic link at `path`
+/// is replaced, not followed. Refuses a `path` that is a directory, device, FIFO or socket. The
+/// temporary file is ".NAME.tmp-PID-N"; one left by a killed writer is removed by the next
+/// successful write of the same file.
 bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error);
+
+/// One file of the set WriteFilesAtomically() writes.
+struct FileToWrite {
+  std::string path;
+  std::string contents;
+};
+
+/// Writes all of `files` or none, each as WriteFileAtomically() writes one: every temporary
+/// file is written and synced first (a failure there removes them all and touches no target),
+/// then they are renamed into place; if a rename fails, the files already replaced get their
+/// old contents back (kept as hard links ".NAME.old-PID-N" until the end) and the new ones are
+/// removed. Paths must be distinct.
+bool WriteFilesAtomically(const std::vector<FileToWrite>& files, std::string* error);
 
 /// Whether WriteFileAtomically(path, ...) can work, asked before a long computation: the path
 /// names a file (not a directory, device, FIFO or socket) and a temporary file can be created
