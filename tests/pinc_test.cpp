@@ -236,7 +236,7 @@ TEST(PincFormatTest, ConfigReaderNamesTheFirstBadField) {
   EXPECT_EQ(bad("\"mu\"", "\"nu\"").rfind("constants.nu: unknown constant", 0), 0u) << error;
   EXPECT_EQ(bad("\"lm\"", "\"bfgs\"").rfind("schedule[0].solver: unknown solver", 0), 0u) << error;
   EXPECT_EQ(bad("\"hion-pinc-config\"", "\"hion-config\"").rfind("format: expected", 0), 0u) << error;
-  EXPECT_EQ(bad("\"window\": 0.5", "\"window\": 0").rfind("window: expected a number > 0", 0), 0u)
+  EXPECT_EQ(bad("\"window\": 0.5", "\"window\": 0").rfind("window: expected a number of seconds in [0.0002, 2000]", 0), 0u)
       << error;
 }
 

@@ -120,8 +120,8 @@ ModelHeader ReadModelHeader(const Json& top, const std::string& path) {
     }
   }
   const std::string wp = FieldPath(path, "window");
-  h.window = model::ReadNumber(Required(top, path, "window"), wp);
-  if (!(h.window > 0)) Fail(wp, "expected a number > 0; found " + Describe(top["window"]));
+  h.window = model::ReadInRange(Required(top, path, "window"), wp, kPincMinWindow, kPincMaxWindow,
+                               "a number of seconds", "5 windows are the MPC's horizon, 1 ms to 10^4 s");
   const std::string dp = FieldPath(path, "domain");
   const Json& d = Object(Required(top, path, "domain"), dp, {"state", "control"});
   h.domain.state = Intervals(Required(d, dp, "state"), FieldPath(dp, "state"), h.states,

@@ -236,7 +236,8 @@ bool CheckPincModel(const PincModel& model, int states, int controls, std::strin
   });
   if (!known) return fail("unknown system '" + model.system + "'");
   if (!system_matches) return fail("system '" + model.system + "' has other sizes");
-  if (!(model.window > 0) || !std::isfinite(model.window)) return fail("window must be > 0");
+  if (!(model.window >= kPincMinWindow && model.window <= kPincMaxWindow))
+    return fail("window must be in [2e-4, 2e3] s");
   for (const auto* v : {&model.domain.state, &model.domain.control})
     for (const auto& r : *v)
       if (!(r.lo < r.hi) || !std::isfinite(r.lo) || !std::isfinite(r.hi))

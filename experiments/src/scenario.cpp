@@ -128,11 +128,15 @@ void ReadTiming(const Json& timing, RunSpec* run) {
   if (const Json* v = t.Find("tick")) run->tick = ReadPositive(*v, "timing.tick");
   if (run->tick > run->duration) Fail("timing.tick", "the tick is longer than the duration");
   const double ticks = run->duration / run->tick;
-  if (ticks > 1e8) Fail("timing.tick", "more than 1e8 ticks in the duration");
+  if (ticks > kMaxTicks) Fail("timing.tick", "more than 1e8 ticks in the duration");
   if (std::abs(ticks - std::round(ticks)) > 1e-6 * std::max(1.0, ticks))
     Fail("duration", "expected a whole number of ticks (" + Describe(Json(run->tick)) + " s)");
   if (const Json* v = t.Find("plant_substeps"))
     run->plant_substeps = static_cast<int>(ReadInteger(*v, "timing.plant_substeps", 1, 100000));
+  if (std::round(ticks) * run->plant_substeps > kMaxPlantSteps)
+    Fail("timing.plant_substeps", "ticks × plant_substeps is " + std::to_string(std::llround(ticks)) +
+                                      " × " + std::to_string(run->plant_substeps) +
+                                      "; at most 1e9 plant steps are simulated");
   const Json& period = t.Required("sampling_period", "seconds between observations, or \"every tick\"");
   if (period.is_string()) {
     ReadChoice(period, "timing.sampling_period", {"every tick"});
@@ -140,6 +144,10 @@ void ReadTiming(const Json& timing, RunSpec* run) {
     run->sample_ticks = 1;
   } else {
     const double delta = ReadPositive(period, "timing.sampling_period");
+    // Bounded before the count is made an int (a period of 1e300 s would wrap it to 0).
+    if (delta > run->duration)
+      Fail("timing.sampling_period", "longer than the duration (" + Describe(Json(run->duration)) +
+                                         " s); found " + Describe(period));
     const double k = delta / run->tick;
     if (std::abs(k - std::round(k)) > 1e-6 * std::max(1.0, k) || std::round(k) < 1)
       Fail("timing.sampling_period", "expected a whole number of ticks (" + Describe(Json(run->tick)) +
@@ -209,6 +217,9 @@ RunSpec ReadRun(const Json& doc) {
     if (open_loop != nullptr) Fail("open_loop", "only allowed with \"mode\": \"open-loop\"");
     if (duration == nullptr) Fail("duration", "required field is missing; seconds of closed loop");
     run.duration = ReadPositive(*duration, "duration");
+    if (run.duration > kMaxDuration)
+      Fail("duration", "expected at most 1e6 s (bounds the time stamps and the work); found " +
+                           Describe(*duration));
     if (timing == nullptr) Fail("timing", "required field is missing; it gives tick and sampling_period");
     ReadTiming(*timing, &run);
     // null (a run's merge patch removing the scenario's faults) means none.

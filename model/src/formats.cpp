@@ -233,7 +233,7 @@ void ReadProblemFor(System system, const ObjectReader& fields, ProblemSpec* spec
   const std::size_t r = spec->cost.referenced.size();
 
   if (const Json* horizon = fields.Find("horizon")) {
-    spec->horizon = ReadPositive(*horizon, fields.PathOf("horizon"));
+    spec->horizon = ReadHorizon(*horizon, fields.PathOf("horizon"));
   }
 
   // The mask is valid only where the dynamics (System::kInvariant, Theorem 2) and the cost
@@ -661,6 +661,11 @@ bool ParseTrainingConfig(const nlohmann::json& j, TrainingConfig* out, std::stri
   if (!ReportErrors(error, [&] { config = ReadConfig(j, ""); })) return false;
   *out = std::move(config);
   return true;
+}
+
+double ReadHorizon(const nlohmann::json& j, const std::string& path) {
+  return ReadInRange(j, path, kMinHorizon, kMaxHorizon, "a number of seconds",
+                     "from the firmware's 1 ms tick to 10^4 s");
 }
 
 CostSpec ReadCostBlock(const nlohmann::json& j, const std::string& path,

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace hion::model {
 
@@ -138,6 +139,20 @@ double ReadNonNegative(const Json& j, const std::string& path) {
 double ReadPositive(const Json& j, const std::string& path) {
   const double value = ReadNumber(j, path);
   if (!(value > 0)) Fail(path, "expected a number > 0; found " + Describe(j));
+  return value;
+}
+
+double ReadInRange(const Json& j, const std::string& path, double min, double max,
+                   const std::string& unit, const std::string& why) {
+  const double value = ReadNumber(j, path);
+  const auto bound = [](double b) {  // as people write bounds: 0.001, 10000, 2e+06
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", b);
+    return std::string(text);
+  };
+  if (!(value >= min && value <= max))
+    Fail(path, "expected " + unit + " in [" + bound(min) + ", " + bound(max) + "]" +
+                   (why.empty() ? std::string() : " (" + why + ")") + "; found " + Describe(j));
   return value;
 }
 

@@ -69,6 +69,15 @@ inline constexpr const char* kPincWeightsFormat = "hion-pinc-weights";
 /// Version of both formats written by this build; readers accept exactly this version.
 inline constexpr int kPincFormatVersion = 1;
 
+/// Bounds of a PINC window T_s in seconds (configs, weights, CheckPincModel()): PincMpc's
+/// horizon is 5 windows, held to model::kMinHorizon..kMaxHorizon like every horizon.
+inline constexpr double kPincMinWindow = 2e-4;
+inline constexpr double kPincMaxWindow = 2e3;
+/// PincMpc predicts at most this many windows ahead of its plan's start (the held last move
+/// rolled out window by window, one network evaluation each); later times get the last move
+/// and a NaN prediction, with kStatusBeyondHorizon.
+inline constexpr int kPincMaxRolloutWindows = 100000;
+
 /// A closed interval [lo, hi], lo < hi.
 struct PincInterval {
   double lo = -1.0;
@@ -505,7 +514,15 @@ class PincMpc : public ControllerTypes<double, System::kStates, System::kControl
     }
     const double window = network_.window();
     // A tick that lands on a window boundary up to rounding belongs to the later window.
-    int k = static_cast<int>(std::floor(elapsed / window + 1e-9));
+    // Counted in double: beyond the rollout limit (also where the int would overflow) the
+    // chain is not extended, so a call never costs more than that many network evaluations.
+    const double windows = std::floor(elapsed / window + 1e-9);
+    if (!(windows < kPincMaxRolloutWindows)) {
+      *u = MoveAt(Moves - 1);
+      x->fill(std::numeric_limits<double>::quiet_NaN());
+      return status | kStatusBeyondHorizon;
+    }
+    int k = static_cast<int>(windows);
     if (k >= Moves) status |= kStatusBeyondHorizon;
     ExtendChain(k);
     const double tau = std::max(0.0, elapsed - k * window);
@@ -669,8 +686,9 @@ class PincMpc : public ControllerTypes<double, System::kStates, System::kControl
   std::uint32_t Solve() {
     std::array<double, kVariables> u = moves_;
     if (has_plan_) {  // warm start: the previous moves shifted to the new origin's window
-      const int shift = std::max(
-          0, static_cast<int>(std::floor((pending_time_ - t_o_) / network_.window() + 1e-9)));
+      // Clamped in double before the conversion (the gap may be any number of windows).
+      const int shift = static_cast<int>(std::clamp(
+          std::floor((pending_time_ - t_o_) / network_.window() + 1e-9), 0.0, double(Moves)));
       for (int k = 0; k < Moves; ++k)
         for (int c = 0; c < kControls; ++c)
           u[k * kControls + c] = moves_[std::min(k + shift, Moves - 1) * kControls + c];

@@ -150,10 +150,12 @@ struct ZeroOrderHoldPlan {
 
   double Horizon() const { return step * static_cast<double>(moves.size()); }
 
-  /// Index of the move under way at s = t − start (>= K past the horizon), s >= 0.
+  /// Index of the move under way at s = t − start (K past the horizon), s >= 0. Clamped in
+  /// double before the conversion: s may be any number of moves away (or NaN: 0).
   std::size_t Index(double s) const {
     const double k = std::floor(s / step + kGridTolerance);
-    return k <= 0.0 ? 0 : static_cast<std::size_t>(k);
+    if (!(k > 0.0)) return 0;
+    return k >= static_cast<double>(moves.size()) ? moves.size() : static_cast<std::size_t>(k);
   }
   bool IsBeyond(double s) const { return Index(s) >= moves.size(); }
 

@@ -92,6 +92,10 @@ enum class LinearisationPoint {
   kIntervalMidpoint ///< x̄(t̂_k + Δ/2), ū_k: second-order accurate over the move
 };
 
+/// At most this many moves P = round(T / Δ): each linearisation factors a dense P·M × P·M
+/// matrix (O(P³); 1000 moves take about a second). More make the controller invalid.
+inline constexpr int kSlmpcMaxMoves = 1000;
+
 /// Settings of Slmpc.
 struct SlmpcOptions {
   double horizon = 2.5;        ///< T; the number of moves is P = round(T / Δ) >= 1
@@ -230,7 +234,8 @@ class Slmpc : public internal::RecedingBaseline<Slmpc<System, Cost>, System::kSt
   Slmpc(const System& model, const Cost& cost, const SlmpcOptions& options)
       : model_(model), cost_(cost), terms_(cost), options_(options) {
     const double ratio = options.horizon / options.sample_period;
-    moves_ = std::isfinite(ratio) && ratio >= 0.5 ? static_cast<int>(std::lround(ratio)) : 0;
+    // Range-checked before the conversion: an absurd ratio makes the controller invalid.
+    moves_ = ratio >= 0.5 && ratio < kSlmpcMaxMoves + 0.5 ? static_cast<int>(std::lround(ratio)) : 0;
     valid_ = moves_ >= 1 && options.sample_period > 0.0 && options.iterations >= 1 &&
              options.simulation_steps >= 2 && options.iteration_tolerance >= 0.0 &&
              terms_.Valid(nullptr);

@@ -72,6 +72,13 @@ struct ControllerBuild {
   nlohmann::json description;
 };
 
+/// A count computed in double, for a message: 200000000, 1e+304.
+inline std::string CountText(double count) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", count);
+  return text;
+}
+
 /// The file a scenario field names: absolute, else relative to the scenario's directory, else to
 /// the repository. Throws MissingInput (naming the field and the places tried) if none exists.
 template <class System>
@@ -87,8 +94,11 @@ std::string ResolveInputPath(const ControllerContext<System>& context, const std
     tried.push_back(fs::path(context.scenario_directory) / p);
     if (!context.repo_directory.empty()) tried.push_back(fs::path(context.repo_directory) / p);
   }
-  for (const fs::path& t : tried)
-    if (fs::is_regular_file(t, ec)) return t.lexically_normal().string();
+  for (const fs::path& t : tried) {
+    if (!fs::is_regular_file(t, ec)) continue;
+    if (context.inputs != nullptr) context.inputs->push_back(t.lexically_normal().string());
+    return t.lexically_normal().string();
+  }
   std::string where;
   for (const fs::path& t : tried) where += (where.empty() ? "" : ", ") + t.lexically_normal().string();
   throw MissingInput{field + ": file not found: \"" + name + "\" (tried " + where + ")"};
@@ -180,7 +190,7 @@ std::pair<typename model::Setup<System>::Cost, std::optional<double>> CostOf(
     model::Fail(fields->PathOf("cost"), "required: this controller needs a cost (\"cost\" or \"cost_from\" here, "
                                    "or the scenario's \"cost\")");
   }
-  if (const nlohmann::json* h = fields->Find("horizon")) horizon = model::ReadPositive(*h, fields->PathOf("horizon"));
+  if (const nlohmann::json* h = fields->Find("horizon")) horizon = model::ReadHorizon(*h, fields->PathOf("horizon"));
   return {*cost, horizon};
 }
 
@@ -270,9 +280,16 @@ ControllerBuild<System> MakeIdealNmpc(const ControllerContext<System>& context) 
   const auto [cost, horizon] = CostOf(context, &f);
   baselines::IdealNmpcOptions options;
   options.horizon = horizon.value_or(options.horizon);
-  options.intervals = static_cast<int>(std::lround(options.horizon / context.run.tick));
-  if (const auto* v = f.Find("intervals"))
+  if (const auto* v = f.Find("intervals")) {
     options.intervals = static_cast<int>(model::ReadInteger(*v, "controller.intervals", 1, 1000000));
+  } else {
+    // One interval per tick, counted in double before it becomes an int.
+    const double intervals = std::round(options.horizon / context.run.tick);
+    if (intervals > 1e6)
+      model::Fail("controller.horizon", "gives " + CountText(intervals) +
+                                            " intervals of one tick; at most 1e6 (set controller.intervals)");
+    options.intervals = static_cast<int>(intervals);
+  }
   if (const auto* v = f.Find("substeps"))
     options.substeps = static_cast<int>(model::ReadInteger(*v, "controller.substeps", 1, 1000));
   if (const auto* v = f.Find("warm_start")) options.warm_start = model::ReadBool(*v, "controller.warm_start");
@@ -307,6 +324,13 @@ ControllerBuild<System> MakeSlmpc(const ControllerContext<System>& context) {
   if (const auto* v = f.Find("linearisation_point"))
     point = model::ReadChoice(*v, "controller.linearisation_point", {"move-start", "move-middle"});
   f.RejectUnknownFields();
+  // P = horizon / Δ moves, whose dense P·M × P·M matrices every linearisation factors.
+  const double moves = std::round(options.horizon / options.sample_period);
+  if (!(moves >= 1 && moves <= baselines::kSlmpcMaxMoves))
+    model::Fail("controller.horizon", "gives " + CountText(moves) +
+                                          " moves of the sampling period (" +
+                                          model::Describe(nlohmann::json(options.sample_period)) +
+                                          " s); expected 1 to " + std::to_string(baselines::kSlmpcMaxMoves));
   options.linearisation_point = point == "move-middle"
                                     ? baselines::LinearisationPoint::kIntervalMidpoint
                                     : baselines::LinearisationPoint::kIntervalStart;

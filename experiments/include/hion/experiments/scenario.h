@@ -33,6 +33,15 @@ inline constexpr const char* kScenarioFormat = "hion-scenario";
 /// The one version this build reads.
 inline constexpr int kScenarioVersion = 1;
 
+/// Bounds of a closed-loop run's timing (docs/experiments.md). A duration of at most 10^6 s
+/// (11.6 days) keeps every time stamp t = k·tick exact to 1e-10 s in double and bounds the
+/// gap between an observation and a command, which the controllers bridge in steps of their
+/// horizon; at most 1e8 ticks and 1e9 plant steps (ticks × plant_substeps, minutes of RK4)
+/// bound the work and the trace held in memory.
+inline constexpr double kMaxDuration = 1e6;
+inline constexpr double kMaxTicks = 1e8;
+inline constexpr double kMaxPlantSteps = 1e9;
+
 enum class Mode { kClosedLoop, kOpenLoop };
 
 /// One simulation: a scenario with one run's changes applied, validated.

@@ -55,6 +55,18 @@ inline constexpr int kMaxIterations = 100'000'000;
 inline constexpr int kMaxPoints = 10'000'000;
 inline constexpr int kMaxThreads = 1024;
 
+/// Bounds on a horizon t_f in seconds, wherever one is read (problem.horizon of configs and
+/// weights, a scenario's controller.horizon, PINC's 5 windows). From a millisecond (the
+/// firmware's control tick: a shorter plan would expire before the next command) to 10^4 s;
+/// outside them the receding loop re-plans from a prediction once per horizon elapsed between
+/// observation and command (millions of times per call at 1e-300 s), and the network's time
+/// input t̂ ∈ [0, t_f] loses its resolution in the floats firmware stamps time with.
+inline constexpr double kMinHorizon = 1e-3;
+inline constexpr double kMaxHorizon = 1e4;
+
+/// A horizon in [kMinHorizon, kMaxHorizon] seconds at `path` (throws InvalidDocument).
+double ReadHorizon(const nlohmann::json& j, const std::string& path);
+
 /// Validates a "hion-config" document and stores it in `*out`, with the documented defaults
 /// for absent optional fields (docs/formats.md). Duplicate keys cannot be seen in a parsed
 /// document; LoadTrainingConfig() rejects them.

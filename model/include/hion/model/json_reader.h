@@ -141,6 +141,11 @@ double ReadNonNegative(const nlohmann::json& j, const std::string& path);
 /// A finite number > 0.
 double ReadPositive(const nlohmann::json& j, const std::string& path);
 
+/// A finite number in [min, max]; `why` (may be empty) says where the bounds come from, e.g.
+/// "expected a number of seconds in [0.001, 10000] (WHY); found 1e-300".
+double ReadInRange(const nlohmann::json& j, const std::string& path, double min, double max,
+                   const std::string& unit, const std::string& why);
+
 /// An integer in [min, max]; `what` names it in messages ("a state index of van_der_pol").
 /// JSON does not distinguish 20 from 20.0, so integral floats up to 2^53 are accepted; 20.5 is
 /// not.
