@@ -110,6 +110,35 @@ endif()
 # Code generator (codegen/, docs/codegen.md): generated headers against the template model.
 add_subdirectory(codegen)
 
+# --namespace (issue #14 class 7): the messages of the rejected names; every accepted class of
+# name compiled into a header next to the standard headers and the runtime.
+hion_add_test(codegen_namespace_test hion::codegen_library GTest::gmock)
+add_test(NAME codegen_namespace_compile
+         COMMAND ${CMAKE_COMMAND} -DCODEGEN=$<TARGET_FILE:hion-codegen> -DCXX=${CMAKE_CXX_COMPILER}
+                 -DWEIGHTS=${CMAKE_CURRENT_SOURCE_DIR}/rejected/inputs/good.weights.json
+                 -DRUNTIME_INCLUDE=${PROJECT_SOURCE_DIR}/runtime/include
+                 -DEIGEN_INCLUDE=$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>
+                 -DCLANGXX=${HION_CLANGXX}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/codegen_namespace_compile
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/codegen_namespace_compile.cmake)
+set_tests_properties(codegen_namespace_compile PROPERTIES TIMEOUT 600)
+
+# Issue #14 classes 2, 5 and 8 in the readers and writers: counts and indices made of real
+# input range-checked where read, NUL and trailing bytes after a document, outputs written
+# all or none without following planted links.
+hion_add_test(input_ranges_test hion::experiments GTest::gmock)
+target_compile_definitions(input_ranges_test PRIVATE
+  HION_REJECTED_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/rejected/inputs"
+  HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights"
+  HION_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+hion_add_test(trailing_bytes_test hion::experiments hion::trainer GTest::gmock)
+target_compile_definitions(trailing_bytes_test PRIVATE
+  HION_REJECTED_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/rejected/inputs"
+  HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights"
+  HION_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+hion_add_test(atomic_outputs_test hion::model GTest::gmock)
+target_compile_definitions(atomic_outputs_test PRIVATE HION_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+
 # PINC baseline (baselines/pinc.cmake): network, trainer and MPC against Jet, RK4 and
 # closed-loop oracles; reads weights/pinc-vdp.json.
 hion_add_test(pinc_test hion::pinc hion::sim)
@@ -129,6 +158,11 @@ if(TARGET hion-sim)
     HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HION_SCENARIO_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/scenarios"
     HION_SIM_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/hion_sim_test_out")
+  add_test(NAME hion_sim_outputs
+           COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:hion-sim>
+                   -DINPUTS=${CMAKE_CURRENT_SOURCE_DIR}/rejected/inputs
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hion_sim_outputs
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/hion_sim_outputs.cmake)
 endif()
 
 # The comparison of Table 1, shortened (tests/data/scenarios/comparison-short.json).

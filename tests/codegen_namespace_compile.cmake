@@ -42,6 +42,7 @@ foreach(h cassert cerrno cfloat cinttypes climits clocale cmath csetjmp csignal 
           cstdint cstdio cstdlib cstring ctime cwchar cfenv math.h string.h stdint.h stddef.h)
   string(APPEND prelude "#include <${h}>\n")
 endforeach()
+set(standard_prelude "${prelude}")  # the rejected names are shown to break with these alone
 file(GLOB runtime_headers RELATIVE "${RUNTIME_INCLUDE}" "${RUNTIME_INCLUDE}/hion/*.h")
 list(SORT runtime_headers)
 foreach(h ${runtime_headers})
@@ -97,7 +98,7 @@ set(breaking
   a::std                      # std below the top level hides ::std from the header
 )
 foreach(ns ${breaking})
-  file(WRITE "${WORK}/rejected.cpp" "${prelude}\nnamespace ${ns} { inline std::size_t x = 0; }\nint main() { return static_cast<int>(${ns}::x); }\n")
+  file(WRITE "${WORK}/rejected.cpp" "${standard_prelude}\nnamespace ${ns} { inline std::size_t x = 0; }\nint main() { return static_cast<int>(${ns}::x); }\n")
   execute_process(COMMAND "${CXX}" -std=gnu++17 -fsyntax-only -I "${RUNTIME_INCLUDE}" -isystem "${EIGEN_INCLUDE}"
                           "${WORK}/rejected.cpp"
                   RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)

@@ -114,6 +114,13 @@ rejected_case(hion-codegen.provenance-architecture-tampered MAKE w.json FROM goo
   EXPECT "${cgerr}provenance\\.config\\.costate_network: width 3, depth 1, blocks 0 differs from costate_generator")
 rejected_case(hion-codegen.provenance-missing MAKE w.json FROM good.weights.json REMOVE provenance
   RUN "${cg}" EXPECT "${cgerr}provenance: required field is missing")
+# Issue #14 class 8: nlohmann's lexer ended the input at a NUL byte.
+rejected_case(hion-codegen.nul-after-document MAKE w.json FROM good.weights.json
+  SETUP [[printf '\000{}' >> w.json]] INPUT "`good.weights.json`, then a NUL byte and `{}`" RUN "${cg}"
+  EXPECT "${cgerr}\\(top level\\): not valid JSON at byte 3165: a NUL byte \\(JSON text holds none. in a string write .u0000\\) after the document. nothing but white space")
+rejected_case(hion-codegen.nul-inside-document MAKE w.json FROM good.weights.json TRUNCATE 1500
+  SETUP [[printf '\000' >> w.json]] INPUT "`good.weights.json`, its first 1500 bytes, then a NUL byte" RUN "${cg}"
+  EXPECT "${cgerr}provenance\\.config\\.problem\\.cost: not valid JSON at byte 1501: a NUL byte")
 rejected_case(hion-codegen.missing-input RUN "hion-codegen missing.json -o out.hpp"
   INPUT "no such file"
   EXPECT [=[^hion-codegen: error: missing\.json: cannot open: No such file or directory]=])
@@ -158,7 +165,38 @@ rejected_case(hion-codegen.namespace-digit FILES good.weights.json EXIT 2
   EXPECT [=[^hion-codegen: error: --namespace: '9lives' is not a valid namespace name]=])
 rejected_case(hion-codegen.namespace-std FILES good.weights.json EXIT 2
   RUN "hion-codegen good.weights.json -o out.hpp --namespace std::hion"
-  EXPECT [=[^hion-codegen: error: --namespace: 'std::hion' is reserved for the standard library]=])
+  EXPECT [=[^hion-codegen: error: --namespace: 'std::hion' is not a valid namespace name: 'std' is the standard library's namespace]=])
+# Issue #14 class 7: names that would break the header (tests/codegen_namespace_compile.cmake
+# compiles every accepted class of name and shows that each of these breaks a header).
+set(cgns "hion-codegen good.weights.json -o out.hpp --namespace")
+set(cgnserr "^hion-codegen: error: --namespace: ")
+rejected_case(hion-codegen.namespace-macro-NAN FILES good.weights.json EXIT 2 RUN "${cgns} NAN"
+  EXPECT "${cgnserr}'NAN' is not a valid namespace name: 'NAN' is a macro of the standard library")
+rejected_case(hion-codegen.namespace-macro-NULL FILES good.weights.json EXIT 2 RUN "${cgns} ctrl::NULL"
+  EXPECT "${cgnserr}'ctrl::NULL' is not a valid namespace name: 'NULL' is a macro")
+rejected_case(hion-codegen.namespace-macro-assert FILES good.weights.json EXIT 2 RUN "${cgns} assert"
+  EXPECT "${cgnserr}'assert' is not a valid namespace name: 'assert' is a macro")
+rejected_case(hion-codegen.namespace-macro-linux FILES good.weights.json EXIT 2 RUN "${cgns} linux"
+  EXPECT "${cgnserr}'linux' is not a valid namespace name: 'linux' is a macro of the standard library or the compiler")
+rejected_case(hion-codegen.namespace-macro-M_PI FILES good.weights.json EXIT 2 RUN "${cgns} M_PI"
+  EXPECT "${cgnserr}'M_PI' is not a valid namespace name: 'M_PI' is in a family of names reserved for macros: M_")
+rejected_case(hion-codegen.namespace-macro-EDOM FILES good.weights.json EXIT 2 RUN "${cgns} EDOM"
+  EXPECT "${cgnserr}'EDOM' is not a valid namespace name: 'EDOM' is in a family of names reserved for macros: E followed")
+rejected_case(hion-codegen.namespace-c-function FILES good.weights.json EXIT 2 RUN "${cgns} exp"
+  EXPECT "${cgnserr}'exp' is not a valid namespace name: 'exp' is a function or type the C library declares at global scope")
+rejected_case(hion-codegen.namespace-std-nested FILES good.weights.json EXIT 2 RUN "${cgns} app::std"
+  EXPECT "${cgnserr}'app::std' is not a valid namespace name: 'std' is the standard library's namespace")
+rejected_case(hion-codegen.namespace-generated-name FILES good.weights.json EXIT 2 RUN "${cgns} ctrl::Scalar"
+  EXPECT "${cgnserr}'ctrl::Scalar' is not a valid namespace name: 'Scalar' is a name the generated header declares")
+rejected_case(hion-codegen.namespace-runtime-name FILES good.weights.json EXIT 2
+  RUN "${cgns} hion::RecedingController"
+  EXPECT "${cgnserr}'hion::RecedingController' is not a valid namespace name: hion::RecedingController could be a name of the runtime")
+rejected_case(hion-codegen.namespace-too-deep FILES good.weights.json EXIT 2
+  RUN "${cgns} a::a::a::a::a::a::a::a::a::a::a::a::a::a::a::a::a"
+  EXPECT "${cgnserr}'a(::a)+' nests more than 16 namespaces")
+rejected_case(hion-codegen.namespace-identifier-too-long FILES good.weights.json EXIT 2
+  RUN "${cgns} a234567890123456789012345678901234567890123456789012345678901234"
+  EXPECT "${cgnserr}'a[0-9]+' is not a valid namespace name: 'a234567890123456[.][.][.]' has 64 characters. at most 63 per identifier")
 rejected_case(hion-codegen.output-is-the-input FILES good.weights.json EXIT 2
   RUN "hion-codegen good.weights.json -o ./good.weights.json"
   EXPECT [=[^hion-codegen: error: the output '\./good\.weights\.json' is the weights file itself]=])
@@ -238,7 +276,18 @@ rejected_case(hion-train.unknown-cost-field MAKE c.json FROM good.config.json
 rejected_case(hion-train.system-not-a-string MAKE c.json FROM good.config.json SET problem.system=3
   RUN "${tr}" EXPECT "${trerr}problem\\.system: expected a string; found 3")
 rejected_case(hion-train.horizon-zero MAKE c.json FROM good.config.json SET problem.horizon=0
-  RUN "${tr}" EXPECT "${trerr}problem\\.horizon: expected a number > 0; found 0")
+  RUN "${tr}" EXPECT "${trerr}problem\\.horizon: expected a number of seconds in \\[0\\.001, 10000\\]")
+rejected_case(hion-train.horizon-near-zero MAKE c.json FROM good.config.json SET problem.horizon=1e-300
+  RUN "${tr}" EXPECT "${trerr}problem\\.horizon: expected a number of seconds in \\[0\\.001, 10000\\] \\(from the firmware's 1 ms tick to 10\\^4 s\\); found 1e-300")
+rejected_case(hion-train.horizon-absurd MAKE c.json FROM good.config.json SET problem.horizon=1e300
+  RUN "${tr}" EXPECT "${trerr}problem\\.horizon: expected a number of seconds in \\[0\\.001, 10000\\]")
+rejected_case(hion-train.nul-after-document MAKE c.json FROM good.config.json
+  SETUP [[printf '\000garbage' >> c.json]] INPUT "`good.config.json`, then a NUL byte and `garbage`" RUN "${tr}"
+  EXPECT "${trerr}\\(top level\\): not valid JSON at byte [0-9]+: a NUL byte .* after the document")
+rejected_case(hion-train.resume-nul-after-document FILES good.config.json MAKE ck.json FROM good.checkpoint.json
+  SETUP [[printf '\000' >> ck.json]] INPUT "`good.checkpoint.json`, then a NUL byte"
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: \(top level\): not valid JSON at byte [0-9]+: a NUL byte .* after the document]=])
 rejected_case(hion-train.seed-negative MAKE c.json FROM good.config.json SET seed=-1
   RUN "${tr}" EXPECT "${trerr}seed: expected an integer in \\[0, 2\\^64 - 1\\]; found -1")
 rejected_case(hion-train.threads-zero MAKE c.json FROM good.config.json SET threads=0
@@ -420,6 +469,12 @@ rejected_case(hion-evaluate.params-count MAKE w.json FROM good.weights.json
 rejected_case(hion-evaluate.provenance-tampered MAKE w.json FROM good.weights.json
   SET provenance.config.problem.cost.control_weight=[1] RUN "hion-evaluate w.json"
   EXPECT [=[^hion-evaluate: error: w\.json: provenance\.config\.problem\.cost\.control_weight\[0\]: is 1(\.0)? but problem\.cost\.control_weight\[0\] is 0\.5]=])
+rejected_case(hion-evaluate.nul-after-document MAKE w.json FROM good.weights.json
+  SETUP [[printf '\000' >> w.json]] INPUT "`good.weights.json`, then a NUL byte" RUN "hion-evaluate w.json"
+  EXPECT [=[^hion-evaluate: error: w\.json: \(top level\): not valid JSON at byte 3165: a NUL byte]=])
+rejected_case(hion-evaluate.horizon-near-zero MAKE w.json FROM good.weights.json
+  SET problem.horizon=1e-12 provenance.config.problem.horizon=1e-12 RUN "hion-evaluate w.json"
+  EXPECT [=[^hion-evaluate: error: w\.json: problem\.horizon: expected a number of seconds in \[0\.001, 10000\]]=])
 rejected_case(hion-evaluate.missing-input RUN "hion-evaluate missing.json" INPUT "no such file"
   EXPECT [=[^hion-evaluate: error: missing\.json: cannot open: No such file or directory$]=])
 rejected_case(hion-evaluate.input-is-a-directory SETUP "mkdir d" RUN "hion-evaluate d"
@@ -492,6 +547,45 @@ rejected_case(hion-sim.weights-other-system MAKE vdp.json FROM good.weights.json
 rejected_case(hion-sim.key-with-newline MAKE s.json FROM good.scenario.json
   REPLACE [["mode": "closed-loop",]] [["mo\nde": 1, "mode": "closed-loop",]] RUN "${sim}"
   EXPECT "${simerr}\"mo\\\\nde\": unknown field")
+# Issue #14 classes 1 and 2: counts made of real input, checked where read (before, the first
+# died of SIGFPE and the second ran for ever, both after `--check` called them valid).
+rejected_case(hion-sim.sampling-period-absurd MAKE s.json FROM good.scenario.json
+  SET timing.sampling_period=1e300 RUN "${sim}"
+  EXPECT "${simerr}timing\\.sampling_period: longer than the duration \\(0\\.5 s\\); found 1e\\+?300")
+rejected_case(hion-sim.tick-absurd MAKE s.json FROM good.scenario.json
+  SET duration=1e30 [[timing={"tick": 1e29, "sampling_period": 1e29}]] RUN "${sim}"
+  EXPECT "${simerr}duration: expected at most 1e6 s \\(bounds the time stamps and the work\\); found 1e\\+?30")
+rejected_case(hion-sim.plant-substeps-absurd MAKE s.json FROM good.scenario.json
+  SET duration=100 [[timing={"tick": 1e-3, "plant_substeps": 100000, "sampling_period": 0.1}]] RUN "${sim}"
+  EXPECT "${simerr}timing\\.plant_substeps: ticks × plant_substeps is 100000 × 100000; at most 1e9 plant steps")
+rejected_case(hion-sim.weights-horizon-near-zero MAKE tiny.json FROM good.weights.json
+  SET problem.horizon=1e-12 provenance.config.problem.horizon=1e-12
+  SETUP [[sed 's/good.weights.json/tiny.json/' good.scenario.json > s.json]] FILES good.scenario.json
+  RUN "${sim}" INPUT "`good.scenario.json` naming `tiny.json`: `good.weights.json` with a horizon of 1e-12 s"
+  EXPECT "${simerr}controller\\.weights: tiny\\.json: problem\\.horizon: expected a number of seconds in \\[0\\.001, 10000\\]")
+rejected_case(hion-sim.controller-horizon-near-zero MAKE s.json FROM good.scenario.json FILES good.weights.json
+  SET [[controller={"kind": "ideal-nmpc", "cost_from": "good.weights.json", "horizon": 1e-12}]] RUN "${sim}"
+  EXPECT "${simerr}controller\\.horizon: expected a number of seconds in \\[0\\.001, 10000\\]")
+rejected_case(hion-sim.nmpc-intervals-absurd MAKE s.json FROM good.scenario.json FILES good.weights.json
+  SET [[controller={"kind": "ideal-nmpc", "cost_from": "good.weights.json"}]]
+      [[timing={"tick": 1e-8, "sampling_period": 0.1}]] RUN "${sim}"
+  EXPECT "${simerr}controller\\.horizon: gives 200000000 intervals of one tick; at most 1e6")
+rejected_case(hion-sim.slmpc-moves-absurd MAKE s.json FROM good.scenario.json FILES good.weights.json
+  SET [[controller={"kind": "slmpc", "cost_from": "good.weights.json", "horizon": 10000}]]
+      [[timing={"tick": 0.01, "sampling_period": 0.01}]] RUN "${sim}"
+  EXPECT "${simerr}controller\\.horizon: gives 1000000 moves of the sampling period \\(0\\.01 s\\); expected 1 to 1000")
+rejected_case(hion-sim.pinc-window-near-zero FILES good.scenario.json
+  SETUP [=[sed 's/"window": 0.5$/"window": 1e-12/' "$HION_SOURCE_DIR/weights/pinc-vdp.json" > p.json && sed -e 's/"double_integrator"/"van_der_pol"/' -e 's/"kind": "hion", "weights": "good.weights.json"/"kind": "pinc", "model": "p.json"/' -e 's/"references": \[\[0.0, 1.0\]\]/"references": [[0.0, 1.0]], "cost": {"referenced": [0], "state_weight": [0, 1], "error_weight": [1], "control_weight": [0.5]}/' good.scenario.json > s.json]=]
+  RUN "${sim}" INPUT "`good.scenario.json` running `weights/pinc-vdp.json` as PINC, its window 1e-12 s"
+  EXPECT "${simerr}controller\\.model: p\\.json: window: expected a number of seconds in \\[0\\.0002, 2000\\]")
+# Issue #14 class 8.
+rejected_case(hion-sim.nul-after-document MAKE s.json FROM good.scenario.json FILES good.weights.json
+  SETUP [[printf '\000garbage' >> s.json]] INPUT "`good.scenario.json`, then a NUL byte and `garbage`" RUN "${sim}"
+  EXPECT "${simerr}\\(top level\\): not valid JSON at byte [0-9]+: a NUL byte .* after the document")
+rejected_case(hion-sim.weights-nul-after-document MAKE w.json FROM good.weights.json
+  SETUP [[printf '\000' >> w.json && sed 's/good.weights.json/w.json/' good.scenario.json > s.json]] FILES good.scenario.json
+  RUN "${sim}" INPUT "`good.scenario.json` naming `w.json`: `good.weights.json`, then a NUL byte"
+  EXPECT "${simerr}controller\\.weights: w\\.json: \\(top level\\): not valid JSON at byte 3165: a NUL byte")
 rejected_case(hion-sim.missing-input RUN "hion-sim missing.json -o out" INPUT "no such file"
   EXPECT [=[^hion-sim: error: missing\.json: cannot open]=])
 rejected_case(hion-sim.input-is-a-directory SETUP "mkdir d" RUN "hion-sim d -o out"
@@ -513,6 +607,19 @@ rejected_case(hion-sim.output-in-proc FILES good.scenario.json good.weights.json
 rejected_case(hion-sim.output-read-only FILES good.scenario.json good.weights.json
   SETUP "mkdir ro && chmod 555 ro" SKIP_IF_WRITABLE ro INPUT "`ro/` of mode 0555" RUN "hion-sim good.scenario.json -o ro/out"
   EXPECT [=[^hion-sim: error: ro/out: cannot write in ro: Permission denied$]=])
+# Issue #14 class 5: inputs never among the outputs; all outputs or none.
+rejected_case(hion-sim.scenario-is-an-output FILES good.scenario.json good.weights.json EXIT 2
+  SETUP "mkdir out && cp good.scenario.json out/metrics.json" INPUT "`good.scenario.json` as `out/metrics.json`"
+  RUN "hion-sim out/metrics.json -o out --repo ."
+  EXPECT [=[^hion-sim: -o out/metrics\.json would overwrite the scenario out/metrics\.json$]=])
+rejected_case(hion-sim.weights-are-an-output FILES good.scenario.json good.weights.json EXIT 2
+  SETUP [[mkdir out && cp good.weights.json out/trajectory.csv && sed 's#good.weights.json#out/trajectory.csv#' good.scenario.json > s.json]]
+  INPUT "`good.scenario.json` naming `out/trajectory.csv`, a copy of `good.weights.json`" RUN "${sim}"
+  EXPECT [=[^hion-sim: -o out/trajectory\.csv would overwrite the controller file out/trajectory\.csv$]=])
+rejected_case(hion-sim.one-output-unwritable FILES good.scenario.json good.weights.json
+  SETUP "mkdir -p out/metrics.json && echo old > out/trajectory.csv"
+  INPUT "`out/metrics.json` a directory, `out/trajectory.csv` an old file" RUN "hion-sim good.scenario.json -o out"
+  EXPECT [=[^hion-sim: error: out/metrics\.json: is a directory$]=])
 rejected_case(hion-sim.help EXIT 0 RUN "hion-sim --help" INPUT "" EXPECT "")
 
 # ---------------------------------------------------------------------------------------------
@@ -533,6 +640,12 @@ rejected_case(hion-train-pinc.absurd-width MAKE p.json FROM good.pinc-config.jso
   EXPECT "${pincerr}network\\.width: expected an integer in \\[2, 4096\\]; found 1000000000")
 rejected_case(hion-train-pinc.domain-length MAKE p.json FROM good.pinc-config.json
   SET domain.state=[[-2,2]] RUN "${pinc}" EXPECT "${pincerr}domain\\.state: expected 2 intervals")
+rejected_case(hion-train-pinc.window-near-zero MAKE p.json FROM good.pinc-config.json
+  SET window=1e-12 RUN "${pinc}"
+  EXPECT "${pincerr}window: expected a number of seconds in \\[0\\.0002, 2000\\] \\(5 windows are the MPC's horizon, 1 ms to 10\\^4 s\\); found 1e-12")
+rejected_case(hion-train-pinc.nul-after-document MAKE p.json FROM good.pinc-config.json
+  SETUP [[printf '\000' >> p.json]] INPUT "`good.pinc-config.json`, then a NUL byte" RUN "${pinc}"
+  EXPECT "${pincerr}\\(top level\\): not valid JSON at byte [0-9]+: a NUL byte")
 rejected_case(hion-train-pinc.missing-input RUN "hion-train-pinc missing.json -o out.json"
   INPUT "no such file"
   EXPECT [=[^hion-train-pinc: error: missing\.json: cannot open: No such file or directory$]=])
