@@ -776,10 +776,11 @@ TEST(JsonIoRejectsConfig, AllCostWeightsZero) {
 }
 
 TEST(JsonIoRejectsConfig, HorizonNotPositive) {
-  EXPECT_EQ(ConfigError(With(ConfigJson(), "/problem/horizon", 0)),
-            "problem.horizon: expected a number > 0; found 0");
-  EXPECT_EQ(ConfigError(With(ConfigJson(), "/problem/horizon", -2.5)),
-            "problem.horizon: expected a number > 0; found -2.5");
+  const std::string bounds =
+      "problem.horizon: expected a number of seconds in [0.001, 10000] (from the firmware's 1 ms "
+      "tick to 10^4 s); found ";
+  EXPECT_EQ(ConfigError(With(ConfigJson(), "/problem/horizon", 0)), bounds + "0");
+  EXPECT_EQ(ConfigError(With(ConfigJson(), "/problem/horizon", -2.5)), bounds + "-2.5");
 }
 
 TEST(JsonIoRejectsConfig, UniformWithHiNotAboveLo) {
