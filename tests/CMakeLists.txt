@@ -40,6 +40,15 @@ target_link_libraries(hil_test PRIVATE hil_vdp_compare_controller)
 foreach(t hil_test shipped_weights_test)
   target_compile_definitions(${t} PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
 endforeach()
+# RecedingController under adversarial input (issue #14): template and generated planners.
+hion_add_test(controller_adversarial_test hion::model)
+foreach(_scalar float double)
+  hion_add_controller(adversarial_vdp_${_scalar} WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json
+                      SCALAR ${_scalar})
+  target_link_libraries(controller_adversarial_test PRIVATE adversarial_vdp_${_scalar})
+endforeach()
+target_compile_definitions(controller_adversarial_test PRIVATE
+                           HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
 hion_add_test(no_heap_test hion::ocp)
 # The benchmarks' FLOP counter (header-only; bench/ itself is not built by default).
 hion_add_test(flop_counter_test)

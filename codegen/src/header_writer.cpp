@@ -5,6 +5,7 @@
 #include <cctype>
 #include <set>
 
+#include "hion/model/training_box.h"
 #include "templates.h"
 #include "text.h"
 
@@ -245,7 +246,8 @@ void HeaderWriter::Metadata() {
   out_ += "inline constexpr std::array<Distribution, kStates> kObserved{{" +
           distributions(problem.sampling.observed) + "}};\n";
   out_ += "inline constexpr std::array<Distribution, kReferenced> kReferenceNoise{{" +
-          distributions(problem.sampling.reference_noise) + "}};\n\n";
+          distributions(problem.sampling.reference_noise) + "}};\n";
+  TrainingBoxSection();
 
   out_ += "inline constexpr char kSourceName[] = \"" + EscapeString(opt_.source_name) + "\";\n";
   out_ += "inline constexpr char kSourceSha256[] = \"" + EscapeString(opt_.source_sha256) +
@@ -262,6 +264,29 @@ void HeaderWriter::Metadata() {
   arch("StateGenerator", w_.state_network, state_in_, p_);
   arch("CostateGenerator", w_.costate_network, costate_in_, n_);
   out_ += "\n";
+}
+
+// The training box by hion/training_box.h's rule, in Scalar (±HUGE_VAL beyond its range), for
+// hion::RecedingController's kStatusOutOfDistribution and kStatusReferenceOutOfRange.
+void HeaderWriter::TrainingBoxSection() {
+  const model::TrainingRanges ranges = model::TrainingRangesOf(w_.problem);
+  const auto bound = [&](double v) {
+    if (text::FitsScalar(v, opt_.scalar)) return Lit(v);
+    return std::string(v < 0 ? "-" : "") + (opt_.scalar == ScalarType::kFloat ? "HUGE_VALF" : "HUGE_VAL");
+  };
+  const auto list = [&](const std::vector<std::pair<double, double>>& intervals, bool upper) {
+    std::string s;
+    for (std::size_t i = 0; i < intervals.size(); ++i)
+      s += (i ? ", " : "") + bound(upper ? intervals[i].second : intervals[i].first);
+    return s;
+  };
+  out_ += "/// The training box (hion/training_box.h): kObserved[i] uniform [a, b) gives [a, b], normal\n"
+          "/// a +/- " + ShortestDecimal(kTrainingBoxDeviations) +
+          " b; reference j: its referenced state's interval plus kReferenceNoise[j]'s.\n";
+  out_ += "inline constexpr std::array<Scalar, kStates> kTrainingMin{{" + list(ranges.observed, false) + "}};\n";
+  out_ += "inline constexpr std::array<Scalar, kStates> kTrainingMax{{" + list(ranges.observed, true) + "}};\n";
+  out_ += "inline constexpr std::array<Scalar, kReferenced> kReferenceMin{{" + list(ranges.reference, false) + "}};\n";
+  out_ += "inline constexpr std::array<Scalar, kReferenced> kReferenceMax{{" + list(ranges.reference, true) + "}};\n\n";
 }
 
 void HeaderWriter::OutputStruct() {
@@ -314,6 +339,13 @@ struct Model {
     )" + q + R"(::Evaluate(t_hat, x_o, x_r, out);
   }
   Scalar Horizon() const noexcept { return )" + q + R"(::kHorizon; }
+  /// The training box, for RecedingController's flags (hion::HasTrainingBox).
+  using Box = std::array<Scalar, kStates>;
+  using ReferenceBox = std::array<Scalar, kReferenced>;
+  const Box& TrainingMin() const noexcept { return )" + q + R"(::kTrainingMin; }
+  const Box& TrainingMax() const noexcept { return )" + q + R"(::kTrainingMax; }
+  const ReferenceBox& ReferenceMin() const noexcept { return )" + q + R"(::kReferenceMin; }
+  const ReferenceBox& ReferenceMax() const noexcept { return )" + q + R"(::kReferenceMax; }
   /// x_h(t_hat) and u_h(t_hat) only.
   void Plan(Scalar t_hat, const std::array<Scalar, kStates>& x_o,
             const std::array<Scalar, kReferenced>& x_r, std::array<Scalar, kStates>* x_h,

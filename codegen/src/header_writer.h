@@ -76,6 +76,7 @@ class HeaderWriter {
   std::string DoubleLiteral(double v) const;
   std::string DoubleArray(const std::vector<double>& v) const;
   void Metadata();
+  void TrainingBoxSection();
   void OutputStruct();
   void Tables();
   void ModelStruct();

@@ -38,9 +38,20 @@ enum ControllerStatus : std::uint32_t {
   kStatusSaturated = 1u << 4,            ///< command clamped to the actuator limits
   kStatusFallback = 1u << 5,             ///< the plan was not finite: fallback command
   kStatusOutOfDistribution = 1u << 6,    ///< observation outside the training box (still used)
-  kStatusTimeReversed = 1u << 7,         ///< t earlier than the last observation: t̂ = 0 used
+  /// A command before the plan's origin (t̂ = 0 used), an observation older than the previous
+  /// one (rejected, or accepted as a restart of the clock; RecedingController::Observe), or a
+  /// reference change before the plan's origin (no re-plan).
+  kStatusTimeReversed = 1u << 7,
   kStatusReplanned = 1u << 8,            ///< the plan restarted from its own prediction
   kStatusLateObservation = 1u << 9,      ///< an observation older than now re-based to now
+  /// t̂ beyond the stale limit (RecedingController::kStaleHorizons horizons: no observation for
+  /// that long, or a jump of the clock): the plan's end point is held, not rolled forward.
+  kStatusStale = 1u << 10,
+  /// The options are not valid (NaN or disordered limits, a hold that is negative, not finite or
+  /// longer than the horizon, a non-finite fallback; ControllerOptions::Valid()): no plan, on
+  /// every call; the command is the fallback made finite and clamped to what limits there are.
+  kStatusInvalidOptions = 1u << 11,
+  kStatusReferenceOutOfRange = 1u << 12,  ///< reference outside the trained range (still used)
 };
 
 /// The types of the controller interface, once: a controller derives from this (and, being a

@@ -6,10 +6,11 @@
 // so that closed-loop records can show the co-states the paper plots.
 //
 // The training box: RecedingController flags an observation outside ControllerOptions::x_min /
-// x_max with kStatusOutOfDistribution (it is still used). TrainingInterval() turns one of the
-// weights file's training distributions (problem.sampling.observed, docs/formats.md) into that
-// box: uniform [a, b] → [a, b]; normal (m, s) → m ± kTrainingBoxDeviations s (4: a normal draw
-// falls outside with probability 6e-5, so the network has seen next to nothing there).
+// x_max with kStatusOutOfDistribution (it is still used). TrainingInterval() (hion/training_box.h,
+// the one rule, here under its old name too) turns one of the weights file's training
+// distributions (problem.sampling.observed, docs/formats.md) into that box: uniform [a, b] →
+// [a, b]; normal (m, s) → m ± kTrainingBoxDeviations s (4: a normal draw falls outside with
+// probability 6e-5, so the network has seen next to nothing there).
 //
 // Host only (owns a std::vector of weights). Not copyable or movable: the planner points into it.
 #ifndef HION_SIM_HION_CONTROLLER_H_
@@ -26,19 +27,12 @@
 #include "hion/controller.h"
 #include "hion/receding_controller.h"
 #include "hion/tmano_planner.h"
+#include "hion/training_box.h"
 
 namespace hion::sim {
 
-/// Standard deviations of a normal training distribution that count as inside the training box.
-inline constexpr double kTrainingBoxDeviations = 4.0;
-
-/// The interval of the training box for one state: a uniform [a, b] training distribution gives
-/// [a, b]; a normal one with mean a and deviation b gives a ± deviations · b.
-inline std::pair<double, double> TrainingInterval(bool uniform, double a, double b,
-                                                  double deviations = kTrainingBoxDeviations) {
-  if (uniform) return {a, b};
-  return {a - deviations * b, a + deviations * b};
-}
+using hion::kTrainingBoxDeviations;  // hion/training_box.h
+using hion::TrainingInterval;
 
 /// RecedingController<TManoPlanner<Model, double>> owning its model and weights, plus co-states.
 template <class Model>
