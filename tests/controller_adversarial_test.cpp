@@ -122,7 +122,7 @@ class ControllerAdversarialTest : public ::testing::Test {
   static constexpr S kInf = std::numeric_limits<S>::infinity();
   static S NaN() { return std::numeric_limits<S>::quiet_NaN(); }
 
-  void SetUp() override { alarm(60); }  // a hang fails in a minute, not at ctest's timeout
+  void SetUp() override { alarm(30); }  // a hang fails in 30 s, not at ctest's timeout
   void TearDown() override { alarm(0); }
 
   Controller Make(const Options& options) {
