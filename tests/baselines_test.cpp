@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -616,6 +617,32 @@ TEST(SlmpcTest, ReferenceChangeAndGuards) {
   u = {5.0};
   EXPECT_EQ(invalid.Command(0.0, &u), kStatusNoPlan | kStatusFallback);
   EXPECT_EQ(u[0], 0.0);
+}
+
+// Time far beyond the horizon costs a bounded number of solves (each a whole SLMPC solve): up to
+// kStaleHorizons horizons the plan is re-solved one horizon at a time, beyond that it is stale —
+// its last move held and flagged — however large the gap (1e30 s rolled one horizon at a time
+// would never end).
+TEST(SlmpcTest, GapsBeyondTheStaleLimitCostNoSolve) {
+  VdpSlmpc slmpc(VanDerPol{}, TrackingAndSpeedCost(), SlmpcOptions{});
+  slmpc.SetReference({0.0}, 0.0);
+  slmpc.Observe({1.0, 0.0}, 0.0);
+  Control u;
+  ASSERT_EQ(slmpc.Command(0.0, &u), kStatusOk);
+  const double horizon = slmpc.plan().Horizon();
+  const auto last_move = slmpc.plan().moves.back();
+  for (const double gap : {kStaleHorizons * horizon * 1.001, 1e6, 1e30,
+                           std::numeric_limits<double>::max()}) {
+    const int solves = slmpc.stats().solves();
+    EXPECT_EQ(slmpc.Command(gap, &u), kStatusBeyondHorizon | kStatusStale) << gap;
+    EXPECT_EQ(slmpc.stats().solves(), solves) << gap;
+    EXPECT_EQ(u[0], last_move[0]) << gap;
+  }
+  // Within the limit: one solve per horizon rolled over.
+  const int solves = slmpc.stats().solves();
+  EXPECT_EQ(slmpc.Command(2.5 * horizon, &u), kStatusBeyondHorizon | kStatusReplanned);
+  EXPECT_EQ(slmpc.stats().solves(), solves + 2);
+  EXPECT_TRUE(std::isfinite(u[0]));
 }
 
 // The comparison scenario, shortened to 7.5 s (one step at 5 s, plus the horizon): finite, the

@@ -28,6 +28,11 @@
 
 namespace hion {
 
+/// A plan whose t̂ is more than this many horizons past its origin is stale (kStatusStale): the
+/// receding controllers hold its end instead of rolling it forward one horizon at a time, so
+/// that every call costs a bounded number of plan evaluations or solves.
+inline constexpr int kStaleHorizons = 4;
+
 /// Bit flags describing what a controller call did. Several may be set at once.
 enum ControllerStatus : std::uint32_t {
   kStatusOk = 0,
@@ -44,8 +49,8 @@ enum ControllerStatus : std::uint32_t {
   kStatusTimeReversed = 1u << 7,
   kStatusReplanned = 1u << 8,            ///< the plan restarted from its own prediction
   kStatusLateObservation = 1u << 9,      ///< an observation older than now re-based to now
-  /// t̂ beyond the stale limit (RecedingController::kStaleHorizons horizons: no observation for
-  /// that long, or a jump of the clock): the plan's end point is held, not rolled forward.
+  /// t̂ beyond the stale limit (kStaleHorizons horizons: no observation for that long, or a
+  /// jump of the clock): the plan's end point is held, not rolled forward.
   kStatusStale = 1u << 10,
   /// The options are not valid (NaN or disordered limits, a hold that is negative, not finite or
   /// longer than the horizon, a non-finite fallback; ControllerOptions::Valid()): no plan, on

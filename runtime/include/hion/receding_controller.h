@@ -182,7 +182,7 @@ class RecedingController
   /// t̂ beyond this many horizons is stale (kStatusStale): the plan's end point is held instead
   /// of rolling the plan forward (kReplanFromPrediction) or extrapolating (kExtrapolate). Also
   /// the age beyond which an older observation is taken as a restart of the clock.
-  static constexpr int kStaleHorizons = 4;
+  static constexpr int kStaleHorizons = hion::kStaleHorizons;
   /// The most Plan evaluations any call makes: a late observation's re-base (2), the roll of
   /// the plan over at most kStaleHorizons horizons (4), the plan itself (1), and Command's
   /// re-plan after a clamped command (1).
