@@ -1,0 +1,1 @@
+hion_add_test(json_io_test hion::model GTest::gmock)

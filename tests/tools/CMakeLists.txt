@@ -1,0 +1,23 @@
+# The command line every tool shares (tools/, hion::cli): the parser and the generated help and
+# version; then each tool's --help (every flag its documentation lists), --version and run
+# without arguments. The flag lists come from the documentation, not from the tools'
+# declarations: docs/codegen.md (the flag table), docs/experiments.md and the usage comments at
+# the top of each tool's source (trainer/tools/, baselines/tools/, experiments/tools/, examples/plan/).
+hion_add_test(cli_test hion::cli)
+target_compile_definitions(cli_test PRIVATE HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+function(hion_cli_tool_test tool no_arguments_exit)
+  if(NOT TARGET ${tool})
+    return()
+  endif()
+  add_test(NAME cli_tool.${tool}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:${tool}> -DNAME=${tool}
+                   "-DFLAGS=${ARGN}" -DVERSION=${PROJECT_VERSION}
+                   -DNO_ARGUMENTS_EXIT=${no_arguments_exit}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_tool.cmake)
+endfunction()
+hion_cli_tool_test(hion-train 2 -o --output --init --resume --checkpoint --quiet)
+hion_cli_tool_test(hion-evaluate 2 --samples --seed --oracle-intervals --json)
+hion_cli_tool_test(hion-codegen 2 -o --output --scalar --namespace --derivatives --costate --target)
+hion_cli_tool_test(hion-train-pinc 2 -o --output --held-out --quiet)
+hion_cli_tool_test(hion-sim 2 -o --output --repo --check --quiet)
+hion_cli_tool_test(hion-plan 0 --x0 --v0 --ref --steps)  # no arguments: the default weights' plan

@@ -1,0 +1,12 @@
+hion_add_test(pmp_cost_test hion::trainer)
+hion_add_test(trainer_test hion::trainer)
+hion_add_test(schedule_test hion::trainer)
+hion_add_test(evaluation_test hion::trainer)
+add_test(NAME hion_train_cli_same_bytes
+         COMMAND ${CMAKE_COMMAND} -DTRAIN=$<TARGET_FILE:hion-train>
+                 -DEVALUATE=$<TARGET_FILE:hion-evaluate>
+                 -DCONFIG=${HION_TEST_DATA_DIR}/tiny-double-integrator.config.json
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_train_twice
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_train_twice.cmake)
+hion_add_test(shipped_weights_test hion::trainer)
+target_compile_definitions(shipped_weights_test PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
