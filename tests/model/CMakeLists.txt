@@ -1,1 +1,6 @@
-hion_add_test(json_io_test hion::model GTest::gmock)
+# hion::model: JSON text and the shared reader, the config and weights formats, the file helpers
+# (format_fixtures.h: what the format tests share).
+set_property(DIRECTORY PROPERTY LABELS model)  # ctest -L model (tests/README.md)
+foreach(t json_reader_test config_format_test weights_format_test files_test)
+  hion_add_test(${t} hion::model GTest::gmock)
+endforeach()
