@@ -113,7 +113,10 @@ add_dependencies(cg_exotic_cortex_m cg_exotic_generate)
 # ---- equivalence, metadata, CLI errors -----------------------------------------------------------
 add_custom_target(codegen_fixtures DEPENDS ${CODEGEN_FIXTURES}/di.json ${CODEGEN_FIXTURES}/di_b.json
                   ${CODEGEN_FIXTURES}/vdp.json ${CODEGEN_FIXTURES}/pend.json)
-# codegen_test: the host form; codegen_cortex_m_test: the same tests on the cortex-m form.
+# codegen_test: the host form; codegen_cortex_m_test: the same tests on the cortex-m form. Each
+# is made of the same three sources (codegen_support.h: what they share): the generated headers
+# against the template model (generated_model_test.cpp), the generator's library parts
+# (generator_test.cpp) and hion-codegen's command line (codegen_cli_test.cpp).
 foreach(form IN ITEMS host cortex-m)
   if(form STREQUAL "host")
     set(exe codegen_test)
@@ -126,7 +129,7 @@ foreach(form IN ITEMS host cortex-m)
     set(prefix "cortex_m.")
     set(di_k2 cg_di_k2_cortex_m)
   endif()
-  add_executable(${exe} codegen_test.cpp)
+  add_executable(${exe} generated_model_test.cpp generator_test.cpp codegen_cli_test.cpp)
   target_include_directories(${exe} PRIVATE ${HION_TEST_SUPPORT_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${exe} PRIVATE hion::codegen_library hion::trainer GTest::gtest_main GTest::gmock
                                        ${libs})
