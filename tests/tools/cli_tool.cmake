@@ -1,7 +1,7 @@
 # One tool's --help, --version and no-argument behaviour (hion::cli, tools/include/hion/cli/cli.h):
 #   cmake -DTOOL=path -DNAME=hion-train "-DFLAGS=-o;--init;..." -DVERSION=0.1.0
 #         -DNO_ARGUMENTS_EXIT=2 -P cli_tool.cmake
-# FLAGS are the flags the tool's documentation lists (tests/CMakeLists.txt says where), not the
+# FLAGS are the flags the tool's documentation lists (tests/tools/CMakeLists.txt says where), not the
 # tool's own declarations: --help must mention each of them.
 cmake_minimum_required(VERSION 3.25)
 set(failures "")

@@ -18,7 +18,7 @@ model::CostSpec Spec(const SecondOrderCost& c) {
           {c.control_weight[0]}};
 }
 
-// J* of the oracle decreases towards the limit like 1/N (tests/direct_transcription_test.cpp);
+// J* of the oracle decreases towards the limit like 1/N (tests/ocp/direct_transcription_test.cpp);
 // at N = 400 it is within 1.5 % of it and above it.
 TEST(CalculusOfVariationsLimitTest, OracleApproachesTheLimitFromAbove) {
   ocp::TranscriptionOptions options;

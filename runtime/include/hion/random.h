@@ -53,7 +53,7 @@ class RandomStream {
 
   /// Standard normal: BoxMuller(Uniform(2^-53, 1), Unit()), the first uniform mapped to
   /// [2^-53, 1) instead. Different numbers from Normal() for the same stream; the tests' random
-  /// inputs (tests/test_support.h) were drawn, and their tolerances chosen, with this one.
+  /// inputs (tests/support/test_support.h) were drawn, and their tolerances chosen, with this one.
   double NormalAwayFromZero() {
     const double u1 = Uniform(0x1.0p-53, 1.0);
     const double u2 = Unit();

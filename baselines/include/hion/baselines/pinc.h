@@ -319,7 +319,7 @@ struct PincJetResidual {
 /// the network runs on doubles recording an MlpTape (trainer/include/hion/train/mlp_reverse.h),
 /// the residuals are differentiated with Jets with respect to the network's 2N output Taylor
 /// coefficients only, and the tape's reverse pass carries that to the weights. Held to
-/// PincJetResidual in tests/pinc_test.cpp.
+/// PincJetResidual in tests/baselines/pinc_test.cpp.
 template <class System>
 class PincPhysicsCost final : public ceres::CostFunction {
  public:

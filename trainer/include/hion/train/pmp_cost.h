@@ -7,7 +7,7 @@
 //  * PmpCostFunction — the fast path: the two networks run on doubles with an MlpTape; the
 //    residuals are differentiated with Jets only with respect to the networks' output Taylor
 //    coefficients (a few dozen), and the tapes' reverse passes carry those derivatives back to
-//    the weights. Its Jacobian is held to the oracle's in tests/pmp_cost_test.cpp.
+//    the weights. Its Jacobian is held to the oracle's in tests/trainer/pmp_cost_test.cpp.
 //
 // A PmpCostFunction covers a shard of points. Ceres sums the cost of its residual blocks per
 // thread in whatever order its scheduler hands them out; with exactly two blocks that sum is the
