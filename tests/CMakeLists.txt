@@ -51,6 +51,7 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME architecture_layers
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py
                    ${PROJECT_SOURCE_DIR})
+  set_tests_properties(architecture_layers PROPERTIES LABELS architecture)
 else()
   message(STATUS "python3 not found: architecture_layers is not registered")
 endif()

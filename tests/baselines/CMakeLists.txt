@@ -1,3 +1,5 @@
+# hion::baselines, hion::pinc (baselines/).
+set_property(DIRECTORY PROPERTY LABELS baselines)  # ctest -L baselines (tests/README.md)
 # PINC baseline (baselines/pinc.cmake): network, trainer and MPC against Jet, RK4 and
 # closed-loop oracles; reads weights/pinc-vdp.json.
 hion_add_test(pinc_test hion::pinc hion::sim)

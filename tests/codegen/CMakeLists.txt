@@ -1,6 +1,7 @@
 # Tests of the code generator (codegen/, docs/codegen.md): generated headers against the
 # template T-mano model, hygiene under strict warnings on three compilers, the CLI's errors, and
 # hion_add_controller() from a consumer project.
+set_property(DIRECTORY PROPERTY LABELS codegen)  # ctest -L codegen (tests/README.md)
 
 # ---- weights fixtures: random weights written by the trainer's own writer ----------------------
 add_executable(codegen_make_fixture make_fixture.cpp)

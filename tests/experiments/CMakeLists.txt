@@ -1,3 +1,5 @@
+# hion::experiments (experiments/): hion-sim, the Table 1 comparison, fault injection.
+set_property(DIRECTORY PROPERTY LABELS experiments)  # ctest -L experiments (tests/README.md)
 # hion-sim (sim/, docs/experiments.md): the scenario reader's rejections, the tool's outputs
 # against independent checks (trapezoid J from the CSV, the double integrator's closed form).
 if(TARGET hion-sim)

@@ -1,3 +1,7 @@
+# hion::runtime (runtime/): Taylor arithmetic, the networks, T-mano, RK4, the receding-horizon
+# controller, no heap, the headers under firmware flags and without Eigen; the benchmarks' FLOP
+# counter.
+set_property(DIRECTORY PROPERTY LABELS runtime)  # ctest -L runtime (tests/README.md)
 hion_add_test(taylor_test Ceres::ceres)
 hion_add_test(tmano_test Ceres::ceres)
 hion_add_test(mlp_test Ceres::ceres)

@@ -1,3 +1,5 @@
+# hion::sim (sim/): closed loops of the runtime's controller and a generated header.
+set_property(DIRECTORY PROPERTY LABELS sim)  # ctest -L sim (tests/README.md)
 hion_add_test(hil_test hion::model)
 target_link_libraries(hil_test PRIVATE hion::sim)
 hion_add_controller(hil_vdp_compare_controller WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json

@@ -3,6 +3,7 @@
 # without arguments. The flag lists come from the documentation, not from the tools'
 # declarations: docs/codegen.md (the flag table), docs/experiments.md and the usage comments at
 # the top of each tool's source (trainer/tools/, baselines/tools/, experiments/tools/, examples/plan/).
+set_property(DIRECTORY PROPERTY LABELS tools)  # ctest -L tools (tests/README.md)
 hion_add_test(cli_test hion::cli)
 target_compile_definitions(cli_test PRIVATE HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 function(hion_cli_tool_test tool no_arguments_exit)

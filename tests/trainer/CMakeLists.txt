@@ -1,3 +1,6 @@
+# hion::trainer (trainer/): the PMP residuals' Jacobian, training (same bytes, resume), the
+# schedule runner, the held-out evaluation, the shipped weights against their bars.
+set_property(DIRECTORY PROPERTY LABELS trainer)  # ctest -L trainer (tests/README.md)
 hion_add_test(pmp_cost_test hion::trainer)
 hion_add_test(trainer_test hion::trainer)
 hion_add_test(schedule_test hion::trainer)
