@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "hion/systems/double_integrator.h"
+#include "hion/tmano.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
