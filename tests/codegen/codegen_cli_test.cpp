@@ -33,15 +33,7 @@
 #include "codegen_support.h"
 
 namespace hion {
-namespace {
-
-namespace fs = std::filesystem;
-using ::testing::HasSubstr;
-using ::testing::Not;
-using codegen_test::kFixtures;
-using codegen_test::Load;
-using codegen_test::LoadPath;
-using codegen_test::ReadText;
+namespace {  // the names of codegen_support.h, unqualified
 
 // ---------------------------------------------------------------------------------------------
 // The command line: same bytes, and every bad input refused without leaving a file behind.

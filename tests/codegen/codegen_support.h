@@ -4,10 +4,12 @@
 #ifndef HION_TESTS_CODEGEN_CODEGEN_SUPPORT_H_
 #define HION_TESTS_CODEGEN_CODEGEN_SUPPORT_H_
 
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "hion/model/formats.h"
@@ -34,5 +36,21 @@ inline std::string ReadText(const std::string& path) {
 }
 
 }  // namespace hion::codegen_test
+
+// What the test files use unqualified: they are written inside this (per translation unit)
+// anonymous namespace too.
+namespace hion {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using codegen_test::kFixtures;
+using codegen_test::Load;
+using codegen_test::LoadPath;
+using codegen_test::ReadText;
+
+}  // namespace
+}  // namespace hion
 
 #endif  // HION_TESTS_CODEGEN_CODEGEN_SUPPORT_H_

@@ -39,15 +39,7 @@
 #include "codegen_support.h"
 
 namespace hion {
-namespace {
-
-namespace fs = std::filesystem;
-using ::testing::HasSubstr;
-using ::testing::Not;
-using codegen_test::kFixtures;
-using codegen_test::Load;
-using codegen_test::LoadPath;
-using codegen_test::ReadText;
+namespace {  // the names of codegen_support.h, unqualified
 
 // ---------------------------------------------------------------------------------------------
 // The library: literals, hashes, names, the recorded F_u.
