@@ -5,7 +5,7 @@
 // A component breaks it when it is a keyword, a reserved identifier, a macro of the C/C++
 // standard library or of POSIX (expanded before the compiler sees the namespace), a function or
 // type those headers declare at global scope (a namespace cannot share its name), `std`, or a
-// name of the runtime's namespace `hion`; tests/codegen_namespace_compile.cmake compiles a
+// name of the runtime's namespace `hion`; tests/codegen/codegen_namespace_compile.cmake compiles a
 // header for every class of name accepted here.
 #include <algorithm>
 #include <set>

@@ -1,6 +1,7 @@
 # Tests of the code generator (codegen/, docs/codegen.md): generated headers against the
 # template T-mano model, hygiene under strict warnings on three compilers, the CLI's errors, and
 # hion_add_controller() from a consumer project.
+set_property(DIRECTORY PROPERTY LABELS codegen)  # ctest -L codegen (tests/README.md)
 
 # ---- weights fixtures: random weights written by the trainer's own writer ----------------------
 add_executable(codegen_make_fixture make_fixture.cpp)
@@ -113,7 +114,10 @@ add_dependencies(cg_exotic_cortex_m cg_exotic_generate)
 # ---- equivalence, metadata, CLI errors -----------------------------------------------------------
 add_custom_target(codegen_fixtures DEPENDS ${CODEGEN_FIXTURES}/di.json ${CODEGEN_FIXTURES}/di_b.json
                   ${CODEGEN_FIXTURES}/vdp.json ${CODEGEN_FIXTURES}/pend.json)
-# codegen_test: the host form; codegen_cortex_m_test: the same tests on the cortex-m form.
+# codegen_test: the host form; codegen_cortex_m_test: the same tests on the cortex-m form. Each
+# is made of the same three sources (codegen_support.h: what they share): the generated headers
+# against the template model (generated_model_test.cpp), the generator's library parts
+# (generator_test.cpp) and hion-codegen's command line (codegen_cli_test.cpp).
 foreach(form IN ITEMS host cortex-m)
   if(form STREQUAL "host")
     set(exe codegen_test)
@@ -126,8 +130,8 @@ foreach(form IN ITEMS host cortex-m)
     set(prefix "cortex_m.")
     set(di_k2 cg_di_k2_cortex_m)
   endif()
-  add_executable(${exe} ${PROJECT_SOURCE_DIR}/tests/codegen_test.cpp)
-  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+  add_executable(${exe} generated_model_test.cpp generator_test.cpp codegen_cli_test.cpp)
+  target_include_directories(${exe} PRIVATE ${HION_TEST_SUPPORT_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${exe} PRIVATE hion::codegen_library hion::trainer GTest::gtest_main GTest::gmock
                                        ${libs})
   target_compile_options(${exe} PRIVATE -Wall -Wextra)
@@ -266,3 +270,16 @@ if(HION_CODEGEN_FULL_CONSUMER_TEST)
   set_tests_properties(codegen_consumer_subdirectory_build PROPERTIES TIMEOUT 1800
                        RESOURCE_LOCK codegen_consumer)
 endif()
+
+# --namespace (issue #14 class 7): the messages of the refused names; every accepted class of
+# name compiled into a header next to the standard headers and the runtime.
+hion_add_test(codegen_namespace_test hion::codegen_library GTest::gmock)
+add_test(NAME codegen_namespace_compile
+         COMMAND ${CMAKE_COMMAND} -DCODEGEN=$<TARGET_FILE:hion-codegen> -DCXX=${CMAKE_CXX_COMPILER}
+                 -DWEIGHTS=${PROJECT_SOURCE_DIR}/tests/rejected/inputs/good.weights.json
+                 -DRUNTIME_INCLUDE=${PROJECT_SOURCE_DIR}/runtime/include
+                 -DEIGEN_INCLUDE=$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>
+                 -DCLANGXX=${HION_CLANGXX}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/codegen_namespace_compile
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/codegen_namespace_compile.cmake)
+set_tests_properties(codegen_namespace_compile PROPERTIES TIMEOUT 600)

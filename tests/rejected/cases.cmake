@@ -166,7 +166,7 @@ rejected_case(hion-codegen.namespace-digit FILES good.weights.json EXIT 2
 rejected_case(hion-codegen.namespace-std FILES good.weights.json EXIT 2
   RUN "hion-codegen good.weights.json -o out.hpp --namespace std::hion"
   EXPECT [=[^hion-codegen: error: --namespace: 'std::hion' is not a valid namespace name: 'std' is the standard library's namespace]=])
-# Issue #14 class 7: names that would break the header (tests/codegen_namespace_compile.cmake
+# Issue #14 class 7: names that would break the header (tests/codegen/codegen_namespace_compile.cmake
 # compiles every accepted class of name and shows that each of these breaks a header).
 set(cgns "hion-codegen good.weights.json -o out.hpp --namespace")
 set(cgnserr "^hion-codegen: error: --namespace: ")

@@ -1,0 +1,53 @@
+# hion::experiments (experiments/): hion-sim, the Table 1 comparison, fault injection.
+set_property(DIRECTORY PROPERTY LABELS experiments)  # ctest -L experiments (tests/README.md)
+# hion-sim (sim/, docs/experiments.md): the scenario reader's rejections, the tool's outputs
+# against independent checks (trapezoid J from the CSV, the double integrator's closed form).
+if(TARGET hion-sim)
+  hion_add_test(hion_sim_test hion::experiments)
+  add_dependencies(hion_sim_test hion-sim)
+  target_compile_definitions(hion_sim_test PRIVATE
+    HION_SIM_EXE="$<TARGET_FILE:hion-sim>"
+    HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HION_SCENARIO_DATA_DIR="${HION_TEST_DATA_DIR}/scenarios"
+    HION_SIM_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/hion_sim_test_out")
+endif()
+
+# The comparison of Table 1, shortened (tests/data/scenarios/comparison-short.json).
+if(TARGET hion::experiments)
+  hion_add_test(comparison_test hion::experiments)
+  target_compile_definitions(comparison_test PRIVATE
+    HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HION_SCENARIO_DATA_DIR="${HION_TEST_DATA_DIR}/scenarios")
+endif()
+
+# Fault-injection HIL (issue #6; sim/include/hion/sim/faults.h): the comparison scenario under
+# sensor noise, delay, dropouts, jitter, actuator saturation and NaN bursts; the sensor model
+# against a coasting plant; the "faults" scenario block; the training box of the "hion" kind.
+if(TARGET hion::experiments)
+  hion_add_test(fault_hil_test hion::experiments)
+  target_compile_definitions(fault_hil_test PRIVATE
+    HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HION_SCENARIO_DATA_DIR="${HION_TEST_DATA_DIR}/scenarios")
+endif()
+
+# Issue #14 in every reader: counts and indices made of real input range-checked where read
+# (configs, weights, scenarios, PINC), NUL and trailing bytes after a document.
+if(TARGET hion::experiments)
+  hion_add_test(input_ranges_test hion::experiments GTest::gmock)
+  hion_add_test(trailing_bytes_test hion::experiments hion::trainer GTest::gmock)
+  foreach(t input_ranges_test trailing_bytes_test)
+    target_compile_definitions(${t} PRIVATE
+      HION_REJECTED_INPUTS="${PROJECT_SOURCE_DIR}/tests/rejected/inputs"
+      HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights"
+      HION_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+  endforeach()
+endif()
+
+# hion-sim's outputs: links planted under its temporary files' names are never followed.
+if(TARGET hion-sim)
+  add_test(NAME hion_sim_outputs
+           COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:hion-sim>
+                   -DINPUTS=${PROJECT_SOURCE_DIR}/tests/rejected/inputs
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hion_sim_outputs
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/hion_sim_outputs.cmake)
+endif()
