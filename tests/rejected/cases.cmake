@@ -555,6 +555,9 @@ rejected_case(hion-sim.sampling-period-absurd MAKE s.json FROM good.scenario.jso
 rejected_case(hion-sim.tick-absurd MAKE s.json FROM good.scenario.json
   SET duration=1e30 [[timing={"tick": 1e29, "sampling_period": 1e29}]] RUN "${sim}"
   EXPECT "${simerr}duration: expected at most 1e6 s \\(bounds the time stamps and the work\\); found 1e\\+?30")
+rejected_case(hion-sim.tick-longer-than-horizon MAKE s.json FROM good.scenario.json FILES good.weights.json
+  SET duration=6 [[timing={"tick": 3, "sampling_period": 3}]] RUN "${sim}"
+  EXPECT "${simerr}timing\\.tick: the tick \\(3\\.0 s\\) is longer than the horizon of controller\\.weights \\(2\\.0 s\\): each held command would outlast the plan")
 rejected_case(hion-sim.plant-substeps-absurd MAKE s.json FROM good.scenario.json
   SET duration=100 [[timing={"tick": 1e-3, "plant_substeps": 100000, "sampling_period": 0.1}]] RUN "${sim}"
   EXPECT "${simerr}timing\\.plant_substeps: ticks × plant_substeps is 100000 × 100000; at most 1e9 plant steps")

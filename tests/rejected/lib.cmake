@@ -261,7 +261,7 @@ macro(_rej_run name)
       list(GET C_REPLACE 1 new)
       string(APPEND input ", `${old}` → `${new}`")
     endif()
-    if(NOT C_TRUNCATE STREQUAL "")
+    if(NOT "${C_TRUNCATE}" STREQUAL "")  # quoted: an unset C_TRUNCATE is no truncation
       string(APPEND input ", its first ${C_TRUNCATE} bytes")
     endif()
     if(C_APPEND)

@@ -235,6 +235,13 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
     saturated = model::ReadChoice(*v, "controller.saturated_commands", {"clamp", "replan-from-model"});
   f.RejectUnknownFields();
   auto loaded = LoadWeightsFor(context, "controller.weights", weights);
+  // The firmware controller refuses a hold longer than its horizon (kStatusInvalidOptions on
+  // every call): say so here, before a run of fallback commands.
+  if (hold == "midpoint" && context.run.tick > loaded.horizon)
+    model::Fail("timing.tick", "the tick (" + model::Describe(nlohmann::json(context.run.tick)) +
+                                   " s) is longer than the horizon of controller.weights (" +
+                                   model::Describe(nlohmann::json(loaded.horizon)) +
+                                   " s): each held command would outlast the plan");
   typename sim::HionController<Model>::Options options(hold == "midpoint" ? context.run.tick : 0.0);
   options.beyond_horizon = beyond == "hold-end"      ? BeyondHorizon::kHoldEnd
                            : beyond == "extrapolate" ? BeyondHorizon::kExtrapolate
