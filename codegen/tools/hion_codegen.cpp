@@ -16,6 +16,7 @@
 
 #include "hion/cli/cli.h"
 #include "hion/codegen/generator.h"
+#include "hion/model/files.h"
 #include "hion/model/formats.h"
 
 namespace {
@@ -26,18 +27,6 @@ using hion::codegen::ScalarType;
 std::string BaseName(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
-bool ReadBytes(const std::string& path, std::string* bytes) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) return false;
-  char buffer[1 << 16];
-  std::size_t got = 0;
-  bytes->clear();
-  while ((got = std::fread(buffer, 1, sizeof buffer, f)) > 0) bytes->append(buffer, got);
-  const bool ok = std::ferror(f) == 0;
-  std::fclose(f);
-  return ok;
 }
 
 bool SameFile(const std::string& a, const std::string& b) {
@@ -136,8 +125,7 @@ int Main(int argc, char** argv) {
   hion::model::WeightsFile weights;
   if (!hion::model::LoadWeightsFile(a.weights_path, &weights, &error)) return tool.Fail(error);
   std::string bytes;
-  if (!ReadBytes(a.weights_path, &bytes))
-    return tool.Fail(a.weights_path + ": cannot read: " + std::strerror(errno));
+  if (!hion::model::ReadFile(a.weights_path, &bytes, &error)) return tool.Fail(error);
   a.options.source_name = BaseName(a.weights_path);
   a.options.source_sha256 = hion::codegen::Sha256Hex(bytes);
 

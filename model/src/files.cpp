@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -19,19 +20,54 @@
 
 namespace hion::model {
 
-bool ReadFile(const std::string& path, std::string* contents, std::string* error) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+namespace {
+
+const char* FileKind(mode_t mode) {
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a file";
+}
+
+std::string SizeText(std::size_t bytes) {
+  if (bytes % (std::size_t{1} << 20) == 0) return std::to_string(bytes >> 20) + " MiB";
+  return std::to_string(bytes) + " bytes";
+}
+
+}  // namespace
+
+bool ReadFile(const std::string& path, std::string* contents, std::string* error,
+              std::size_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO without a writer must not block before fstat can refuse it.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     SetError(error, path + ": cannot open: " + std::strerror(errno));
     return false;
   }
   struct stat status {};
-  if (::fstat(fd, &status) == 0 && S_ISDIR(status.st_mode)) {
+  if (::fstat(fd, &status) != 0) {
+    const int saved = errno;
     ::close(fd);
-    SetError(error, path + ": is a directory");
+    SetError(error, path + ": cannot read: " + std::strerror(saved));
+    return false;
+  }
+  if (S_ISDIR(status.st_mode) || !S_ISREG(status.st_mode)) {
+    ::close(fd);
+    SetError(error, path + (S_ISDIR(status.st_mode)
+                                ? std::string(": is a directory")
+                                : ": is not a regular file (" + std::string(FileKind(status.st_mode)) + ")"));
+    return false;
+  }
+  const std::string too_large =
+      path + ": is larger than " + SizeText(max_bytes) + ", the most a Hion file may be";
+  if (static_cast<std::uintmax_t>(status.st_size) > max_bytes) {
+    ::close(fd);
+    SetError(error, too_large);
     return false;
   }
   contents->clear();
+  contents->reserve(static_cast<std::size_t>(status.st_size));
   char buffer[1 << 16];
   for (;;) {
     const ssize_t got = ::read(fd, buffer, sizeof buffer);
@@ -41,6 +77,12 @@ bool ReadFile(const std::string& path, std::string* contents, std::string* error
       const int saved = errno;
       ::close(fd);
       SetError(error, path + ": cannot read: " + std::strerror(saved));
+      return false;
+    }
+    if (contents->size() + static_cast<std::size_t>(got) > max_bytes) {  // grew while read
+      ::close(fd);
+      contents->clear();
+      SetError(error, too_large);
       return false;
     }
     contents->append(buffer, static_cast<std::size_t>(got));

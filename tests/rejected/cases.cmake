@@ -124,6 +124,21 @@ rejected_case(hion-codegen.nul-inside-document MAKE w.json FROM good.weights.jso
 rejected_case(hion-codegen.missing-input RUN "hion-codegen missing.json -o out.hpp"
   INPUT "no such file"
   EXPECT [=[^hion-codegen: error: missing\.json: cannot open: No such file or directory]=])
+# Issue #14 class 4: inputs that are not regular files, or too large, are refused before any
+# work (a FIFO blocked the tools, /dev/zero filled their memory; a 65 MiB sparse file stands for
+# any input larger than the 64 MiB every reader takes).
+rejected_case(hion-codegen.input-is-a-fifo SETUP "mkfifo w.json" RUN "${cg}" INPUT "a FIFO without a writer"
+  EXPECT "${cgerr}is not a regular file \\(a FIFO\\)")
+rejected_case(hion-codegen.input-is-dev-zero RUN "hion-codegen /dev/zero -o out.hpp" INPUT "/dev/zero"
+  EXPECT [=[^hion-codegen: error: /dev/zero: is not a regular file \(a character device\)]=])
+rejected_case(hion-codegen.input-too-large SETUP "truncate -s 65M w.json" RUN "${cg}"
+  INPUT "a sparse file of 65 MiB"
+  EXPECT "${cgerr}is larger than 64 MiB, the most a Hion file may be")
+rejected_case(hion-train.config-is-a-fifo SETUP "mkfifo c.json" RUN "hion-train c.json -o out.json"
+  INPUT "a FIFO without a writer"
+  EXPECT [=[^hion-train: error: c\.json: is not a regular file \(a FIFO\)]=])
+rejected_case(hion-sim.scenario-is-dev-zero RUN "hion-sim /dev/zero -o out" INPUT "/dev/zero"
+  EXPECT [=[^hion-sim: error: /dev/zero: is not a regular file \(a character device\)]=])
 rejected_case(hion-codegen.input-is-a-directory SETUP "mkdir d" RUN "hion-codegen d -o out.hpp"
   INPUT "a directory"
   EXPECT [=[^hion-codegen: error: d: is a directory]=])

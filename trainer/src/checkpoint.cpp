@@ -1,16 +1,12 @@
 // Hion trainer — checkpoint files. See checkpoint.h.
 #include "hion/train/checkpoint.h"
 
-#include <sys/stat.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <limits>
 
 #include <nlohmann/json.hpp>
 
+#include "hion/model/files.h"
 #include "hion/model/formats.h"
 
 namespace hion::train {
@@ -40,26 +36,7 @@ bool SaveCheckpoint(const std::string& path, const Checkpoint& c, std::string* e
 
 bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error) {
   std::string text;
-  {
-    struct stat status {};
-    if (::stat(path.c_str(), &status) == 0 && S_ISDIR(status.st_mode)) {
-      *error = path + ": is a directory";
-      return false;
-    }
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (f == nullptr) {
-      *error = path + ": cannot open: " + std::strerror(errno);
-      return false;
-    }
-    char buffer[1 << 16];
-    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) text.append(buffer, n);
-    const bool failed = std::ferror(f) != 0;
-    std::fclose(f);
-    if (failed) {
-      *error = path + ": cannot read";
-      return false;
-    }
-  }
+  if (!model::ReadFile(path, &text, error)) return false;
   nlohmann::json j;
   if (!model::ParseJsonText(text, &j, error)) {
     *error = path + ": " + *error;

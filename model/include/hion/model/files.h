@@ -4,14 +4,24 @@
 #ifndef HION_MODEL_FILES_H_
 #define HION_MODEL_FILES_H_
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
 namespace hion::model {
 
-/// Reads the whole file at `path` into `*contents`. Fails on a directory ("PATH: is a
-/// directory") and on an unreadable file ("PATH: cannot open: No such file or directory").
-bool ReadFile(const std::string& path, std::string* contents, std::string* error);
+/// The largest input any Hion reader takes: 64 MiB, a thousand times a shipped weights file
+/// (~60 KB at width 20; ~0.3 MB at width 48). The readers build a JSON document of about 20×
+/// the file's size, so the cap also bounds their memory (to ~1.3 GB) before any work.
+inline constexpr std::size_t kMaxInputBytes = std::size_t{64} << 20;
+
+/// Reads the whole regular file at `path` into `*contents`, at most `max_bytes` of it. Fails on
+/// a directory ("PATH: is a directory"), on anything but a regular file — a FIFO would block
+/// the tool, /dev/zero would fill its memory ("PATH: is not a regular file (a FIFO)") —, on a
+/// file larger than `max_bytes` ("PATH: is larger than 64 MiB, the most a Hion file may be"),
+/// and on an unreadable file ("PATH: cannot open: No such file or directory").
+bool ReadFile(const std::string& path, std::string* contents, std::string* error,
+              std::size_t max_bytes = kMaxInputBytes);
 
 /// Replaces the file at `path` by `contents` so that readers see either the old file or the
 /// whole new one: writes a temporary file in the same directory, fsyncs it and renames it over
