@@ -68,6 +68,9 @@ TEST(InputRanges, ScenarioTimingIsBoundedBeforeItBecomesACount) {
   EXPECT_THAT(ScenarioError(j), HasSubstr("duration: expected at most 1e6 s"));
   j["duration"] = 1e6;
   j["timing"] = Json::parse(R"({"tick": 1e5, "sampling_period": 1e5})");
+  // A held command may not outlast the plan (the tick is longer than the 2 s horizon) ...
+  EXPECT_THAT(ScenarioError(j), HasSubstr("timing.tick: the tick (100000.0 s) is longer than the horizon"));
+  j["controller"]["hold"] = "none";  // ... but a command applied at its instant may.
   EXPECT_EQ(ScenarioError(j), "");
   j["duration"] = 1.000001e6;
   EXPECT_THAT(ScenarioError(j), HasSubstr("duration: expected at most 1e6 s"));
