@@ -333,12 +333,9 @@ class RecedingBaseline : public ControllerTypes<double, N, M, R> {
     // Past the horizon: re-solve from the predicted end, one horizon at a time, at most
     // kStaleHorizons times (each is a whole solve, and a gap of 1e30 s must not hang the loop);
     // beyond that the last move is held, flagged stale, as RecedingController does.
-    if (plan_.IsBeyond(s) && !(s <= kStaleHorizons * plan_.Horizon())) {
-      *u = plan_.MoveAt(s);
-      if (with_state) *x = plan_.StateAt(derived().model(), s);
-      return status | kStatusBeyondHorizon | kStatusStale | (stale_ ? kStatusFallback : kStatusOk);
-    }
-    for (int roll = 0; roll < kStaleHorizons && plan_.IsBeyond(s) && !stale_; ++roll) {
+    const bool stale_gap = plan_.IsBeyond(s) && !(s <= kStaleHorizons * plan_.Horizon());
+    if (stale_gap) status |= kStatusStale;
+    for (int roll = 0; !stale_gap && roll < kStaleHorizons && plan_.IsBeyond(s) && !stale_; ++roll) {
       status |= kStatusBeyondHorizon;
       const State end = plan_.nodes.back();
       const std::uint32_t solved =

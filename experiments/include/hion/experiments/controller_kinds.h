@@ -42,6 +42,7 @@
 #include "hion/model/json_reader.h"
 #include "hion/model/setup.h"
 #include "hion/model/systems.h"
+#include "hion/model/training_box.h"
 
 namespace hion::experiments {
 
@@ -254,7 +255,7 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
   nlohmann::json box = nlohmann::json::array();
   for (int i = 0; i < System::kStates; ++i) {
     const model::Distribution& d = loaded.observed.at(static_cast<std::size_t>(i));
-    const auto [lo, hi] = sim::TrainingInterval(d.kind == model::Distribution::Kind::kUniform, d.a, d.b);
+    const auto [lo, hi] = model::IntervalOf(d);
     options.x_min[i] = lo;
     options.x_max[i] = hi;
     box.push_back({lo, hi});
