@@ -14,7 +14,10 @@
 // unless the runtime's remedies are used — an observation delay stamped with its measurement time
 // and actuator limits the controller is not told (the plans start with a velocity jump, |u| up to
 // ~330 for a few ms, that the plant then never gets); those cases apply the fault in a window
-// [0, 7.5 s) and assert recovery after it. The remedies (rebasing late observations, re-planning
+// [0, 7.5 s) and assert recovery after it, and that from the first step after the window the
+// loop is within 3 % of the calculus-of-variations infimum from its own state there (a bound
+// from the problem; the degradation ratios of the whole run, 30–120× for these cases, are
+// regression guards on measured values). The remedies (rebasing late observations, re-planning
 // from the plant model after a clamped command) have their own tests below, over the whole run.
 //
 // The sensor model itself is checked against an oracle plant (double integrator coasting at unit
@@ -286,6 +289,19 @@ TEST(FaultHilTest, SaturationAwareReplanningBoundsTheActuatorLimitPenalty) {
   }
 }
 
+/// ∫ L dt over the ticks from `from` on, by the rectangle rule on the 1 ms trace (the same rule
+/// for every run, so their ratio is exact to the rule's shared error).
+template <class Result, class Cost>
+double CostFrom(const Result& r, const Cost& cost, double from) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k + 1 < r.trace.size(); ++k) {
+    const auto& s = r.trace[k];
+    if (s.t < from - 1e-9) continue;
+    sum += cost(s.t, s.x, s.x_r, s.u) * (r.trace[k + 1].t - s.t);
+  }
+  return sum;
+}
+
 class FaultCaseTest : public ::testing::TestWithParam<FaultCase> {};
 
 TEST_P(FaultCaseTest, FiniteToTheEndRecoversBoundedDegradation) {
@@ -312,6 +328,28 @@ TEST_P(FaultCaseTest, FiniteToTheEndRecoversBoundedDegradation) {
               result.counts.delayed, result.counts.jittered, result.counts.saturated_ticks);
   EXPECT_LE(cost_ratio, c.max_cost_ratio);
   EXPECT_LE(tracking_ratio, c.max_tracking_ratio);
+  // The windowed cases: not only back near the reference, but as cheap as an optimal controller
+  // can be from there. From the first step after the window, J is bounded below by the calculus
+  // of variations from the run's own errors at the steps (testing::TrackingLowerBound) and, for
+  // a recovered Hion, above by 1.03 times that (hil_test's bar; fault-free 1.014): a bound from
+  // the problem, not from an earlier run of this code.
+  const auto cost = *BuildHion().cost;
+  // No fault makes a loop cheaper than the infimum from its own errors at the steps.
+  EXPECT_GE(r.cost, testing::TrackingLowerBound(r, ComparisonOptions().references, 20.0,
+                                                cost.state_weight[1], cost.error_weight[0]));
+  if (c.faults.active_until < c.recovered_before.front()) {
+    const double from = c.recovered_before.front();
+    std::vector<sim::ReferenceStep<1>> steps;
+    for (const auto& step : ComparisonOptions().references)
+      if (step.time >= from - 1e-9) steps.push_back(step);
+    const double after = CostFrom(r, cost, from);
+    const double bound = testing::TrackingLowerBound(r, steps, 20.0, cost.state_weight[1],
+                                                     cost.error_weight[0]);
+    std::printf("%-30s J from %g s = %.5g, %.4g × its lower bound\n", c.name.c_str(), from, after,
+                after / bound);
+    EXPECT_GE(after, bound * (1 - 1e-3)) << "from t = " << from;
+    EXPECT_LE(after, 1.03 * bound) << "from t = " << from;
+  }
   RecordProperty("cost_ratio", std::to_string(cost_ratio));
   RecordProperty("tracking_ratio", std::to_string(tracking_ratio));
 }

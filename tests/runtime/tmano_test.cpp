@@ -67,7 +67,7 @@ TYPED_TEST(TManoTest, InitialConditionHoldsExactly) {
 TYPED_TEST(TManoTest, PredictedTrajectorySatisfiesTheOdeWithItsControl) {
   const TypeParam plant{};
   Rng rng(2);
-  double worst = 0.0;
+  double worst = 0.0, worst_rate = 0.0;
   for (int trial = 0; trial < 50; ++trial) {
     const auto s = this->Draw(rng);
     for (int i = 0; i <= 20; ++i) {
@@ -80,10 +80,19 @@ TYPED_TEST(TManoTest, PredictedTrajectorySatisfiesTheOdeWithItsControl) {
       const double scale = std::abs(acceleration) + std::abs(p.Control()[0]) + std::abs(x[0]) +
                            std::abs(x[1]) * (1.0 + x[0] * x[0]) + 1.0;
       worst = std::max(worst, std::abs(acceleration - f[1]) / scale);
-      EXPECT_EQ(f[0], x[1]);
+      // And the plan's state moves as the plant would: its central difference in t̂, from
+      // two more forward passes (not from the Taylor coefficients), is f.
+      const double h = 1e-5;
+      const auto ahead = this->model_.template Evaluate<2>(this->params_.data(), t + h, s.x_o, s.x_r);
+      const auto behind = this->model_.template Evaluate<2>(this->params_.data(), t - h, s.x_o, s.x_r);
+      for (int k = 0; k < 2; ++k) {
+        const double rate = (ahead.State()[k] - behind.State()[k]) / (2 * h);
+        worst_rate = std::max(worst_rate, RelativeError(rate, f[k], 1.0));
+      }
     }
   }
   EXPECT_LT(worst, 1e-13);
+  EXPECT_LT(worst_rate, 1e-6);
 }
 
 // Each derivative that the Taylor pass returns against a central difference of the derivative

@@ -21,6 +21,8 @@ namespace {
 
 using testing::ErrorJustBefore;
 using testing::kComparisonSteps;
+using testing::MaxErrorBetween;
+using testing::TrackingLowerBound;
 
 template <class System>
 struct LoadedModel {
@@ -72,7 +74,13 @@ TEST(HilTest, DoubleIntegratorReferenceChangeBetweenObservations) {
   const auto r = sim::SimulateLoop(DoubleIntegrator{}, shipped.m.setup.cost, shipped.controller,
                                    {0.0, 0.0}, options);
   ASSERT_TRUE(r.finite);
-  EXPECT_LE(ErrorJustBefore(r, 15.0), 0.02);
+  // Each plan reaches the reference at its end, t_f after the observation, with the speed left
+  // free (q'(t_f) is not a terminal condition), so the plant overshoots between observations and
+  // the overshoot decays: measured 0.42, 0.15, 0.055, 0.02, 0.007, 0.0025 at 2.7, 4.8, ..., 12.7 s.
+  // Settled means over a window: the four seconds before the step; then at the plans' ends.
+  EXPECT_LE(MaxErrorBetween(r, 11.0, 15.0), 0.01);
+  EXPECT_LE(MaxErrorBetween(r, 2.0, 4.0), 0.6);
+  EXPECT_LE(ErrorJustBefore(r, 18.0 + 1e-3), 0.02);
   EXPECT_LE(ErrorJustBefore(r, 20.0 + 1e-3), 0.02);
   bool replanned_at_15 = false;
   for (const auto& s : r.trace)
@@ -94,12 +102,20 @@ TEST_P(ComparisonScenarioTest, TracksEveryStep) {
   const auto r = sim::SimulateLoop(VanDerPol{}, shipped.m.setup.cost, shipped.controller,
                                    {1.0, 0.0}, options);
   ASSERT_TRUE(r.finite);
+  // Settled over the last second before each step, not only at its last tick.
   for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3})
-    EXPECT_LE(ErrorJustBefore(r, next), 0.02) << "before t = " << next;
+    EXPECT_LE(MaxErrorBetween(r, next - 1.0, next), 0.02) << "before t = " << next;
+  // J against what no controller can beat from the same errors at the steps, and near it
+  // (Table 1: 1.014 × J_limit at both periods).
+  const auto& cost = shipped.m.setup.cost;
+  const double bound = TrackingLowerBound(r, options.references, options.duration,
+                                          cost.state_weight[1], cost.error_weight[0]);
+  EXPECT_GE(r.cost, bound);
+  EXPECT_LE(r.cost, 1.03 * bound);
   RecordProperty("J", std::to_string(r.cost));
   RecordProperty("tracking", std::to_string(r.tracking));
-  std::printf("Δ = %g s: J = %.4f, ∫(x0 - x_r)² = %.4f, max|u| = %.3g\n",
-              GetParam() * options.tick, r.cost, r.tracking, r.max_abs_u);
+  std::printf("Δ = %g s: J = %.4f (%.4f × its lower bound), ∫(x0 - x_r)² = %.4f, max|u| = %.3g\n",
+              GetParam() * options.tick, r.cost, r.cost / bound, r.tracking, r.max_abs_u);
 }
 
 // Observed every tick ("real time"): the paper's tracker did not reach the reference this way.
@@ -140,7 +156,8 @@ TEST(GeneratedControllerHilTest, MatchesTheTemplateModelInClosedLoop) {
   // previous vdp-compare (3.2e-5 at |u| ≤ 81) and 5.4e-7 · max|u| with the shipped one.
   EXPECT_LT(worst, 1e-6 * a.max_abs_u);
   EXPECT_NEAR(b.cost, a.cost, 1e-4 * a.cost);
-  for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3}) EXPECT_LE(ErrorJustBefore(b, next), 0.02);
+  for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3})
+    EXPECT_LE(MaxErrorBetween(b, next - 1.0, next), 0.02) << "before t = " << next;
   std::printf("generated float vs template double: max |Δx| = %.2e, J %.6f vs %.6f\n", worst,
               b.cost, a.cost);
 }

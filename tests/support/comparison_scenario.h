@@ -5,6 +5,7 @@
 #ifndef HION_TESTS_COMPARISON_SCENARIO_H_
 #define HION_TESTS_COMPARISON_SCENARIO_H_
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -39,6 +40,35 @@ double ErrorJustBefore(const Result& r, double time) {
     last = &s;
   }
   return std::abs(last->x[0] - last->x_r[0]);
+}
+
+/// max |x_0 − x_r| over the ticks in [from, to): settled means over a window, not at one tick.
+template <class Result>
+double MaxErrorBetween(const Result& r, double from, double to) {
+  double worst = 0.0;
+  for (const auto& s : r.trace)
+    if (s.t >= from - 1e-9 && s.t < to - 1e-9) worst = std::max(worst, std::abs(s.x[0] - s.x_r[0]));
+  return worst;
+}
+
+/// A lower bound on J = ∫ a q'² + b (q − x_r)² dt for the loop's own trajectory, whatever the
+/// controller: on each segment [s, next) of a constant reference, a path that starts at the
+/// plant's error e(s) at the step costs at least e(s)² √(ab) tanh(√(b/a) (next − s)) (calculus
+/// of variations with a free end and an unbounded control: e'' = (b/a) e, e'(next) = 0). With the
+/// plant at rest on the previous reference at each step this is Table 1's J_limit.
+template <class Result, class Step>
+double TrackingLowerBound(const Result& r, const std::vector<Step>& steps, double end, double a,
+                          double b) {
+  double bound = 0.0;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const double start = steps[k].time, next = k + 1 < steps.size() ? steps[k + 1].time : end;
+    const auto* at = &r.trace.back();
+    for (const auto& s : r.trace)
+      if (s.t >= start - 1e-9) { at = &s; break; }
+    const double e = at->x[0] - steps[k].value[0];
+    bound += e * e * std::sqrt(a * b) * std::tanh(std::sqrt(b / a) * (next - start));
+  }
+  return bound;
 }
 
 }  // namespace hion::testing

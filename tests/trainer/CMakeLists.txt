@@ -5,6 +5,9 @@ hion_add_test(pmp_cost_test hion::trainer)
 hion_add_test(trainer_test hion::trainer)
 hion_add_test(schedule_test hion::trainer)
 hion_add_test(evaluation_test hion::trainer)
+hion_add_test(pmp_residuals_test hion::trainer)
+hion_add_test(optimality_test hion::trainer)
+target_compile_definitions(optimality_test PRIVATE HION_TEST_DATA_DIR="${HION_TEST_DATA_DIR}")
 add_test(NAME hion_train_cli_same_bytes
          COMMAND ${CMAKE_COMMAND} -DTRAIN=$<TARGET_FILE:hion-train>
                  -DEVALUATE=$<TARGET_FILE:hion-evaluate>

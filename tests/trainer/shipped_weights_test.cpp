@@ -34,6 +34,12 @@ TEST_P(ShippedWeightsTest, MeetsItsBars) {
   ASSERT_TRUE(EvaluateWeights(weights, options, &e, &error)) << error;
   EXPECT_LE(e.terminal_error.median, 1e-3);
   EXPECT_LE(e.terminal_error.p95, 1e-2);
+  // The plant's own dynamics under u_h (not the plan's x_h) reach the reference too, at the cost
+  // the plan promised: a control definition that disagrees with the plant fails here.
+  EXPECT_LE(e.plant_terminal_error.median, 1e-3);
+  EXPECT_LE(e.plant_terminal_error.p95, 1e-2);
+  ASSERT_EQ(e.plant_cost_ratio.count, e.cost_ratio.count);
+  EXPECT_NEAR(e.plant_cost_ratio.median, e.cost_ratio.median, 1e-3 * e.cost_ratio.median);
   if (s.cost_bar > 0) {
     const Quantiles& ratio = e.limit_ratio.count > 0 ? e.limit_ratio : e.cost_ratio;
     ASSERT_GT(ratio.count, options.samples / 2);

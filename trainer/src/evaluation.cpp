@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <limits>
+#include <vector>
 
 #include "hion/ocp/direct_transcription.h"
+#include "hion/rk4.h"
 #include "hion/model/setup.h"
 #include "hion/train/collocation.h"
 #include "hion/train/trainer.h"
@@ -45,6 +48,17 @@ std::optional<double> CalculusOfVariationsLimit(const model::CostSpec& cost, int
   return e0 * e0 * std::sqrt(a * b) / std::tanh(std::sqrt(b / a) * horizon);
 }
 
+namespace {
+/// max_j |x[referenced j] - x_r[j]|.
+template <class Model, class State, class Reference>
+double TerminalError(const Model& model, const State& x, const Reference& x_r) {
+  double error = 0.0;
+  for (int j = 0; j < Model::kReferenced; ++j)
+    error = std::max(error, std::abs(x[model.referenced()[j]] - x_r[j]));
+  return error;
+}
+}  // namespace
+
 bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions& options,
                      Evaluation* out, std::string* error) {
   Evaluation result;
@@ -72,19 +86,43 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
           SampleEvaluation s;
           s.x_o.assign(p.x_o.begin(), p.x_o.end());
           s.x_r.assign(p.x_r.begin(), p.x_r.end());
-          const auto at_final = model.template Evaluate<System::kOrder, false>(
-              params.data(), horizon, p.x_o, p.x_r);
-          s.terminal_error = std::abs(at_final.State()[model.referenced()[0]] - p.x_r[0]);
-          // Composite Simpson on the plan's own L(x_h, u_h).
+          // The plan on the Simpson nodes t_i = i t_f / n: J_h by Simpson on L(x_h, u_h), and the
+          // plant by RK4 steps of 2 t_f / n whose stages fall on the nodes 2k, 2k+1, 2k+1, 2k+2.
+          std::vector<ControlVector<double, S::M>> u(n + 1);
           double sum = 0.0;
           for (int i = 0; i <= n; ++i) {
             const double t = horizon * i / n;
             const auto plan =
                 model.template Evaluate<System::kOrder, false>(params.data(), t, p.x_o, p.x_r);
-            const double l = setup.cost(t, plan.State(), p.x_r, plan.Control());
+            u[i] = plan.Control();
+            const double l = setup.cost(t, plan.State(), p.x_r, u[i]);
             sum += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * l;
+            if (i == n) s.terminal_error = TerminalError(model, plan.State(), p.x_r);
           }
           s.cost = sum * horizon / (3.0 * n);
+          // The plant's state with the running cost appended, so that RK4 integrates both.
+          std::array<double, S::N + 1> plant{};
+          for (int k = 0; k < S::N; ++k) plant[k] = p.x_o[k];
+          for (int step = 0; step < n / 2; ++step) {
+            int stage = 0;
+            plant = Rk4Step(
+                [&](double t, const std::array<double, S::N + 1>& y) {
+                  static constexpr int kNode[4] = {0, 1, 1, 2};  // Rk4Step's call order
+                  const auto& control = u[2 * step + kNode[stage++]];
+                  StateVector<double, S::N> x;
+                  for (int k = 0; k < S::N; ++k) x[k] = y[k];
+                  const auto f = model.system().Dynamics(t, x, control);
+                  std::array<double, S::N + 1> dy;
+                  for (int k = 0; k < S::N; ++k) dy[k] = f[k];
+                  dy[S::N] = setup.cost(t, x, p.x_r, control);
+                  return dy;
+                },
+                horizon * (2 * step) / n, 2.0 * horizon / n, plant);
+          }
+          StateVector<double, S::N> plant_final;
+          for (int k = 0; k < S::N; ++k) plant_final[k] = plant[k];
+          s.plant_terminal_error = TerminalError(model, plant_final, p.x_r);
+          s.plant_cost = plant[S::N];
           const auto solution = oracle.Solve(p.x_o, p.x_r, horizon);
           s.oracle_cost = solution.converged ? solution.cost
                                              : std::numeric_limits<double>::quiet_NaN();
@@ -98,9 +136,12 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
         return true;
       });
   if (!ok) return false;
-  std::vector<double> terminal, ratio, limit_ratio, oracle_limit;
+  std::vector<double> terminal, ratio, limit_ratio, oracle_limit, plant_terminal, plant_ratio;
   for (const auto& s : result.samples) {
     terminal.push_back(s.terminal_error);
+    plant_terminal.push_back(s.plant_terminal_error);
+    plant_ratio.push_back(s.oracle_cost > 0 ? s.plant_cost / s.oracle_cost
+                                            : std::numeric_limits<double>::quiet_NaN());
     ratio.push_back(s.oracle_cost > 0 ? s.cost / s.oracle_cost
                                       : std::numeric_limits<double>::quiet_NaN());
     const bool has_limit = std::isfinite(s.limit_cost) && s.limit_cost > 0;
@@ -112,6 +153,8 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
   result.cost_ratio = ComputeQuantiles(ratio);
   result.limit_ratio = ComputeQuantiles(limit_ratio);
   result.oracle_limit_ratio = ComputeQuantiles(oracle_limit);
+  result.plant_terminal_error = ComputeQuantiles(plant_terminal);
+  result.plant_cost_ratio = ComputeQuantiles(plant_ratio);
   if (!EvaluateResiduals(weights, weights.provenance.config.weights, options.residual_points,
                          options.seed + 1, &result.residuals, error))
     return false;

@@ -3,7 +3,8 @@
 //   hion-evaluate WEIGHTS.json [--samples N] [--seed S] [--oracle-intervals N] [--json OUT]
 //
 // Prints terminal error, open-loop cost against the direct-transcription optimum (and the
-// closed-form limit where one exists), and the PMP residual RMS. Exit 0 on success, 1 on a bad
+// closed-form limit where one exists), the same two for the plant's own dynamics integrated
+// under the plan's control, and the PMP residual RMS. Exit 0 on success, 1 on a bad
 // file, 2 on usage. `hion-evaluate --help` lists the flags.
 #include <cstdio>
 #include <string>
@@ -26,7 +27,8 @@ struct Arguments {
 // What --help says besides the flags (its line breaks are kept).
 constexpr char kDescription[] = R"(
 Prints the terminal error, the open-loop cost against the direct-transcription optimum (and the
-closed-form limit where one exists) and the PMP residual RMS (docs/training.md).)";
+closed-form limit where one exists), the terminal error and cost of the plant's own dynamics
+integrated under the plan's control, and the PMP residual RMS (docs/training.md).)";
 
 hion::cli::Tool MakeTool(Arguments* a) {
   hion::cli::ToolInfo info("hion-evaluate",
@@ -79,6 +81,8 @@ void PrintReport(const Arguments& a, const hion::model::WeightsFile& weights, co
   line("J_h / J* (transcription)", e.cost_ratio);
   line("J_h / J_lim (closed form)", e.limit_ratio);
   line("J* / J_lim", e.oracle_limit_ratio);
+  line("plant terminal error", e.plant_terminal_error);
+  line("J_plant / J*", e.plant_cost_ratio);
   std::printf("%-26s %d\n", "oracle failures", e.oracle_failures);
   std::printf("%-26s terminal %.3g  costate %.3g  terminal-costate %.3g  stationarity %.3g\n",
               "PMP residual RMS", e.residuals.terminal_state, e.residuals.costate,
@@ -96,6 +100,8 @@ std::string ReportJson(const Arguments& a, const Evaluation& e) {
       {"cost_ratio", QuantilesJson(e.cost_ratio)},
       {"limit_ratio", QuantilesJson(e.limit_ratio)},
       {"oracle_limit_ratio", QuantilesJson(e.oracle_limit_ratio)},
+      {"plant_terminal_error", QuantilesJson(e.plant_terminal_error)},
+      {"plant_cost_ratio", QuantilesJson(e.plant_cost_ratio)},
       {"oracle_failures", e.oracle_failures},
       {"residual_rms",
        {{"terminal_state", e.residuals.terminal_state},

@@ -5,6 +5,11 @@
 // direct-transcription oracle from the same (x_o, x_r), and, where the problem has one, the
 // closed-form limit J_lim that J* approaches as its grid is refined (calculus of variations; see
 // CalculusOfVariationsLimit). Plus the PMP residual RMS per group.
+//
+// The plan's x_h and u_h come from the same networks, so J_h and its terminal error say nothing
+// about whether u_h drives the plant along x_h (a wrong control definition F_u gives a plan that
+// looks optimal and a plant that goes elsewhere). So the plant's own dynamics are also integrated
+// under u_h(t), open loop from x_o, and that trajectory's cost and terminal error reported.
 #ifndef HION_TRAIN_EVALUATION_H_
 #define HION_TRAIN_EVALUATION_H_
 
@@ -21,7 +26,8 @@ struct EvaluationOptions {
   int samples = 200;
   std::uint64_t seed = 20261213;  ///< held out: training derives its seeds differently
   int oracle_intervals = 400;     ///< N of the direct-transcription grid
-  int quadrature_intervals = 8000;  ///< Simpson intervals for J_h
+  /// Simpson intervals for J_h; the plant's RK4 takes half as many steps, on the same nodes
+  int quadrature_intervals = 8000;
   int residual_points = 2000;
 };
 
@@ -32,6 +38,9 @@ struct SampleEvaluation {
   double cost = 0.0;            ///< J_h
   double oracle_cost = 0.0;     ///< J* (direct transcription); NaN if it did not converge
   double limit_cost = 0.0;      ///< J_lim; NaN where no closed form is known
+  /// max_j |x[referenced j](t_f) - x_r[j]| of the plant integrated (RK4) under u_h(t) from x_o
+  double plant_terminal_error = 0.0;
+  double plant_cost = 0.0;      ///< ∫ L(x, u_h) dt along that plant trajectory
 };
 
 /// Median and 95th percentile of a quantity over the samples (NaNs excluded; count says how
@@ -48,6 +57,8 @@ struct Evaluation {
   Quantiles cost_ratio;         ///< J_h / J*
   Quantiles limit_ratio;        ///< J_h / J_lim (empty where no limit is known or it is 0)
   Quantiles oracle_limit_ratio; ///< J* / J_lim: how close the oracle's grid is to the limit
+  Quantiles plant_terminal_error;  ///< of the plant driven open loop by u_h
+  Quantiles plant_cost_ratio;      ///< J_plant / J*
   int oracle_failures = 0;
   model::ResidualReport residuals;
 };
