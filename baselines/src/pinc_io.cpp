@@ -193,6 +193,7 @@ PincTrainingConfig ReadConfig(const Json& top, const std::string& path) {
         model::ReadInteger(Required(st, p, "points"), FieldPath(p, "points"), 1, model::kMaxPoints));
     c.schedule.push_back(stage);
   }
+  model::CheckScheduleLength(c.schedule, sp);
   c.seed = static_cast<std::uint64_t>(model::ReadInteger(Required(top, path, "seed"), FieldPath(path, "seed"),
                                               0, std::numeric_limits<long long>::max()));
   if (const auto it = top.find("threads"); it != top.end())
@@ -319,7 +320,8 @@ bool ParsePincTrainingConfig(const std::string& text, PincTrainingConfig* config
 bool LoadPincTrainingConfig(const std::string& path, PincTrainingConfig* config,
                             std::string* error) {
   std::string text, why;
-  if (!model::ReadFile(path, &text, error)) return false;
+  if (!model::ReadFile(path, &text, error, model::kMaxConfigBytes, "a PINC training config"))
+    return false;
   if (!ParsePincTrainingConfig(text, config, &why)) {
     if (error) *error = path + ": " + why;
     return false;
@@ -329,7 +331,8 @@ bool LoadPincTrainingConfig(const std::string& path, PincTrainingConfig* config,
 
 bool LoadPincWeightsFile(const std::string& path, PincWeightsFile* weights, std::string* error) {
   std::string text, why;
-  if (!model::ReadFile(path, &text, error)) return false;
+  if (!model::ReadFile(path, &text, error, model::kMaxWeightsBytes, "a PINC weights file"))
+    return false;
   Json j;
   PincWeightsFile w;
   if (!model::ParseJsonText(text, &j, &why) || !ReportErrors(&why, [&] { w = ReadWeights(j); })) {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <utility>
 
 #include <ceres/ceres.h>
@@ -18,6 +19,8 @@
 #include "hion/rk4.h"
 #include "hion/train/collocation.h"
 #include "hion/train/schedule.h"
+#include "hion/model/formats.h"
+#include "hion/model/resources.h"
 #include "hion/model/systems.h"
 
 namespace hion::baselines {
@@ -84,6 +87,29 @@ bool TrainSystem(const System& system, const PincTrainingConfig& config,
                  std::string* error) {
   constexpr int N = System::kStates, M = System::kControls;
   const PincNetwork<N, M> network(*model);
+  // Before any allocation for it: the weights must fit the readers' cap, and each stage's dense
+  // Jacobian (N residuals a point) and, for LM, its normal matrix the memory there is.
+  const double params = network.num_params();
+  const std::string count = std::to_string(network.num_params());
+  if (params * model::kWeightsBytesPerParam > double(model::kMaxWeightsBytes)) {
+    *error = "network: " + count + " parameters would make a weights file of about " +
+             model::MemoryText(params * model::kWeightsBytesPerParam) + ", more than the " +
+             std::to_string(model::kMaxWeightsBytes >> 20) + " MiB a weights file may be";
+    return false;
+  }
+  for (std::size_t i = 0; i < config.schedule.size(); ++i) {
+    const model::StageSpec& stage = config.schedule[i];
+    const bool lm = stage.solver == model::StageSpec::Solver::kLevenbergMarquardt;
+    const double bytes = 8.0 * double(stage.points) * N * params + (lm ? 8.0 * params * params : 0.0) +
+                         double(stage.points) * sizeof(PincSample<N, M>) + 8.0 * 16 * params;
+    if (!model::CheckMemory(bytes, "schedule[" + std::to_string(i) + "] (" + count +
+                                       " parameters; a " + std::to_string(stage.points) +
+                                       "-point Jacobian" +
+                                       (lm ? " and the " + count + "^2 normal matrix of "
+                                             "Levenberg-Marquardt)" : ")"),
+                            error))
+      return false;
+  }
   train::TrainingState state;  // Ceres' default initial trust-region radius, 1e4
   state.params.assign(static_cast<std::size_t>(network.num_params()), 0.0);
   InitializeUniform(network.net(), model::SplitMix64(config.seed), state.params.data());

@@ -18,6 +18,7 @@
 #include "hion/sim/faults.h"
 #include "hion/ocp/direct_transcription.h"
 #include "hion/train/evaluation.h"
+#include "hion/model/resources.h"
 
 namespace hion::experiments {
 
@@ -328,10 +329,15 @@ bool PrepareScenario(const Scenario& scenario, const ExperimentOptions& options,
                      std::string* error) {
   PreparedScenario prepared;
   prepared.scenario = &scenario;
+  double trajectory_bytes = 0.0;  // every run's rows are kept until all outputs are written
   for (const RunSpec& run : scenario.runs) {
     try {
       const bool known = model::DispatchSystem(run.system, [&](auto system) {
         using System = decltype(system);
+        constexpr int kRowValues = 4 + 3 * System::kStates + System::kControls + 1;
+        const double rows = run.mode == Mode::kClosedLoop ? std::round(run.duration / run.tick) + 1
+                                                          : double(run.grid_intervals) + 1;
+        trajectory_bytes += rows * kRowValues * kBytesPerRowValue;
         model::ApplyConstants(run.plant_constants, &system);
         const ControllerContext<System> context{run, system, scenario.directory, options.repo_directory,
                                                 &prepared.inputs};
@@ -358,6 +364,9 @@ bool PrepareScenario(const Scenario& scenario, const ExperimentOptions& options,
       return false;
     }
   }
+  if (!model::CheckMemory(trajectory_bytes,
+                          "keeping the runs' trajectories until every output is written", error))
+    return false;
   prepared.output_names.push_back("metrics.json");
   *out = std::move(prepared);
   return true;
@@ -386,7 +395,9 @@ bool WriteOutputs(const std::string& directory, const Scenario& scenario, const 
                   std::string* error) {
   namespace fs = std::filesystem;
   std::vector<std::pair<std::string, const std::string*>> files;
-  const std::string metrics = MetricsDocument(scenario, outputs).dump(2) + "\n";
+  // A path in another encoding is recorded with U+FFFD, instead of failing after the runs.
+  const std::string metrics =
+      MetricsDocument(scenario, outputs).dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
   for (const RunOutput& o : outputs)
     if (!o.skipped) files.emplace_back(o.csv_name, &o.csv);
   files.emplace_back("metrics.json", &metrics);

@@ -325,7 +325,7 @@ bool ParseScenario(const nlohmann::json& document, const std::string& name, cons
 
 bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {
   std::string text;
-  if (!model::ReadFile(path, &text, error)) return false;
+  if (!model::ReadFile(path, &text, error, kMaxScenarioBytes, "a scenario")) return false;
   nlohmann::json j;
   std::string why;
   if (!model::ParseJsonText(text, &j, &why)) {

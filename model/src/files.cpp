@@ -38,7 +38,7 @@ std::string SizeText(std::size_t bytes) {
 }  // namespace
 
 bool ReadFile(const std::string& path, std::string* contents, std::string* error,
-              std::size_t max_bytes) {
+              std::size_t max_bytes, const char* what) {
   // O_NONBLOCK: opening a FIFO without a writer must not block before fstat can refuse it.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
@@ -60,7 +60,7 @@ bool ReadFile(const std::string& path, std::string* contents, std::string* error
     return false;
   }
   const std::string too_large =
-      path + ": is larger than " + SizeText(max_bytes) + ", the most a Hion file may be";
+      path + ": is larger than " + SizeText(max_bytes) + ", the most " + what + " may be";
   if (static_cast<std::uintmax_t>(status.st_size) > max_bytes) {
     ::close(fd);
     SetError(error, too_large);

@@ -457,6 +457,7 @@ TrainingConfig ReadConfig(const Json& j, const std::string& path) {
     for (std::size_t i = 0; i < stages.size(); ++i) {
       config.schedule.push_back(ReadStage(stages[i], ElementPath(schedule_path, i)));
     }
+    CheckScheduleLength(config.schedule, schedule_path);
   } else {
     config.schedule = {StageSpec{}};
   }
@@ -621,9 +622,10 @@ WeightsFile ReadWeights(const Json& j) {
 
 // Reads, parses and validates a file with `parse`; messages start with the path.
 template <class Out, class Parse>
-bool LoadFile(const std::string& path, Out* out, std::string* error, Parse&& parse) {
+bool LoadFile(const std::string& path, std::size_t max_bytes, const char* what, Out* out,
+              std::string* error, Parse&& parse) {
   std::string text;
-  if (!ReadFile(path, &text, error)) return false;
+  if (!ReadFile(path, &text, error, max_bytes, what)) return false;
   Json j;
   std::string why;
   if (!ParseJsonText(text, &j, &why) || !parse(j, out, &why)) {
@@ -653,6 +655,17 @@ bool SaveFile(const std::string& path, const Spec& spec, std::string* error, Par
 
 }  // namespace
 
+void CheckScheduleLength(const std::vector<StageSpec>& schedule, const std::string& path) {
+  long long total = 0;  // each term < 2^47, and the sum is checked after each one
+  for (const StageSpec& stage : schedule) {
+    total += static_cast<long long>(stage.rounds) * stage.iterations;
+    if (total > std::numeric_limits<int>::max())
+      Fail(path, "schedules more than " + std::to_string(std::numeric_limits<int>::max()) +
+                     " iterations in all (rounds times iterations, summed over the stages), the "
+                     "most a checkpoint and the weights' provenance count");
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Public API
 
@@ -680,7 +693,7 @@ CostSpec ReadCostBlock(const nlohmann::json& j, const std::string& path,
 }
 
 bool LoadTrainingConfig(const std::string& path, TrainingConfig* out, std::string* error) {
-  return LoadFile(path, out, error, ParseTrainingConfig);
+  return LoadFile(path, kMaxConfigBytes, "a training config", out, error, ParseTrainingConfig);
 }
 
 nlohmann::json TrainingConfigToJson(const TrainingConfig& config) {
@@ -712,7 +725,7 @@ bool ParseWeightsFile(const nlohmann::json& j, WeightsFile* out, std::string* er
 }
 
 bool LoadWeightsFile(const std::string& path, WeightsFile* out, std::string* error) {
-  return LoadFile(path, out, error, ParseWeightsFile);
+  return LoadFile(path, kMaxWeightsBytes, "a weights file", out, error, ParseWeightsFile);
 }
 
 nlohmann::json WeightsFileToJson(const WeightsFile& weights) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hion/model/json_reader.h"
+#include "hion/model/resources.h"
 
 namespace hion::model {
 namespace {
@@ -220,7 +221,41 @@ void AppendFormatted(const Json& j, std::size_t indent, std::string* out) {
 
 }  // namespace
 
+double EstimateParseBytes(const std::string& text) {
+  // Per value of the document (a comma separates two) nlohmann keeps a 16-byte json in a vector
+  // that grows by doubling; an array adds its vector, an object its std::map. Calibrated on
+  // 60 MB documents (peak RSS of hion-evaluate): 3e6 numbers 190 MB, 9e6 nested arrays 716 MB,
+  // 2e7 empty objects 2.0 GB; this estimate gives 185 MB, 870 MB and 2.9 GB.
+  double values = 1, arrays = 0, objects = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == ',') {
+      ++values;
+    } else if (c == '[') {
+      ++arrays;
+    } else if (c == '{') {
+      ++objects;
+    }
+  }
+  return double(text.size()) + 40.0 * values + 80.0 * arrays + 100.0 * objects;
+}
+
 bool ParseJsonText(const std::string& text, nlohmann::json* out, std::string* error) {
+  // Before building anything: a document whose tree would not fit fails with a message, not
+  // with std::bad_alloc half way (or thrown again from the tree's destructor: an abort).
+  std::string memory;
+  if (!CheckMemory(EstimateParseBytes(text),
+                   "(top level): reading this " + MemoryText(double(text.size())) + " document",
+                   &memory)) {
+    SetError(error, memory);
+    return false;
+  }
   Json j;
   std::string message;
   // nlohmann's lexer takes a NUL byte for the end of the input, so "{}\0anything" would pass:
@@ -264,6 +299,13 @@ bool FormatJson(const nlohmann::json& j, std::string* text, std::string* error) 
   });
   if (ok) *text = std::move(out);
   return ok;
+}
+
+std::string ValidUtf8(const std::string& s) {
+  // nlohmann's replacing serialiser does the decoding; reading its output back undoes the
+  // escaping of quotes, backslashes and control characters.
+  const std::string quoted = Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
+  return Json::parse(quoted).get<std::string>();
 }
 
 }  // namespace hion::model

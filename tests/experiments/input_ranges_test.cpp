@@ -131,7 +131,9 @@ TEST(InputRanges, BaselineCountsAreCheckedBeforeTheConversion) {
   j["timing"]["tick"] = 2e-6;  // 1e6 intervals: the limit
   EXPECT_EQ(ScenarioError(j), "");
   j["controller"]["intervals"] = 10;  // given: the tick no longer counts
-  j["timing"]["tick"] = 1e-8;
+  // 2e7 ticks of 1e-7 s (1e-8 s would be 1e8 ticks, a trajectory of ~29 GB that the memory
+  // estimate refuses on most machines).
+  j["timing"]["tick"] = 1e-7;
   EXPECT_EQ(ScenarioError(j), "");
 
   // slmpc: horizon / sampling period moves.

@@ -8,3 +8,6 @@ endforeach()
 # Outputs written all or none, without following planted links, permissions kept (issue #14).
 hion_add_test(atomic_outputs_test hion::model GTest::gmock)
 target_compile_definitions(atomic_outputs_test PRIVATE HION_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+
+# Resources checked before work: the memory limit and documents too large to parse (issue #14).
+hion_add_test(resources_test hion::model)

@@ -55,5 +55,10 @@ add_test(NAME hion_train_cli_interrupted
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/train_interrupted.sh $<TARGET_FILE:hion-train>
                  ${CMAKE_CURRENT_SOURCE_DIR}/inputs/interrupted.config.json
                  ${CMAKE_CURRENT_BINARY_DIR}/interrupted)
-set_tests_properties(hion_train_cli_diverges hion_train_cli_interrupted rejected.table
+add_test(NAME hion_train_cli_unwritable
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/train_unwritable.sh $<TARGET_FILE:hion-train>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/inputs/interrupted.config.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/unwritable)
+set_tests_properties(hion_train_cli_diverges hion_train_cli_interrupted hion_train_cli_unwritable
+                     rejected.table
                      PROPERTIES LABELS rejected TIMEOUT 120)

@@ -15,7 +15,8 @@
 #     EXPECT "regex"                  the first line of stderr (naming the field)
 #     [INPUT "text"]                  the table's description of the input (else from MAKE)
 #     [NORMALIZE regex replacement]   for the table: what depends on the machine
-#     [SKIP_IF_WRITABLE dir])         skip when this process may write to dir (root)
+#     [SKIP_IF_WRITABLE dir]          skip when this process may write to dir (root)
+#     [NEEDS_MEMORY_LIMIT])           skip unless run under the address-space limit (not ASan)
 #
 # Inputs: good.weights.json (a tiny trained double-integrator model, width 2), good.config.json
 # (its config), good.checkpoint.json (a checkpoint of that config at its start),
@@ -133,7 +134,17 @@ rejected_case(hion-codegen.input-is-dev-zero RUN "hion-codegen /dev/zero -o out.
   EXPECT [=[^hion-codegen: error: /dev/zero: is not a regular file \(a character device\)]=])
 rejected_case(hion-codegen.input-too-large SETUP "truncate -s 65M w.json" RUN "${cg}"
   INPUT "a sparse file of 65 MiB"
-  EXPECT "${cgerr}is larger than 64 MiB, the most a Hion file may be")
+  EXPECT "${cgerr}is larger than 64 MiB, the most a weights file may be")
+# A document within the size limit whose tree would not fit the memory there is (here the
+# harness's 512 MiB address space): 15 MB of empty objects, a ~700 MB tree by the estimate.
+rejected_case(hion-codegen.tree-too-large
+  SETUP "(printf '['; yes '{},' | head -n 5000000 | tr -d '\\n'; printf '{}]') > w.json" RUN "${cg}"
+  INPUT "15 MB of empty objects" NEEDS_MEMORY_LIMIT
+  NORMALIZE "more than the [0-9.e+]+ [GM]B this process may use \\([a-z -]+\\)" "more than the M GB this process may use (its limit)"
+  EXPECT "${cgerr}\\(top level\\): reading this 15 MB document needs about [0-9.]+ MB of memory, more than the [0-9.e+]+ [GM]B this process may use \\((physical memory|ulimit -v)\\)")
+rejected_case(hion-train.config-too-large SETUP "truncate -s 2M c.json" RUN "hion-train c.json -o out.json"
+  INPUT "a sparse file of 2 MiB"
+  EXPECT "^hion-train: error: c\\.json: is larger than 1 MiB, the most a training config may be")
 rejected_case(hion-train.config-is-a-fifo SETUP "mkfifo c.json" RUN "hion-train c.json -o out.json"
   INPUT "a FIFO without a writer"
   EXPECT [=[^hion-train: error: c\.json: is not a regular file \(a FIFO\)]=])
@@ -342,8 +353,8 @@ rejected_case(hion-train.absurd-parameter-count MAKE c.json FROM good.config.jso
   EXPECT "${trerr}costate_network: width 4096, depth 64, blocks 64 give [0-9]+ parameters for double_integrator; at most 100000000 are supported")
 rejected_case(hion-train.too-large-for-this-machine MAKE c.json FROM good.config.json
   SET state_network.width=1000 [=[schedule=[{"solver": "lm", "points": 10}]]=] RUN "${tr}"
-  NORMALIZE "the [0-9.e+]+ GB of this machine" "the N GB of this machine"
-  EXPECT "${trerr}schedule\\[0\\]: needs about [0-9.e+]+ GB of memory \\(506026 parameters; a 10-point Jacobian and the 506026\\^2 normal matrix of Levenberg-Marquardt\\), more than the")
+  NORMALIZE "more than the [0-9.e+]+ [GM]B this process may use \\([a-z -]+\\)" "more than the M GB this process may use (its limit)"
+  EXPECT "${trerr}schedule\\[0\\] \\(506026 parameters; a 10-point Jacobian and the 506026\\^2 normal matrix of Levenberg-Marquardt\\) needs about [0-9.e+]+ GB of memory, more than the [0-9.e+]+ [GM]B this process may use \\((physical memory|ulimit -v)\\)")
 rejected_case(hion-train.empty-schedule MAKE c.json FROM good.config.json SET schedule=[] RUN "${tr}"
   EXPECT "${trerr}schedule: expected at least one stage; found none")
 rejected_case(hion-train.unknown-solver MAKE c.json FROM good.config.json SET [[schedule.0.solver="adam"]]
@@ -353,6 +364,9 @@ rejected_case(hion-train.zero-points MAKE c.json FROM good.config.json SET sched
 rejected_case(hion-train.absurd-iterations MAKE c.json FROM good.config.json
   SET schedule.0.iterations=1000000000 RUN "${tr}"
   EXPECT "${trerr}schedule\\[0\\]\\.iterations: expected an integer in \\[1, 100000000\\]; found 1000000000")
+rejected_case(hion-train.iterations-overflow MAKE c.json FROM good.config.json
+  SET [=[schedule=[{"solver": "lbfgs", "rounds": 30, "iterations": 100000000, "points": 10}]]=] RUN "${tr}"
+  EXPECT "${trerr}schedule: schedules more than 2147483647 iterations in all \\(rounds times iterations, summed over the stages\\), the most a checkpoint and the weights' provenance count")
 rejected_case(hion-train.time-power-out-of-range MAKE c.json FROM good.config.json
   SET schedule.0.time_power=11 RUN "${tr}"
   EXPECT "${trerr}schedule\\[0\\]\\.time_power: expected a number in \\[1, 10\\]; found 11")
@@ -522,6 +536,15 @@ rejected_case(hion-evaluate.help EXIT 0 RUN "hion-evaluate --help" INPUT "" EXPE
 set(sim "hion-sim s.json -o out")
 set(simerr "^hion-sim: error: s\\.json: ")
 
+rejected_case(hion-sim.scenario-too-large SETUP "truncate -s 5M s.json" RUN "${sim}"
+  INPUT "a sparse file of 5 MiB"
+  EXPECT "${simerr}is larger than 4 MiB, the most a scenario may be")
+# 9e7 ticks of a 2-state plant: a ~26 GB trajectory, refused before any run (the estimate,
+# kBytesPerRowValue, is measured; hion-sim keeps every run's rows until it writes them all).
+rejected_case(hion-sim.trajectory-too-large FILES good.weights.json MAKE s.json FROM good.scenario.json
+  SET duration=90000 [=[timing={"tick": 0.001, "plant_substeps": 1, "sampling_period": 0.5}]=] RUN "${sim}"
+  NORMALIZE "more than the [0-9.e+]+ [GM]B this process may use \\([a-z -]+\\)" "more than the M GB this process may use (its limit)"
+  EXPECT "^hion-sim: error: s\\.json: keeping the runs' trajectories until every output is written needs about 25\\.9 GB of memory, more than the [0-9.e+]+ [GM]B this process may use \\((physical memory|ulimit -v)\\)")
 rejected_case(hion-sim.not-json FILES not-json.txt RUN "hion-sim not-json.txt -o out"
   INPUT "a line of text"
   EXPECT [=[^hion-sim: error: not-json\.txt: \(top level\): not valid JSON at byte 1]=])

@@ -144,6 +144,9 @@ macro(_rej_run name)
       message(FATAL_ERROR "${name}: SETUP failed (${rc}): ${err}")
     endif()
   endif()
+  if(C_NEEDS_MEMORY_LIMIT AND NOT REJ_MEMORY_LIMIT GREATER 0)
+    set(REJ_SKIPPED "the case needs the address-space limit, which is off (sanitizers, or no prlimit)")
+  endif()
   if(C_SKIP_IF_WRITABLE)
     set(probe "${dir}/${C_SKIP_IF_WRITABLE}/.probe")
     execute_process(COMMAND sh -c "touch '${probe}' 2>/dev/null" RESULT_VARIABLE rc)
@@ -290,7 +293,7 @@ endmacro()
 
 # Parses the arguments of the calling rejected_case(name ...) function into C_*.
 macro(rejected_parse_case)
-  cmake_parse_arguments(PARSE_ARGV 1 C ""
+  cmake_parse_arguments(PARSE_ARGV 1 C "NEEDS_MEMORY_LIMIT"
     "MAKE;FROM;TRUNCATE;APPEND;SETUP;RUN;EXIT;EXPECT;INPUT;SKIP_IF_WRITABLE"
     "FILES;SET;REMOVE;REPLACE;NORMALIZE")
   if(C_UNPARSED_ARGUMENTS)

@@ -176,13 +176,24 @@ TEST(TrainerTest, RefusesAScheduleLargerThanTheMachine) {
   config.schedule = {{model::StageSpec::Solver::kLevenbergMarquardt, 1, 1, 10}};
   std::string error;
   EXPECT_FALSE(CheckTrainingMemory(config, &error));
-  EXPECT_EQ(error.rfind("schedule[0]: needs about ", 0), 0u) << error;
+  EXPECT_EQ(error.rfind("schedule[0] (", 0), 0u) << error;
   EXPECT_NE(error.find("normal matrix of Levenberg-Marquardt"), std::string::npos) << error;
   TrainingState state;  // Train() checks before it looks at the weights
   model::WeightsFile out;
   EXPECT_FALSE(hion::train::Train(config, state, "", {}, &out, &error));
-  EXPECT_EQ(error.rfind("schedule[0]: needs about ", 0), 0u) << error;
+  EXPECT_EQ(error.rfind("schedule[0] (", 0), 0u) << error;
   EXPECT_TRUE(CheckTrainingMemory(TinyConfig(), &error)) << error;
+}
+
+// Weights that no reader would take back (more than kMaxWeightsBytes) are refused up front too.
+TEST(TrainerTest, RefusesAnArchitectureWhoseWeightsFileWouldBeTooLarge) {
+  model::TrainingConfig config = TinyConfig();
+  config.state_network = {1024, 4, 2};  // ~8.4 million parameters, ~200 MB of text
+  config.schedule = {{model::StageSpec::Solver::kLbfgs, 1, 1, 10}};
+  std::string error;
+  EXPECT_FALSE(CheckTrainingMemory(config, &error));
+  EXPECT_NE(error.find("parameters would make a weights file of about"), std::string::npos) << error;
+  EXPECT_NE(error.find("more than the 64 MiB a weights file may be"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ bool SaveCheckpoint(const std::string& path, const Checkpoint& c, std::string* e
 
 bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error) {
   std::string text;
-  if (!model::ReadFile(path, &text, error)) return false;
+  if (!model::ReadFile(path, &text, error, model::kMaxWeightsBytes, "a checkpoint")) return false;
   nlohmann::json j;
   if (!model::ParseJsonText(text, &j, error)) {
     *error = path + ": " + *error;

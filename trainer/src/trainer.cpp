@@ -20,6 +20,8 @@
 #include "hion/train/collocation.h"
 #include "hion/train/pmp_cost.h"
 #include "hion/train/schedule.h"
+#include "hion/model/formats.h"
+#include "hion/model/resources.h"
 #include "hion/model/setup.h"
 #include "hion/model/systems.h"
 
@@ -139,13 +141,15 @@ bool CheckTrainingMemory(const model::TrainingConfig& config, std::string* error
                    [&](const auto& setup) {
     using L = PmpLayout<typename std::decay_t<decltype(setup)>::Model>;
     const double params = setup.model->num_params();
-    const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGESIZE);
-    const double available = pages > 0 && page_size > 0 ? double(pages) * double(page_size) : 0.0;
-    const auto gb = [](double bytes) {
-      char buffer[32];
-      std::snprintf(buffer, sizeof buffer, "%.3g GB", bytes / 1e9);
-      return std::string(buffer);
-    };
+    const std::string count = std::to_string(setup.model->num_params());
+    // The weights must be readable when written: every reader takes at most kMaxWeightsBytes.
+    if (params * model::kWeightsBytesPerParam > double(model::kMaxWeightsBytes)) {
+      *error = "state_network, costate_network: " + count + " parameters would make a weights "
+               "file of about " + model::MemoryText(params * model::kWeightsBytesPerParam) +
+               ", more than the " + std::to_string(model::kMaxWeightsBytes >> 20) +
+               " MiB a weights file may be";
+      return false;
+    }
     for (std::size_t i = 0; i < config.schedule.size(); ++i) {
       const model::StageSpec& stage = config.schedule[i];
       // The dense Jacobian of the two residual blocks, and for LM the dense normal matrix;
@@ -154,15 +158,11 @@ bool CheckTrainingMemory(const model::TrainingConfig& config, std::string* error
       const double jacobian = 8.0 * double(stage.points) * L::kResiduals * params;
       const double normal = lm ? 8.0 * params * params : 0.0;
       const double bytes = jacobian + normal + 8.0 * 16 * params;
-      if (available > 0 && bytes > available) {
-        *error = "schedule[" + std::to_string(i) + "]: needs about " + gb(bytes) +
-                 " of memory (" + std::to_string(setup.model->num_params()) +
-                 " parameters; a " + std::to_string(stage.points) + "-point Jacobian" +
-                 (lm ? " and the " + std::to_string(setup.model->num_params()) + "^2 normal "
-                       "matrix of Levenberg-Marquardt" : std::string()) +
-                 "), more than the " + gb(available) + " of this machine";
-        return false;
-      }
+      const std::string work =
+          "schedule[" + std::to_string(i) + "] (" + count + " parameters; a " +
+          std::to_string(stage.points) + "-point Jacobian" +
+          (lm ? " and the " + count + "^2 normal matrix of Levenberg-Marquardt)" : ")");
+      if (!model::CheckMemory(bytes, work, error)) return false;
     }
     return true;
   });

@@ -15,6 +15,7 @@
 #include "hion/cli/cli.h"
 #include "hion/train/evaluation.h"
 #include "hion/model/formats.h"
+#include "hion/model/json_text.h"
 
 namespace {
 using namespace hion::train;
@@ -92,7 +93,7 @@ void PrintReport(const Arguments& a, const hion::model::WeightsFile& weights, co
 std::string ReportJson(const Arguments& a, const Evaluation& e) {
   const EvaluationOptions& options = a.options;
   const nlohmann::json j = {
-      {"weights", a.weights_path},
+      {"weights", hion::model::ValidUtf8(a.weights_path)},
       {"samples", options.samples},
       {"seed", options.seed},
       {"oracle_intervals", options.oracle_intervals},
@@ -108,7 +109,7 @@ std::string ReportJson(const Arguments& a, const Evaluation& e) {
         {"costate", e.residuals.costate},
         {"terminal_costate", e.residuals.terminal_costate},
         {"stationarity", e.residuals.stationarity}}}};
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 int Main(int argc, char** argv) {

@@ -9,12 +9,17 @@
 // 1 training or I/O failure (no weights written), 2 usage. `hion-train --help` lists the flags.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "hion/cli/cli.h"
 #include "hion/train/checkpoint.h"
 #include "hion/model/formats.h"
+#include "hion/model/json_text.h"
 #include "hion/train/trainer.h"
 
 namespace {
@@ -119,7 +124,7 @@ bool LoadStart(const Arguments& a, const hion::model::TrainingConfig& config, Tr
       return false;
     }
     state->params = hion::model::FlatParams(init);
-    *parent = a.init_path;
+    *parent = hion::model::ValidUtf8(a.init_path);  // recorded as text in the weights
     return true;
   }
   if (!CheckTrainingMemory(config, error) || !InitialParams(config, &state->params, error)) {
@@ -152,6 +157,34 @@ struct CheckpointLog {
   bool failed = false, written = false;
 };
 
+// The weights are trained but -o cannot take them (a disk that filled up, a directory removed
+// or made read-only during the run): saves them where they can go — $TMPDIR, /tmp, the current
+// directory, under a name no other run uses — and says where and how to put them in place. The
+// checkpoint stays. Returns the sentence for the error message.
+std::string KeepFinishedWeights(const Arguments& a, const hion::model::WeightsFile& weights,
+                                const CheckpointLog& log) {
+  const std::string name = "hion-train-" + std::to_string(getpid()) + "-" +
+                           std::filesystem::path(a.out_path).filename().string();
+  std::vector<std::string> directories;
+  if (const char* tmp = std::getenv("TMPDIR"); tmp != nullptr && *tmp != '\0')
+    directories.emplace_back(tmp);
+  directories.emplace_back("/tmp");
+  directories.emplace_back(".");
+  std::string tried;
+  for (const std::string& directory : directories) {
+    const std::string path = (std::filesystem::path(directory) / name).string();
+    std::string error;
+    if (hion::model::SaveWeightsFile(path, weights, &error))
+      return "the trained weights were saved to " + path + " instead: `mv " + path + " " +
+             a.out_path + "` puts them where they were asked for";
+    tried += (tried.empty() ? "" : "; ") + error;
+  }
+  return "the trained weights could not be saved anywhere either (" + tried + ")" +
+         (log.written ? "; the checkpoint " + a.checkpoint_path +
+                            " of the last round is intact: --resume it to redo only what followed"
+                      : std::string());
+}
+
 // Trains from `state` and writes the weights; the checkpoint goes when they are written.
 int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::model::TrainingConfig& config,
                   const TrainingState& state, const std::string& parent) {
@@ -178,7 +211,8 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
                       : have_checkpoint ? "; the last good checkpoint " + a.checkpoint_path + " is intact"
                                         : std::string("; no checkpoint was written")));
   }
-  if (!hion::model::SaveWeightsFile(a.out_path, weights, &error)) return tool.Fail(error);
+  if (!hion::model::SaveWeightsFile(a.out_path, weights, &error))
+    return tool.Fail(error + "; " + KeepFinishedWeights(a, weights, log));
   std::remove(a.checkpoint_path.c_str());
   const auto& r = weights.provenance.residuals;
   std::fprintf(stderr,

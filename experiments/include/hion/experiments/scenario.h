@@ -15,6 +15,7 @@
 #ifndef HION_EXPERIMENTS_SCENARIO_H_
 #define HION_EXPERIMENTS_SCENARIO_H_
 
+#include <cstddef>
 #include <map>
 #include <optional>
 #include <string>
@@ -41,6 +42,13 @@ inline constexpr int kScenarioVersion = 1;
 inline constexpr double kMaxDuration = 1e6;
 inline constexpr double kMaxTicks = 1e8;
 inline constexpr double kMaxPlantSteps = 1e9;
+/// The largest scenario file: 4 MiB holds a reference schedule of ~100 000 steps.
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{4} << 20;
+/// What a run keeps per row of its trajectory until the outputs are written (the trace sample
+/// and its CSV text), per value of the row (4 + 3N + M + R: time, flags, x, x_h, λ, u, x_r):
+/// 24 bytes. Measured: a 10^6-tick Van der Pol run (12 values a row) peaked at 253 MB; this
+/// estimates 288 MB.
+inline constexpr double kBytesPerRowValue = 24.0;
 
 enum class Mode { kClosedLoop, kOpenLoop };
 

@@ -18,10 +18,11 @@ inline constexpr std::size_t kMaxInputBytes = std::size_t{64} << 20;
 /// Reads the whole regular file at `path` into `*contents`, at most `max_bytes` of it. Fails on
 /// a directory ("PATH: is a directory"), on anything but a regular file — a FIFO would block
 /// the tool, /dev/zero would fill its memory ("PATH: is not a regular file (a FIFO)") —, on a
-/// file larger than `max_bytes` ("PATH: is larger than 64 MiB, the most a Hion file may be"),
-/// and on an unreadable file ("PATH: cannot open: No such file or directory").
+/// file larger than `max_bytes` ("PATH: is larger than 1 MiB, the most a training config may
+/// be", `what` naming the format), and on an unreadable file ("PATH: cannot open: No such file or
+/// directory").
 bool ReadFile(const std::string& path, std::string* contents, std::string* error,
-              std::size_t max_bytes = kMaxInputBytes);
+              std::size_t max_bytes = kMaxInputBytes, const char* what = "a Hion file");
 
 /// Replaces the file at `path` by `contents` so that readers see either the old file or the
 /// whole new one: writes a temporary file in the same directory, fsyncs it and renames it over

@@ -38,6 +38,15 @@ inline constexpr const char* kConfigFormat = "hion-config";
 /// Value of the top-level "format" field of a weights file.
 inline constexpr const char* kWeightsFormat = "hion-weights";
 
+/// The largest file each reader takes (ReadFile's cap): a config is a page of text (the shipped
+/// ones are 1–2 KB; 1 MiB holds thousands of schedule stages); a weights file or checkpoint holds
+/// ~25 bytes per parameter (60 KB shipped), so 64 MiB holds ~2.5 million parameters, and
+/// hion-train refuses an architecture whose weights would not fit.
+inline constexpr std::size_t kMaxConfigBytes = std::size_t{1} << 20;
+inline constexpr std::size_t kMaxWeightsBytes = kMaxInputBytes;
+/// Bytes a parameter takes in a weights file: "-0.12345678901234567, " at most.
+inline constexpr double kWeightsBytesPerParam = 24.0;
+
 /// Bounds the readers enforce on network architectures (inclusive).
 inline constexpr int kMinWidth = 2;
 inline constexpr int kMaxWidth = 4096;
@@ -54,6 +63,11 @@ inline constexpr int kMaxRounds = 1'000'000;
 inline constexpr int kMaxIterations = 100'000'000;
 inline constexpr int kMaxPoints = 10'000'000;
 inline constexpr int kMaxThreads = 1024;
+
+/// Throws InvalidDocument at `path` when a schedule's iterations in all (rounds × iterations,
+/// summed over the stages) exceed what the int iteration counter of checkpoints and of the
+/// weights' provenance holds. For the schedules of both trainers.
+void CheckScheduleLength(const std::vector<StageSpec>& schedule, const std::string& path);
 
 /// Bounds on a horizon t_f in seconds, wherever one is read (problem.horizon of configs and
 /// weights, a scenario's controller.horizon, PINC's 5 windows). From a millisecond (the
