@@ -85,9 +85,13 @@ target_link_libraries(hion-eval-loop PRIVATE hion_bench_support hion_bench_gener
 add_executable(hion-lm-iteration EXCLUDE_FROM_ALL lm_iteration.cpp)
 target_link_libraries(hion-lm-iteration PRIVATE hion_bench_support)
 
+# The largest input each reader accepts, its peak memory and time (docs/rejected-inputs.md).
+add_executable(hion-reader-limits EXCLUDE_FROM_ALL reader_limits.cpp)
+target_link_libraries(hion-reader-limits PRIVATE hion::experiments hion::trainer)
+
 add_custom_target(hion_bench)
 add_dependencies(hion_bench jacobian_bench hion-flop-count hion-flop-count-cortex-m inference_bench hion-eval-loop
-                 hion-lm-iteration)
+                 hion-lm-iteration hion-reader-limits)
 
 # Cortex-M benchmark: bench/cortex-m is a cross project (bench/cortex-m/run.sh builds and runs
 # it); its host side adds nothing unless -DHION_BENCH_CORTEX_M_TESTS=ON (bench/README.md).

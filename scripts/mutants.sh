@@ -115,7 +115,7 @@ for i in "${selected[@]}"; do
     verdict="SURVIVED     (${regexes[$i]} all passed; $log)"
     survived=$((survived + 1))
   else
-    failed=$(grep -c ' Failed \| \*\*\*Failed\| \*\*\*Exception' "$log" || true)
+    failed=$(grep -c '\*\*\*Failed\|\*\*\*Exception\|\*\*\*Timeout' "$log" || true)
     verdict="killed       ($failed failing tests)"
     killed=$((killed + 1))
   fi

@@ -545,6 +545,11 @@ rejected_case(hion-sim.trajectory-too-large FILES good.weights.json MAKE s.json 
   SET duration=90000 [=[timing={"tick": 0.001, "plant_substeps": 1, "sampling_period": 0.5}]=] RUN "${sim}"
   NORMALIZE "more than the [0-9.e+]+ [GM]B this process may use \\([a-z -]+\\)" "more than the M GB this process may use (its limit)"
   EXPECT "^hion-sim: error: s\\.json: keeping the runs' trajectories until every output is written needs about 25\\.9 GB of memory, more than the [0-9.e+]+ [GM]B this process may use \\((physical memory|ulimit -v)\\)")
+rejected_case(hion-sim.nmpc-too-large FILES good.weights.json MAKE s.json FROM good.scenario.json
+  SET [=[controller={"kind": "ideal-nmpc", "cost_from": "good.weights.json", "intervals": 200000}]=]
+  RUN "${sim}" NEEDS_MEMORY_LIMIT
+  NORMALIZE "more than the [0-9.e+]+ [GM]B this process may use \\([a-z -]+\\)" "more than the M GB this process may use (its limit)"
+  EXPECT "${simerr}controller\\.intervals: the transcription of 200000 intervals needs about 819 MB of memory, more than the [0-9.e+]+ [GM]B this process may use \\((physical memory|ulimit -v)\\)")
 rejected_case(hion-sim.not-json FILES not-json.txt RUN "hion-sim not-json.txt -o out"
   INPUT "a line of text"
   EXPECT [=[^hion-sim: error: not-json\.txt: \(top level\): not valid JSON at byte 1]=])

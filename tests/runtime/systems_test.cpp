@@ -100,5 +100,17 @@ TYPED_TEST(SystemEquationTest, ControlDefinitionIsTheEquationSolvedForU) {
   }
 }
 
+// The defaults a file without "constants" gets (docs/formats.md's table of systems; Van der Pol's
+// μ = 1 is the paper's, §4.2): the shipped weights were trained with them, so a changed default
+// would silently give every such file another plant.
+TEST(SystemDefaultsTest, AreTheDocumentedConstants) {
+  EXPECT_EQ(VanDerPol{}.mu, 1.0);
+  const DampedPendulum pendulum{};
+  EXPECT_EQ(pendulum.mass, 1.0);
+  EXPECT_EQ(pendulum.length, 1.0);
+  EXPECT_EQ(pendulum.damping, 0.1);
+  EXPECT_EQ(pendulum.gravity, 9.81);
+}
+
 }  // namespace
 }  // namespace hion

@@ -8,7 +8,8 @@
 //
 // which reads its fields strictly (model::ObjectReader: a typo is an error naming the field), loads what
 // it needs, and returns the controller behind the AnyController interface plus the cost it
-// optimises; and ONE line in ControllerKinds() below that names it. Nothing else in hion-sim
+// optimises; and ONE line in ControllerKinds() below that names it (and its name in
+// kControllerKindNames, scenario.h, which the scenario reader checks against). Nothing else in hion-sim
 // changes: the runner, the metrics, the CSV and the plots work on AnyController.
 //
 // For the baselines (ideal NMPC, SLMPC, PINC) the helpers ModelOf() (the controller's internal
@@ -20,13 +21,16 @@
 #ifndef HION_EXPERIMENTS_CONTROLLER_KINDS_H_
 #define HION_EXPERIMENTS_CONTROLLER_KINDS_H_
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -40,6 +44,7 @@
 #include "hion/experiments/scenario.h"
 #include "hion/model/formats.h"
 #include "hion/model/json_reader.h"
+#include "hion/model/resources.h"
 #include "hion/model/setup.h"
 #include "hion/model/systems.h"
 #include "hion/model/training_box.h"
@@ -303,6 +308,13 @@ ControllerBuild<System> MakeIdealNmpc(const ControllerContext<System>& context) 
   if (const auto* v = f.Find("warm_start")) options.warm_start = model::ReadBool(*v, "controller.warm_start");
   f.RejectUnknownFields();
   if (options.intervals < 1) model::Fail("controller.horizon", "shorter than one tick");
+  // The transcription's Ceres problem: measured 4 KB an interval (Van der Pol, 5 000 intervals
+  // 27 MB peak, 20 000 intervals 87 MB), so 1e6 intervals need ~4 GB.
+  std::string memory;
+  if (!model::CheckMemory(4096.0 * options.intervals,
+                          "the transcription of " + CountText(options.intervals) + " intervals",
+                          &memory))
+    model::Fail("controller.intervals", memory);
   ControllerBuild<System> out;
   out.cost = cost;
   out.description = {{"kind", "ideal-nmpc"}, {"horizon", options.horizon},
@@ -392,15 +404,28 @@ ControllerBuild<System> MakePinc(const ControllerContext<System>& context) {
 template <class System>
 using ControllerFactory = ControllerBuild<System> (*)(const ControllerContext<System>&);
 
-/// Every controller kind, by the name a scenario gives it.
+/// Every controller kind, by the name a scenario gives it. A new kind's name also goes into
+/// kControllerKindNames (scenario.h, which the reader checks against): a line here without it
+/// does not compile (one initializer too many), and ControllerKindsAreNamed() catches the rest.
 template <class System>
-std::vector<std::pair<std::string, ControllerFactory<System>>> ControllerKinds() {
-  return {
+constexpr std::array<std::pair<std::string_view, ControllerFactory<System>>,
+                     kControllerKindNames.size()>
+ControllerKinds() {
+  return {{
       {"hion", &MakeHion<System>},
       {"ideal-nmpc", &MakeIdealNmpc<System>},
       {"slmpc", &MakeSlmpc<System>},
       {"pinc", &MakePinc<System>},
-  };
+  }};
+}
+
+/// Whether ControllerKinds() names exactly kControllerKindNames, in order, each with a factory.
+template <class System>
+constexpr bool ControllerKindsAreNamed() {
+  const auto kinds = ControllerKinds<System>();
+  for (std::size_t i = 0; i < kinds.size(); ++i)
+    if (kinds[i].first != kControllerKindNames[i] || kinds[i].second == nullptr) return false;
+  return true;
 }
 
 }  // namespace hion::experiments
