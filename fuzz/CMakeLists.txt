@@ -1,21 +1,45 @@
-# Fuzzing (issue #6; fuzz/README.md, scripts/fuzz.sh).
+# Fuzzing (issue #6, issue #14; fuzz/README.md, scripts/fuzz.sh).
 #
 # The targets are fuzz_<name>.cpp, each one LLVMFuzzerTestOneInput:
-#   weights  the weights-file reader (ParseJsonText + ParseWeightsFile)
-#   config   the training-config reader (ParseJsonText + ParseTrainingConfig)
-#   codegen  hion-codegen's input path (weights text -> ParseWeightsFile -> GenerateHeader)
+#   weights     the weights-file reader (ParseJsonText + ParseWeightsFile)
+#   config      the training-config reader (ParseJsonText + ParseTrainingConfig)
+#   codegen     hion-codegen's input path (weights text -> ParseWeightsFile -> GenerateHeader)
+#   scenario    hion-sim's scenario reader (ParseJsonText + ParseScenario; experiments/src/scenario.cpp)
+#   pinc        the PINC config and weights readers (baselines/src/pinc_io.cpp; Ceres headers)
+#   controller  RecedingController under any sequence of calls (the template T-mano planner)
 #
 # With the tests (any compiler): fuzz_regressions, the same sources with their entries renamed and
 # a main() that replays files, runs the seed corpus (corpus/<name>/) and every saved crash input
 # (regressions/<name>/) as the CTest tests fuzz_regressions_<name>.
 #
 # With HION_FUZZ=ON (clang only, checked at the top level): the libFuzzer binaries fuzz_<name>,
-# built with -fsanitize=fuzzer,address,undefined. The code under test (the model's formats and the
-# generator) is compiled here, into hion_fuzz_parsers, with the same instrumentation (the regular
-# hion::model and hion::codegen_library are not instrumented).
-set(HION_FUZZ_TARGETS weights config codegen)
+# built with -fsanitize=fuzzer,address,undefined. The code under test is compiled here with the
+# same instrumentation (the regular libraries are not instrumented): hion_fuzz_parsers holds the
+# sources of hion::model and hion::codegen_library, taken from those targets so that the list
+# cannot fall behind them; scenario.cpp and pinc_io.cpp are compiled into their own targets
+# alone, without the runner, the controllers or the trainer (pinc_io.cpp needs Ceres' headers,
+# through pinc.h, but calls nothing of it: without Ceres, fuzz_pinc is not built).
+set(HION_FUZZ_TARGETS weights config codegen scenario pinc controller)
 
-if(HION_BUILD_TESTS AND TARGET hion::codegen_library)
+# What each target compiles and links besides its fuzz_<name>.cpp, in either build:
+# fuzz_target_setup(NAME TARGET) adds it to TARGET.
+set(_weights_file ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json)
+function(fuzz_target_setup name target)
+  if(name STREQUAL "scenario")
+    target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/experiments/src/scenario.cpp)
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/experiments/include)
+    target_link_libraries(${target} PRIVATE hion::sim)
+  elseif(name STREQUAL "pinc")
+    target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/baselines/src/pinc_io.cpp)
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/baselines/include
+                                                 ${PROJECT_SOURCE_DIR}/trainer/include)
+    target_link_libraries(${target} PRIVATE Ceres::ceres)
+  elseif(name STREQUAL "controller")
+    target_compile_definitions(${target} PRIVATE HION_FUZZ_WEIGHTS_FILE="${_weights_file}")
+  endif()
+endfunction()
+
+if(HION_BUILD_TESTS AND TARGET hion::codegen_library AND TARGET Ceres::ceres)
   add_executable(fuzz_regressions replay_main.cpp)
   target_compile_options(fuzz_regressions PRIVATE -Wall -Wextra)
   foreach(name IN LISTS HION_FUZZ_TARGETS)
@@ -25,6 +49,7 @@ if(HION_BUILD_TESTS AND TARGET hion::codegen_library)
     add_library(fuzz_${name}_replay OBJECT fuzz_${name}.cpp)
     target_compile_definitions(fuzz_${name}_replay PRIVATE HION_FUZZ_ENTRY=HionFuzz${_first}${_rest})
     target_link_libraries(fuzz_${name}_replay PRIVATE hion::codegen_library)
+    fuzz_target_setup(${name} fuzz_${name}_replay)
     target_compile_options(fuzz_${name}_replay PRIVATE -Wall -Wextra)
     target_link_libraries(fuzz_regressions PRIVATE fuzz_${name}_replay)
     add_test(NAME fuzz_regressions_${name}
@@ -32,7 +57,7 @@ if(HION_BUILD_TESTS AND TARGET hion::codegen_library)
                      ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     set_tests_properties(fuzz_regressions_${name} PROPERTIES LABELS fuzz TIMEOUT 120)
   endforeach()
-  target_link_libraries(fuzz_regressions PRIVATE hion::codegen_library)
+  target_link_libraries(fuzz_regressions PRIVATE hion::codegen_library hion::sim Ceres::ceres)
 endif()
 
 if(HION_FUZZ)
@@ -40,17 +65,40 @@ if(HION_FUZZ)
   # -UNDEBUG: assertions (nlohmann's, Eigen's) stay on in every build type.
   set(_fuzz_compile -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                     -fno-omit-frame-pointer -g -UNDEBUG)
-  add_library(hion_fuzz_parsers STATIC
-    ${PROJECT_SOURCE_DIR}/model/src/formats.cpp
-    ${PROJECT_SOURCE_DIR}/codegen/src/generator.cpp
-    ${PROJECT_SOURCE_DIR}/codegen/src/expression.cpp)
+  # The sources of a library target, as absolute paths (its generated ones already are).
+  function(fuzz_sources_of target out)
+    get_target_property(_dir ${target} SOURCE_DIR)
+    get_target_property(_sources ${target} SOURCES)
+    set(_absolute)
+    foreach(_source IN LISTS _sources)
+      if(NOT IS_ABSOLUTE ${_source})
+        set(_source ${_dir}/${_source})
+      endif()
+      list(APPEND _absolute ${_source})
+    endforeach()
+    set(${out} ${_absolute} PARENT_SCOPE)
+  endfunction()
+  fuzz_sources_of(hion_model _model_sources)
+  # codegen's templates.cpp is generated by a rule of codegen/ (visible here: CMP0118).
+  fuzz_sources_of(hion_codegen _codegen_sources)
+  add_library(hion_fuzz_parsers STATIC ${_model_sources} ${_codegen_sources})
   target_include_directories(hion_fuzz_parsers PUBLIC
-    ${PROJECT_SOURCE_DIR}/model/include ${PROJECT_SOURCE_DIR}/codegen/include)
+    ${PROJECT_SOURCE_DIR}/model/include ${PROJECT_SOURCE_DIR}/codegen/include
+    PRIVATE ${PROJECT_SOURCE_DIR}/codegen/src)
   target_link_libraries(hion_fuzz_parsers PUBLIC hion::runtime nlohmann_json::nlohmann_json)
   target_compile_options(hion_fuzz_parsers PUBLIC ${_fuzz_compile})
+
+  if(NOT TARGET Ceres::ceres)
+    find_package(Ceres QUIET)
+  endif()
+  if(NOT TARGET Ceres::ceres)
+    message(STATUS "fuzz: Ceres not found (libceres-dev): fuzz_pinc is not built")
+    list(REMOVE_ITEM HION_FUZZ_TARGETS pinc)
+  endif()
   foreach(name IN LISTS HION_FUZZ_TARGETS)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_libraries(fuzz_${name} PRIVATE hion_fuzz_parsers)
+    fuzz_target_setup(${name} fuzz_${name})
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_compile_options(fuzz_${name} PRIVATE -Wall -Wextra)
   endforeach()

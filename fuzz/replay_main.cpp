@@ -4,7 +4,7 @@
 //
 //   fuzz_regressions TARGET PATH...
 //
-// TARGET is weights, config or codegen (the fuzz_<TARGET> sources, compiled in with their entry
+// TARGET is weights, config, codegen, scenario, pinc or controller (the fuzz_<TARGET> sources, compiled in with their entry
 // renamed). Each PATH is a file or a directory, whose regular files are replayed in name order
 // (dot files and README.md skipped); a directory that does not exist counts as empty, since a
 // target without findings has no regressions/<target>/. An invariant violation or a sanitizer
@@ -24,6 +24,9 @@
 extern "C" int HionFuzzWeights(const std::uint8_t* data, std::size_t size);
 extern "C" int HionFuzzConfig(const std::uint8_t* data, std::size_t size);
 extern "C" int HionFuzzCodegen(const std::uint8_t* data, std::size_t size);
+extern "C" int HionFuzzScenario(const std::uint8_t* data, std::size_t size);
+extern "C" int HionFuzzPinc(const std::uint8_t* data, std::size_t size);
+extern "C" int HionFuzzController(const std::uint8_t* data, std::size_t size);
 
 namespace {
 
@@ -38,6 +41,9 @@ const Target kTargets[] = {
     {"weights", HionFuzzWeights},
     {"config", HionFuzzConfig},
     {"codegen", HionFuzzCodegen},
+    {"scenario", HionFuzzScenario},
+    {"pinc", HionFuzzPinc},
+    {"controller", HionFuzzController},
 };
 
 bool Replay(Entry entry, const std::filesystem::path& file) {
@@ -59,7 +65,7 @@ bool Replay(Entry entry, const std::filesystem::path& file) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: fuzz_regressions weights|config|codegen PATH...\n");
+    std::fprintf(stderr, "usage: fuzz_regressions weights|config|codegen|scenario|pinc|controller PATH...\n");
     return 2;
   }
   Entry entry = nullptr;

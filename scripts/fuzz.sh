@@ -2,12 +2,14 @@
 # Runs the libFuzzer targets of fuzz/ (fuzz/README.md), each for a given time.
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]     SECONDS per target (default 600); TARGET is weights,
-#                                             config or codegen (default: all)
+#                                             config, codegen, scenario, pinc or controller
+#                                             (default: all)
 #
 # Installs clang and its sanitizer/libFuzzer runtime from Debian's archive when missing
 # (apt-get install --no-install-recommends, as root or through sudo, like install-deps.sh),
-# configures a clang build with -DHION_FUZZ=ON in BUILD_DIR (default build-fuzz/; Ceres and the
-# tests are not needed there), builds the fuzz targets and runs each with -max_total_time=SECONDS,
+# configures a clang build with -DHION_FUZZ=ON in BUILD_DIR (default build-fuzz/; the tests are
+# not needed there, and of Ceres only its headers, for pinc: libceres-dev is installed when pinc
+# is asked for), builds the fuzz targets and runs each with -max_total_time=SECONDS,
 # its dictionary (fuzz/dict/), -rss_limit_mb=2048 and -timeout=10 on a copy of its seed corpus in
 # WORK_DIR/<target>/corpus (default BUILD_DIR/fuzz-work; new corpus entries never go into the
 # repository). Crash inputs go to WORK_DIR/<target>/artifacts/. Then one line per target:
@@ -19,9 +21,9 @@
 # error. A crash input belongs in fuzz/regressions/<target>/ once fixed (fuzz/README.md).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-all_targets=(weights config codegen)
+all_targets=(weights config codegen scenario pinc controller)
 
-usage() { sed -n '2,20p' "$0"; }
+usage() { sed -n '2,22p' "$0"; }
 seconds=600
 if [ $# -gt 0 ]; then
   case "$1" in
@@ -64,6 +66,8 @@ install_missing() {
   as_root apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 install_missing clang cmake ninja-build libeigen3-dev nlohmann-json3-dev
+# pinc_io.cpp includes Ceres (through pinc.h) but calls nothing of it: headers for fuzz_pinc.
+case " ${targets[*]} " in *" pinc "*) install_missing libceres-dev ;; esac
 cxx=$(command -v clang++ || true)
 [ -n "$cxx" ] || { echo "fuzz.sh: clang++ not found after installing clang" >&2; exit 1; }
 # The libFuzzer and sanitizer runtimes are a separate package (not a dependency of clang).

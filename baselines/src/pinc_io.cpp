@@ -165,8 +165,12 @@ Json HeaderToJson(const std::string& system, const std::map<std::string, double>
 PincTrainingConfig ReadConfig(const Json& top, const std::string& path) {
   // Format first: given another kind of file, "wrong format" says more than "unknown field".
   if (path.empty() && top.is_object()) CheckHeader(top, kPincConfigFormat);
-  Object(top, path, {"format", "version", "system", "constants", "window", "domain", "network",
-                     "schedule", "seed", "threads"});
+  std::vector<std::string> fields = {"system", "constants", "window", "domain", "network",
+                                     "schedule", "seed", "threads"};
+  // A weights file's provenance.config is the config without format and version (docs/formats.md):
+  // there they would be read unchecked and not written back.
+  if (path.empty()) fields.insert(fields.begin(), {"format", "version"});
+  Object(top, path, std::move(fields));
   const ModelHeader h = ReadModelHeader(top, path);
   PincTrainingConfig c;
   c.system = h.system;
@@ -265,8 +269,10 @@ PincWeightsFile ReadWeights(const Json& top) {
                                                 " is " + it->dump() +
                                                 "; a weights file must record the config of the "
                                                 "run that trained it");
+  // PincProvenance::iterations is an int (as the T-mano provenance's): a larger count would wrap.
   w.provenance.iterations = static_cast<int>(
-      model::ReadInteger(Required(pv, "provenance", "iterations"), "provenance.iterations", 0, 1LL << 40));
+      model::ReadInteger(Required(pv, "provenance", "iterations"), "provenance.iterations", 0,
+                         std::numeric_limits<int>::max()));
   w.provenance.residual_rms = model::ReadNumber(Required(pv, "provenance", "residual_rms"), "provenance.residual_rms");
   const std::string hp = "provenance.held_out";
   const Json& ho = Object(Required(pv, "provenance", "held_out"), hp,

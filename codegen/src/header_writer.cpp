@@ -65,14 +65,20 @@ std::string HeaderWriter::ScalarName() const {
 }
 
 std::string HeaderWriter::Guard() const {
-  std::string g = "HION_GENERATED_";
+  // One guard per namespace, so that any two generated headers can be included together: the
+  // name is kept as it is (macros are case-sensitive: `e` and `E` differ), '_' is written "_U"
+  // and "::" "_N" (so `a_b`, `a::b` and `a_Nb` differ), and the Q keeps a leading '_' of the
+  // name from making a reserved "__".
+  std::string g = "HION_GENERATED_Q";
   for (std::size_t i = 0; i < opt_.name_space.size(); ++i) {
     const char c = opt_.name_space[i];
     if (c == ':') {
-      g += '_';  // "::" -> "_": no "__", which is reserved
+      g += "_N";
       ++i;
+    } else if (c == '_') {
+      g += "_U";
     } else {
-      g += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      g += c;
     }
   }
   return g + "_HPP_";

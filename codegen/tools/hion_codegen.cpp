@@ -18,6 +18,7 @@
 #include "hion/codegen/generator.h"
 #include "hion/model/files.h"
 #include "hion/model/formats.h"
+#include "hion/model/resources.h"
 
 namespace {
 
@@ -129,6 +130,17 @@ int Main(int argc, char** argv) {
   a.options.source_name = BaseName(a.weights_path);
   a.options.source_sha256 = hion::codegen::Sha256Hex(bytes);
 
+  // The header holds ~23 bytes a parameter and its generation peaks at ~6 times that (measured:
+  // 2.6 million parameters, a 59.9 MiB weights file, gave a 61 MB header at a 335 MB peak), so
+  // the weights file's cap bounds it; under a tighter memory limit the tool says so up front.
+  const double params = double(weights.state_params.size() + weights.costate_params.size());
+  if (!hion::model::CheckMemory(
+          140.0 * params + 16e6,
+          a.weights_path + ": generating the header of " +
+              std::to_string(weights.state_params.size() + weights.costate_params.size()) +
+              " parameters",
+          &error))
+    return tool.Fail(error);
   std::string header;
   if (!hion::codegen::GenerateHeader(weights, a.options, &header, &error))
     return tool.Fail(a.weights_path + ": " + error);

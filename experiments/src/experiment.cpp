@@ -27,12 +27,6 @@ using model::ReadString;
 using model::ObjectReader;
 using model::InvalidDocument;
 
-std::vector<std::string> ControllerKindNames() {
-  std::vector<std::string> names;
-  for (const auto& kind : ControllerKinds<DoubleIntegrator>()) names.push_back(kind.first);
-  return names;
-}
-
 namespace {
 
 using Json = nlohmann::json;
@@ -125,6 +119,9 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
                                              const ControllerContext<System>& context) {
   constexpr int N = System::kStates, M = System::kControls;
   using Cost = typename model::Setup<System>::Cost;
+  // The scenario reader accepted a kind of kControllerKindNames (scenario.h): the same list.
+  static_assert(ControllerKindsAreNamed<System>(),
+                "ControllerKinds() (controller_kinds.h) and kControllerKindNames (scenario.h) differ");
   ControllerFactory<System> factory = nullptr;
   for (const auto& kind : ControllerKinds<System>())
     if (kind.first == run.controller_kind) factory = kind.second;

@@ -314,6 +314,10 @@ void ReadScenario(const Json& j, const std::string& default_name, Scenario* out)
 
 }  // namespace
 
+std::vector<std::string> ControllerKindNames() {
+  return std::vector<std::string>(kControllerKindNames.begin(), kControllerKindNames.end());
+}
+
 bool ParseScenario(const nlohmann::json& document, const std::string& name, const std::string& directory,
                    Scenario* out, std::string* error) {
   Scenario s;

@@ -34,6 +34,7 @@ set(accepted
   Exp a::exp a::size_t        # C library names below the top level
   class_ int8 kalman          # near keywords, <cstdint> types and the k-constants
   a::std_ stdx                # near std
+  E a_b a::b a_Nb             # one guard each: e/E, a_b/a::b/a_Nb once gave the same guard
 )
 
 # A translation unit with every standard header whose macros a name could meet, then the runtime.

@@ -15,10 +15,12 @@
 #ifndef HION_EXPERIMENTS_SCENARIO_H_
 #define HION_EXPERIMENTS_SCENARIO_H_
 
+#include <array>
 #include <cstddef>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -103,7 +105,14 @@ struct Scenario {
 bool ParseScenario(const nlohmann::json& document, const std::string& name,
                    const std::string& directory, Scenario* out, std::string* error);
 
-/// The controller kinds this build can run ("hion", ...): hion/experiments/controller_kinds.h.
+/// The controller kinds a scenario may name, in the order messages list them. Here, not derived
+/// from ControllerKinds() (hion/experiments/controller_kinds.h), so that the reader needs neither
+/// Ceres nor the controllers (fuzz/fuzz_scenario.cpp compiles it alone); experiment.cpp
+/// static_asserts that ControllerKinds() builds exactly these, in this order.
+inline constexpr std::array<std::string_view, 4> kControllerKindNames = {"hion", "ideal-nmpc",
+                                                                         "slmpc", "pinc"};
+
+/// kControllerKindNames as strings.
 std::vector<std::string> ControllerKindNames();
 
 /// Reads, parses (duplicate keys are errors) and validates a scenario file; messages start with
