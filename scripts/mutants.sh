@@ -60,9 +60,21 @@ else
 fi
 
 # ---- the scratch copy and its build --------------------------------------------------------------
+# The copy is refreshed file by file, and only a file whose content changed is written (with a
+# new time stamp): extracting with the repository's time stamps could make a source older than
+# an object built from a mutated version of it, which the build would then keep.
 mkdir -p "$src"
+rm -rf "$work/incoming"
+mkdir -p "$work/incoming"
 (cd "$repo" && git ls-files -z --cached --others --exclude-standard |
-   tar --null --ignore-failed-read -T - -cf - 2> /dev/null) | tar -xf - -C "$src"
+   tar --null --ignore-failed-read -T - -cf - 2> /dev/null) | tar -xf - -C "$work/incoming"
+(cd "$work/incoming" && find . -type f -print0) | while IFS= read -r -d '' f; do
+  if ! cmp -s "$work/incoming/$f" "$src/$f"; then
+    mkdir -p "$(dirname "$src/$f")"
+    cp "$work/incoming/$f" "$src/$f"
+  fi
+done
+rm -rf "$work/incoming"
 launcher=()
 if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S "$src" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHION_BUILD_FIRMWARE_TESTS=OFF \
@@ -119,8 +131,7 @@ for i in "${selected[@]}"; do
     verdict="killed       ($failed failing tests)"
     killed=$((killed + 1))
   fi
-  cp -p "$work/original" "$f"
-  touch "$f"  # newer than the mutated objects, so the next build restores them
+  cp "$work/original" "$f"  # a new time stamp: the next build replaces the mutated objects
   printf '%-32s %s, %ds — %s\n' "$n" "$verdict" $(( $(date +%s) - start )) "${whys[$i]}"
 done
 echo "mutants: ${#selected[@]} mutations: $killed killed, $survived survived, $broken not applied or not compiled"

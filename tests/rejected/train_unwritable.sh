@@ -10,7 +10,7 @@
 # 0.02 s over 10 rounds), so that only the final write fails — as a disk that fills up or a
 # directory made read-only would make it fail; those cannot be staged without root's bypass of
 # permissions. TMPDIR points to tmp/. Asserted: exit status 1; the message names out/out.json,
-# says the weights were saved to tmp/hion-train-PID-out.json and gives the mv that puts them in
+# says the result was saved to tmp/hion-train-PID-out.json and gives the mv that puts it in
 # place; that file is byte-identical to ref.json; the checkpoint is still there.
 set -u
 train=$1

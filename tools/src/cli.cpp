@@ -1,6 +1,8 @@
 // hion::cli: the parser, --help and --version generated from the declarations (cli.h).
 #include "hion/cli/cli.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -513,6 +515,29 @@ const NamedInput* OverwrittenInput(const std::string& output, const std::vector<
 std::string OverwriteMessage(const std::string& flag, const std::string& output,
                              const NamedInput& input) {
   return flag + " " + output + " would overwrite " + input.what + " " + input.path;
+}
+
+std::string SaveElsewhere(const std::string& tool, const std::string& output,
+                          const std::function<bool(const std::string&, std::string*)>& save) {
+  const std::size_t slash = output.find_last_of('/');
+  const std::string name = tool + "-" + std::to_string(::getpid()) + "-" +
+                           (slash == std::string::npos ? output : output.substr(slash + 1));
+  std::vector<std::string> directories;
+  if (const char* tmp = std::getenv("TMPDIR"); tmp != nullptr && *tmp != '\0')
+    directories.emplace_back(tmp);
+  directories.emplace_back("/tmp");
+  directories.emplace_back(".");
+  std::string tried;
+  for (std::string directory : directories) {
+    if (directory.back() != '/') directory += '/';
+    const std::string path = directory + name;
+    std::string error;
+    if (save(path, &error))
+      return "the result was saved to " + path + " instead: `mv " + path + " " + output +
+             "` puts it where it was asked for";
+    tried += (tried.empty() ? "" : "; ") + error;
+  }
+  return "the result could not be saved anywhere either (" + tried + ")";
 }
 
 bool CheckOutputs(const std::vector<std::string>& outputs,

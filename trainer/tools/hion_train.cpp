@@ -9,12 +9,9 @@
 // 1 training or I/O failure (no weights written), 2 usage. `hion-train --help` lists the flags.
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <string>
 #include <vector>
 
-#include <unistd.h>
 
 #include "hion/cli/cli.h"
 #include "hion/train/checkpoint.h"
@@ -157,34 +154,6 @@ struct CheckpointLog {
   bool failed = false, written = false;
 };
 
-// The weights are trained but -o cannot take them (a disk that filled up, a directory removed
-// or made read-only during the run): saves them where they can go — $TMPDIR, /tmp, the current
-// directory, under a name no other run uses — and says where and how to put them in place. The
-// checkpoint stays. Returns the sentence for the error message.
-std::string KeepFinishedWeights(const Arguments& a, const hion::model::WeightsFile& weights,
-                                const CheckpointLog& log) {
-  const std::string name = "hion-train-" + std::to_string(getpid()) + "-" +
-                           std::filesystem::path(a.out_path).filename().string();
-  std::vector<std::string> directories;
-  if (const char* tmp = std::getenv("TMPDIR"); tmp != nullptr && *tmp != '\0')
-    directories.emplace_back(tmp);
-  directories.emplace_back("/tmp");
-  directories.emplace_back(".");
-  std::string tried;
-  for (const std::string& directory : directories) {
-    const std::string path = (std::filesystem::path(directory) / name).string();
-    std::string error;
-    if (hion::model::SaveWeightsFile(path, weights, &error))
-      return "the trained weights were saved to " + path + " instead: `mv " + path + " " +
-             a.out_path + "` puts them where they were asked for";
-    tried += (tried.empty() ? "" : "; ") + error;
-  }
-  return "the trained weights could not be saved anywhere either (" + tried + ")" +
-         (log.written ? "; the checkpoint " + a.checkpoint_path +
-                            " of the last round is intact: --resume it to redo only what followed"
-                      : std::string());
-}
-
 // Trains from `state` and writes the weights; the checkpoint goes when they are written.
 int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::model::TrainingConfig& config,
                   const TrainingState& state, const std::string& parent) {
@@ -211,8 +180,18 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
                       : have_checkpoint ? "; the last good checkpoint " + a.checkpoint_path + " is intact"
                                         : std::string("; no checkpoint was written")));
   }
-  if (!hion::model::SaveWeightsFile(a.out_path, weights, &error))
-    return tool.Fail(error + "; " + KeepFinishedWeights(a, weights, log));
+  if (!hion::model::SaveWeightsFile(a.out_path, weights, &error)) {
+    // The training is done: keep its result (the checkpoint stays too).
+    const std::string kept = hion::cli::SaveElsewhere(
+        "hion-train", a.out_path, [&](const std::string& path, std::string* e) {
+          return hion::model::SaveWeightsFile(path, weights, e);
+        });
+    return tool.Fail(error + "; " + kept +
+                     (log.written && kept.find("saved to") == std::string::npos
+                          ? "; the checkpoint " + a.checkpoint_path +
+                                " of the last round is intact: --resume it to redo only what followed"
+                          : std::string()));
+  }
   std::remove(a.checkpoint_path.c_str());
   const auto& r = weights.provenance.residuals;
   std::fprintf(stderr,
