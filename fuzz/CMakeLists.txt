@@ -36,6 +36,8 @@ function(fuzz_target_setup name target)
     target_link_libraries(${target} PRIVATE Ceres::ceres)
   elseif(name STREQUAL "controller")
     target_compile_definitions(${target} PRIVATE HION_FUZZ_WEIGHTS_FILE="${_weights_file}")
+    # The counting planner it shares with controller_adversarial_test.
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   endif()
 endfunction()
 

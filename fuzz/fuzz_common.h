@@ -205,14 +205,21 @@ inline bool Same(const model::NetworkSpec& a, const model::NetworkSpec& b) {
   return a.width == b.width && a.depth == b.depth && a.blocks == b.blocks;
 }
 
-inline bool Same(const model::TrainingConfig& a, const model::TrainingConfig& b) {
-  if (a.schedule.size() != b.schedule.size()) return false;
-  for (std::size_t i = 0; i < a.schedule.size(); ++i) {
-    const model::StageSpec &s = a.schedule[i], &t = b.schedule[i];
+/// Two schedules stage by stage, time powers bit for bit (both trainers' configs).
+inline bool SameSchedule(const std::vector<model::StageSpec>& a,
+                         const std::vector<model::StageSpec>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const model::StageSpec &s = a[i], &t = b[i];
     if (s.solver != t.solver || s.rounds != t.rounds || s.iterations != t.iterations ||
         s.points != t.points || !SameBits(s.time_power, t.time_power))
       return false;
   }
+  return true;
+}
+
+inline bool Same(const model::TrainingConfig& a, const model::TrainingConfig& b) {
+  if (!SameSchedule(a.schedule, b.schedule)) return false;
   const model::ResidualWeights &w = a.weights, &v = b.weights;
   return Same(a.problem, b.problem) && Same(a.state_network, b.state_network) &&
          Same(a.costate_network, b.costate_network) &&

@@ -42,6 +42,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "counting_planner.h"  // tests/support
+#include "shipped_vdp.h"       // tests/support
 #include "fuzz_common.h"
 #include "hion/model/setup.h"
 #include "hion/model/training_box.h"
@@ -58,13 +60,7 @@ namespace {
 using namespace hion;
 
 /// weights/vdp-compare.json as the host loads it, once per process.
-struct Shipped {
-  using Setup = model::Setup<VanDerPol>;
-  model::WeightsFile weights;
-  Setup setup;
-  std::vector<double> params;
-  std::vector<float> params_float;
-
+struct Shipped : testing::ShippedVdp {
   static const Shipped& Get() {
     static const Shipped shipped;
     return shipped;
@@ -73,36 +69,13 @@ struct Shipped {
  private:
   Shipped() {
     std::string error;
-    HION_FUZZ_CHECK(model::LoadWeightsFile(HION_FUZZ_WEIGHTS_FILE, &weights, &error), error);
-    HION_FUZZ_CHECK(
-        setup.Build(weights.problem, weights.state_network, weights.costate_network, &error),
-        error);
-    params = model::FlatParams(weights);
-    params_float.assign(params.begin(), params.end());
+    HION_FUZZ_CHECK(Load(HION_FUZZ_WEIGHTS_FILE, &error), error);
   }
 };
 
 using ShippedModel = Shipped::Setup::Model;
 
-/// A Planner that counts its Plan evaluations and forwards everything else.
-template <class P>
-struct CountingPlanner {
-  using Scalar = typename P::Scalar;
-  static constexpr int kStates = P::kStates, kControls = P::kControls, kReferenced = P::kReferenced;
-  P planner;
-  long* count;
-  Scalar Horizon() const { return planner.Horizon(); }
-  void Plan(Scalar t_hat, const std::array<Scalar, kStates>& x_o,
-            const std::array<Scalar, kReferenced>& x_r, std::array<Scalar, kStates>* x_h,
-            std::array<Scalar, kControls>* u_h) const {
-    ++*count;
-    planner.Plan(t_hat, x_o, x_r, x_h, u_h);
-  }
-  const auto& TrainingMin() const { return planner.TrainingMin(); }
-  const auto& TrainingMax() const { return planner.TrainingMax(); }
-  const auto& ReferenceMin() const { return planner.ReferenceMin(); }
-  const auto& ReferenceMax() const { return planner.ReferenceMax(); }
-};
+using testing::CountingPlanner;  // counts Plan evaluations (tests/support/counting_planner.h)
 
 /// The input, consumed from the front; zeros once it is used up.
 class Bytes {

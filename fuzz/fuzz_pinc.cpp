@@ -60,13 +60,7 @@ bool SameHeader(const std::string& system_a, const std::map<std::string, double>
 }
 
 bool Same(const PincTrainingConfig& a, const PincTrainingConfig& b) {
-  if (a.schedule.size() != b.schedule.size()) return false;
-  for (std::size_t i = 0; i < a.schedule.size(); ++i) {
-    const model::StageSpec &s = a.schedule[i], &t = b.schedule[i];
-    if (s.solver != t.solver || s.rounds != t.rounds || s.iterations != t.iterations ||
-        s.points != t.points || !SameBits(s.time_power, t.time_power))
-      return false;
-  }
+  if (!fuzz::SameSchedule(a.schedule, b.schedule)) return false;
   return SameHeader(a.system, a.constants, a.window, a.domain, a.network, b.system, b.constants,
                     b.window, b.domain, b.network) &&
          a.seed == b.seed && a.threads == b.threads;

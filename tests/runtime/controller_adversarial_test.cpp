@@ -27,39 +27,18 @@
 #include "hion/receding_controller.h"
 #include "hion/systems/van_der_pol.h"
 #include "hion/tmano_planner.h"
+#include "counting_planner.h"
+#include "shipped_vdp.h"
 
 namespace hion {
 namespace {
 
 // ---- planners -----------------------------------------------------------------------------
 
-/// A Planner that counts its Plan evaluations (in *count) and forwards everything else.
-template <class P>
-struct CountingPlanner {
-  using Scalar = typename P::Scalar;
-  static constexpr int kStates = P::kStates, kControls = P::kControls, kReferenced = P::kReferenced;
-  P planner;
-  long* count;
-  Scalar Horizon() const { return planner.Horizon(); }
-  void Plan(Scalar t_hat, const std::array<Scalar, kStates>& x_o,
-            const std::array<Scalar, kReferenced>& x_r, std::array<Scalar, kStates>* x_h,
-            std::array<Scalar, kControls>* u_h) const {
-    ++*count;
-    planner.Plan(t_hat, x_o, x_r, x_h, u_h);
-  }
-  const auto& TrainingMin() const { return planner.TrainingMin(); }
-  const auto& TrainingMax() const { return planner.TrainingMax(); }
-  const auto& ReferenceMin() const { return planner.ReferenceMin(); }
-  const auto& ReferenceMax() const { return planner.ReferenceMax(); }
-};
+using testing::CountingPlanner;  // counts Plan evaluations (counting_planner.h)
 
 /// weights/vdp-compare.json as the host loads it, once per process.
-struct Shipped {
-  using Setup = model::Setup<VanDerPol>;
-  model::WeightsFile weights;
-  Setup setup;
-  std::vector<double> params;
-  std::vector<float> params_float;
+struct Shipped : testing::ShippedVdp {
   static const Shipped& Get() {
     static const Shipped shipped;
     return shipped;
@@ -68,13 +47,7 @@ struct Shipped {
  private:
   Shipped() {
     std::string error;
-    const bool loaded =
-        model::LoadWeightsFile(std::string(HION_WEIGHTS_DIR) + "/vdp-compare.json", &weights, &error);
-    EXPECT_TRUE(loaded) << error;
-    EXPECT_TRUE(setup.Build(weights.problem, weights.state_network, weights.costate_network, &error))
-        << error;
-    params = model::FlatParams(weights);
-    params_float.assign(params.begin(), params.end());
+    EXPECT_TRUE(Load(std::string(HION_WEIGHTS_DIR) + "/vdp-compare.json", &error)) << error;
   }
 };
 
