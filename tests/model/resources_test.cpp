@@ -16,6 +16,15 @@
 namespace hion::model {
 namespace {
 
+// AddressSanitizer reserves terabytes of address space for its shadow memory, so an address-
+// space limit makes its allocator fail: these tests are skipped under it (the rejected cases
+// that need a limit are skipped there too).
+#if defined(__SANITIZE_ADDRESS__)
+#define HION_SKIP_UNDER_ASAN() GTEST_SKIP() << "an address-space limit and ASan do not mix"
+#else
+#define HION_SKIP_UNDER_ASAN() (void)0
+#endif
+
 /// Runs `body` in a child whose address space is limited to `bytes`; its exit status.
 template <class Body>
 int InChildWithAddressSpace(rlim_t bytes, Body body) {
@@ -38,6 +47,7 @@ TEST(ResourcesTest, MoreThanPhysicalMemoryIsRefusedWithTheLimitNamed) {
 }
 
 TEST(ResourcesTest, TheAddressSpaceLimitIsTheLimit) {
+  HION_SKIP_UNDER_ASAN();
   const int status = InChildWithAddressSpace(rlim_t{512} << 20, [] {
     if (!(MemoryLimitBytes() <= 512.0 * (1 << 20))) return 1;
     std::string error;
@@ -54,6 +64,7 @@ TEST(ResourcesTest, TheAddressSpaceLimitIsTheLimit) {
 // under a 256 MB address space ParseJsonText refuses it with a message before parsing; the
 // same process parses a small document fine.
 TEST(ResourcesTest, ADocumentWhoseTreeWouldNotFitIsRefusedBeforeParsing) {
+  HION_SKIP_UNDER_ASAN();
   std::string many_objects = "[";
   for (int i = 0; i < 4'000'000; ++i) many_objects += i ? ",{}" : "{}";
   many_objects += "]";
