@@ -109,12 +109,14 @@ int Main(int argc, char** argv) {
   if (!TrainPinc(config, progress, a.held_out, &weights, &error)) return tool.Fail(error);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!SavePincWeightsFile(a.out_path, weights, &error))  // the training is done: keep it
-    return tool.Fail(error + "; " + hion::cli::SaveElsewhere(
-                                        "hion-train-pinc", a.out_path,
-                                        [&](const std::string& path, std::string* e) {
-                                          return SavePincWeightsFile(path, weights, e);
-                                        }));
+  if (!SavePincWeightsFile(a.out_path, weights, &error)) {  // the training is done: keep it
+    std::string kept;
+    hion::cli::SaveElsewhere(
+        "hion-train-pinc", a.out_path,
+        [&](const std::string& path, std::string* e) { return SavePincWeightsFile(path, weights, e); },
+        &kept);
+    return tool.Fail(error + "; " + kept);
+  }
   if (!a.quiet) PrintSummary(weights, seconds, a.out_path);
   return 0;
 }

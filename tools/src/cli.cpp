@@ -517,8 +517,9 @@ std::string OverwriteMessage(const std::string& flag, const std::string& output,
   return flag + " " + output + " would overwrite " + input.what + " " + input.path;
 }
 
-std::string SaveElsewhere(const std::string& tool, const std::string& output,
-                          const std::function<bool(const std::string&, std::string*)>& save) {
+bool SaveElsewhere(const std::string& tool, const std::string& output,
+                   const std::function<bool(const std::string&, std::string*)>& save,
+                   std::string* sentence) {
   const std::size_t slash = output.find_last_of('/');
   const std::string name = tool + "-" + std::to_string(::getpid()) + "-" +
                            (slash == std::string::npos ? output : output.substr(slash + 1));
@@ -532,12 +533,15 @@ std::string SaveElsewhere(const std::string& tool, const std::string& output,
     if (directory.back() != '/') directory += '/';
     const std::string path = directory + name;
     std::string error;
-    if (save(path, &error))
-      return "the result was saved to " + path + " instead: `mv " + path + " " + output +
-             "` puts it where it was asked for";
+    if (save(path, &error)) {
+      *sentence = "the result was saved to " + path + " instead: `mv " + path + " " + output +
+                  "` puts it where it was asked for";
+      return true;
+    }
     tried += (tried.empty() ? "" : "; ") + error;
   }
-  return "the result could not be saved anywhere either (" + tried + ")";
+  *sentence = "the result could not be saved anywhere either (" + tried + ")";
+  return false;
 }
 
 bool CheckOutputs(const std::vector<std::string>& outputs,

@@ -182,12 +182,15 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
   }
   if (!hion::model::SaveWeightsFile(a.out_path, weights, &error)) {
     // The training is done: keep its result (the checkpoint stays too).
-    const std::string kept = hion::cli::SaveElsewhere(
-        "hion-train", a.out_path, [&](const std::string& path, std::string* e) {
+    std::string kept;
+    const bool saved = hion::cli::SaveElsewhere(
+        "hion-train", a.out_path,
+        [&](const std::string& path, std::string* e) {
           return hion::model::SaveWeightsFile(path, weights, e);
-        });
+        },
+        &kept);
     return tool.Fail(error + "; " + kept +
-                     (log.written && kept.find("saved to") == std::string::npos
+                     (log.written && !saved
                           ? "; the checkpoint " + a.checkpoint_path +
                                 " of the last round is intact: --resume it to redo only what followed"
                           : std::string()));

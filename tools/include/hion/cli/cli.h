@@ -234,9 +234,10 @@ bool CheckOutputs(const std::vector<std::string>& outputs,
 /// When the finished result of a long run cannot be written to `output` (a disk that filled
 /// up, a directory removed or made read-only during the run), saves it with `save` where it can
 /// go — $TMPDIR, /tmp, the current directory — under "TOOL-PID-NAME", a name no other run uses,
-/// and returns the sentence for the error message: where it is and the `mv` that puts it in
-/// place, or, if it could be saved nowhere, what each place said.
-std::string SaveElsewhere(const std::string& tool, const std::string& output,
-                          const std::function<bool(const std::string&, std::string*)>& save);
+/// and says in `*sentence`, for the error message, where it is and the `mv` that puts it in
+/// place, or, if it could be saved nowhere (false), what each place said.
+bool SaveElsewhere(const std::string& tool, const std::string& output,
+                   const std::function<bool(const std::string&, std::string*)>& save,
+                   std::string* sentence);
 
 }  // namespace hion::cli
