@@ -82,6 +82,9 @@ target_link_libraries(inference_bench PRIVATE hion_bench_support hion_bench_gene
 add_executable(hion-eval-loop EXCLUDE_FROM_ALL eval_loop.cpp)
 target_link_libraries(hion-eval-loop PRIVATE hion_bench_support hion_bench_generated)
 
+add_executable(hion-normal-equations EXCLUDE_FROM_ALL normal_equations.cpp)
+target_link_libraries(hion-normal-equations PRIVATE hion::trainer)
+
 add_executable(hion-lm-iteration EXCLUDE_FROM_ALL lm_iteration.cpp)
 target_link_libraries(hion-lm-iteration PRIVATE hion_bench_support)
 
@@ -91,7 +94,7 @@ target_link_libraries(hion-reader-limits PRIVATE hion::experiments hion::trainer
 
 add_custom_target(hion_bench)
 add_dependencies(hion_bench jacobian_bench hion-flop-count hion-flop-count-cortex-m inference_bench hion-eval-loop
-                 hion-lm-iteration hion-reader-limits)
+                 hion-lm-iteration hion-normal-equations hion-reader-limits)
 
 # Cortex-M benchmark: bench/cortex-m is a cross project (bench/cortex-m/run.sh builds and runs
 # it); its host side adds nothing unless -DHION_BENCH_CORTEX_M_TESTS=ON (bench/README.md).

@@ -186,15 +186,42 @@ def lm_table(out):
     if not runs:
         return None
     lines = ["## Training: seconds per Levenberg–Marquardt iteration", "",
-             "One LM stage of `hion::train::Train` (vdp-compare's problem, dense normal Cholesky, "
-             f"{runs[0]['threads']} threads) from fresh weights (`hion-lm-iteration`); wall time of the "
-             "whole call over the iterations, and Ceres' split: Jacobian & residual evaluation, "
-             "linear solver (forming and factoring JᵀJ).", "",
-             "| width | points | weights | s / iteration | Jacobian s / it. | linear solver s / it. |",
-             "|---|---|---|---|---|---|"]
+             "One LM stage of `hion::train::Train` (vdp-compare's problem, "
+             f"{runs[0]['threads']} threads) from fresh weights (`hion-lm-iteration`), by each "
+             "solver: `lm` (Ceres, dense normal Cholesky in Eigen), `lm_blas` (the trainer's own, "
+             "normal equations on OpenBLAS), `lm_blas:mixed` (its single-precision normal "
+             "equations). Wall time of the whole call over the iterations, and the solver's split: "
+             "residual & Jacobian evaluation, linear solver (forming and factoring JᵀJ, solves). "
+             "× lm: the `lm` row's time per iteration over this row's.", "",
+             "| solver | width | points | weights | s / iteration | Jacobian s / it. | "
+             "linear solver s / it. | × lm |",
+             "|---|---|---|---|---|---|---|---|"]
+    ceres = {(r['width'], r['points']): r['seconds_per_iteration'] for r in runs
+             if r.get('solver', 'lm') == 'lm'}
     for r in runs:
-        lines.append(f"| {r['width']} | {r['points']} | {r['params']} | {r['seconds_per_iteration']:.3g} | "
-                     f"{r['jacobian_seconds_per_iteration']:.3g} | {r['linear_solver_seconds_per_iteration']:.3g} |")
+        base = ceres.get((r['width'], r['points']))
+        ratio = f"{base / r['seconds_per_iteration']:.2f}" if base else "—"
+        lines.append(f"| {r.get('solver', 'lm')} | {r['width']} | {r['points']} | {r['params']} | "
+                     f"{r['seconds_per_iteration']:.3g} | {r['jacobian_seconds_per_iteration']:.3g} | "
+                     f"{r['linear_solver_seconds_per_iteration']:.3g} | {ratio} |")
+    normal = os.path.join(out, "normal.jsonl")
+    if os.path.exists(normal):
+        with open(normal) as f:
+            rows = [json.loads(l) for l in f if l.strip()]
+        lines += ["", "### The normal equations alone", "",
+                  "`hion-normal-equations`: JᵀJ of a random row-major J (residuals × weights) and "
+                  "its Cholesky, median of 3: `eigen` as Ceres runs it (Eigen `rankUpdate` and "
+                  "`LLT`, one thread), `blas64`/`blas32` the trainer's (OpenBLAS over column panels "
+                  "on the given threads; Cholesky on one; blas32 includes casting J to float). "
+                  "GFLOP/s of the product counted as residuals × weights².", "",
+                  "| candidate | threads | residuals | weights | JᵀJ (s) | GFLOP/s | Cholesky (s) | "
+                  "max rel. diff. |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for r in rows:
+            diff = f"{r['max_rel_diff']:.2g}" if 'max_rel_diff' in r else "—"
+            lines.append(f"| {r['candidate']} | {r['threads']} | {r['residuals']} | {r['params']} | "
+                         f"{r['product_s']:.3g} | {r['product_gflops']:.3g} | {r['cholesky_s']:.3g} | "
+                         f"{diff} |")
     return "\n".join(lines) + "\n"
 
 

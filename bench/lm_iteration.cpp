@@ -4,15 +4,18 @@
 //
 //   hion-lm-iteration [--config FILE] [--widths 16,20,32,48] [--points 250,500,1000,2000]
 //                     [--width-points 1000] [--points-width 20] [--iterations 3] [--threads N]
+//                     [--solvers lm,lm_blas,lm_blas:mixed]
 //
-// Runs one LM stage (one round, --iterations iterations, uniform t̂) of FILE's problem (default
+// Runs one LM stage (one round, --iterations iterations, uniform t̂) with each of --solvers
+// (Ceres' "lm"; the trainer's own "lm_blas", ":mixed" for its mixed precision) of FILE's problem (default
 // weights/vdp-compare.config.json) from fresh initial weights, for every width in --widths at
 // --width-points points, and for every point count in --points at width --points-width (both
 // generators get the width; depth and blocks stay the config's). Prints one JSON object per
-// line: width, points, params, iterations, seconds per iteration (wall, whole Train() call
-// divided by the iterations), and Ceres' own split per iteration (Jacobian & residual
-// evaluation, linear solver = forming and factoring JᵀJ, minimizer total).
-// HION_DENSE_LIBRARY=lapack is honoured as by hion-train.
+// line: solver, width, points, params, iterations, seconds per iteration (wall, whole Train()
+// call divided by the iterations), and the solver's own split per iteration (Jacobian &
+// residual evaluation, linear solver = forming and factoring JᵀJ and the solves, solver
+// total), and how many trial steps were accepted. HION_DENSE_LIBRARY=lapack is honoured as by
+// hion-train (Ceres' LAPACK Cholesky for "lm").
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -42,20 +45,6 @@ std::vector<int> ParseList(const std::string& s) {
   return v;
 }
 
-// The number after `label` on its line of a Ceres FullReport (first match), or -1.
-double ReportValue(const std::string& report, const std::string& label) {
-  std::istringstream in(report);
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto pos = line.find(label);
-    if (pos == std::string::npos) continue;
-    std::istringstream rest(line.substr(pos + label.size()));
-    double v = -1;
-    if (rest >> v) return v;
-  }
-  return -1;
-}
-
 std::string DefaultConfig() {
   std::string w = HION_BENCH_VDP_COMPARE_WEIGHTS;  // .../weights/vdp-compare.json
   return w.substr(0, w.size() - 5) + ".config.json";
@@ -67,6 +56,7 @@ int main(int argc, char** argv) {
   std::string config_path = DefaultConfig();
   std::vector<int> widths = {16, 20, 32, 48}, point_counts = {250, 500, 1000, 2000};
   int width_points = 1000, points_width = 20, iterations = 3, threads = 0;
+  std::vector<std::string> solvers = {"lm", "lm_blas", "lm_blas:mixed"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
@@ -77,7 +67,19 @@ int main(int argc, char** argv) {
     else if (a == "--points-width" && has) points_width = std::atoi(argv[++i]);
     else if (a == "--iterations" && has) iterations = std::atoi(argv[++i]);
     else if (a == "--threads" && has) threads = std::atoi(argv[++i]);
-    else {
+    else if (a == "--solvers" && has) {
+      solvers.clear();
+      std::stringstream in(argv[++i]);
+      std::string item;
+      while (std::getline(in, item, ',')) {
+        if (item != "lm" && item != "lm_blas" && item != "lm_blas:mixed") {
+          std::fprintf(stderr, "hion-lm-iteration: unknown solver '%s' (known: lm, lm_blas, "
+                               "lm_blas:mixed)\n", item.c_str());
+          return 2;
+        }
+        solvers.push_back(item);
+      }
+    } else {
       std::fprintf(stderr, "hion-lm-iteration: unknown argument '%s' (see the file comment)\n", a.c_str());
       return 2;
     }
@@ -100,11 +102,14 @@ int main(int argc, char** argv) {
     if (!(p == width_points && std::find(widths.begin(), widths.end(), points_width) != widths.end()))
       runs.emplace_back(points_width, p);
 
-  for (const auto& [width, points] : runs) {
+  for (const auto& [width, points] : runs)
+  for (const std::string& solver : solvers) {
     hion::model::TrainingConfig config = base;
     config.state_network.width = config.costate_network.width = width;
     hion::model::StageSpec stage;
-    stage.solver = hion::model::StageSpec::Solver::kLevenbergMarquardt;
+    stage.solver = solver == "lm" ? hion::model::StageSpec::Solver::kLevenbergMarquardt
+                                  : hion::model::StageSpec::Solver::kLevenbergMarquardtBlas;
+    if (solver == "lm_blas:mixed") stage.precision = hion::model::StageSpec::Precision::kMixed;
     stage.rounds = 1;
     stage.iterations = iterations;
     stage.points = points;
@@ -115,9 +120,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     const int params = static_cast<int>(state.params.size());
-    std::string report;
+    hion::train::SolveReport report;
     hion::train::TrainingObserver observer;
-    observer.on_solve_report = [&](const std::string& r) { report = r; };
+    observer.on_solve = [&](const hion::train::SolveReport& r) { report = r; };
     hion::model::WeightsFile out;
     const auto start = std::chrono::steady_clock::now();
     if (!hion::train::Train(config, state, "", observer, &out, &error)) {
@@ -127,13 +132,14 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double done = out.provenance.iterations > 0 ? out.provenance.iterations : iterations;
     std::ostringstream line;
-    line << "{\"width\": " << width << ", \"points\": " << points << ", \"params\": " << params
+    line << "{\"solver\": \"" << solver << "\", \"width\": " << width << ", \"points\": " << points << ", \"params\": " << params
          << ", \"threads\": " << config.threads << ", \"iterations\": " << out.provenance.iterations
          << ", \"seconds_per_iteration\": " << wall / done
          << ", \"jacobian_seconds_per_iteration\": "
-         << ReportValue(report, "Jacobian & residual evaluation") / done
-         << ", \"linear_solver_seconds_per_iteration\": " << ReportValue(report, "Linear solver") / done
-         << ", \"minimizer_seconds_per_iteration\": " << ReportValue(report, "Minimizer") / done
+         << report.jacobian_seconds / done
+         << ", \"linear_solver_seconds_per_iteration\": " << report.linear_solver_seconds / done
+         << ", \"solver_seconds_per_iteration\": " << report.total_seconds / done
+         << ", \"accepted\": " << report.accepted
          << ", \"wall_seconds\": " << wall << "}";
     std::cout << line.str() << std::endl;
   }

@@ -122,6 +122,9 @@ if has lm; then
   echo "run.sh: LM iterations (widths $widths at 1000 points; points $points at width 20)" >&2
   "$build/bench/hion-lm-iteration" --widths "$widths" --points "$points" \
     --iterations "$lm_iterations" | tee "$out/lm.jsonl" >&2
+  echo "run.sh: the normal equations alone (2413 weights)" >&2
+  "$build/bench/hion-normal-equations" --params 2413 --residuals 5000,15000 \
+    | tee "$out/normal.jsonl" >&2
 fi
 if has comparison; then
   echo "run.sh: comparison scenario, $duration s simulated" >&2

@@ -131,6 +131,9 @@ inline void CheckConfig(const model::TrainingConfig& config) {
     HION_FUZZ_CHECK(s.iterations >= 1 && s.iterations <= model::kMaxIterations, "iterations");
     HION_FUZZ_CHECK(s.points >= 1 && s.points <= model::kMaxPoints, "points");
     HION_FUZZ_CHECK(s.time_power >= 1 && s.time_power <= 10, "time_power");
+    HION_FUZZ_CHECK(s.precision == model::StageSpec::Precision::kDouble ||
+                        s.solver == model::StageSpec::Solver::kLevenbergMarquardtBlas,
+                    "precision");
   }
   HION_FUZZ_CHECK(config.threads >= 1 && config.threads <= model::kMaxThreads, "threads");
   HION_FUZZ_CHECK(Finite(config.checkpoint_seconds) && config.checkpoint_seconds > 0,
@@ -212,7 +215,8 @@ inline bool SameSchedule(const std::vector<model::StageSpec>& a,
   for (std::size_t i = 0; i < a.size(); ++i) {
     const model::StageSpec &s = a[i], &t = b[i];
     if (s.solver != t.solver || s.rounds != t.rounds || s.iterations != t.iterations ||
-        s.points != t.points || !SameBits(s.time_power, t.time_power))
+        s.points != t.points || !SameBits(s.time_power, t.time_power) ||
+        s.precision != t.precision)
       return false;
   }
   return true;
@@ -351,13 +355,15 @@ inline bool CheckJsonText(const std::string& text, Json* document) {
   return true;
 }
 
-// The writer leaves a stage's time_power out when it is 1 (files from before the field keep their
-// bytes); everything else it writes.
+// The writer leaves a stage's time_power out when it is 1 and its precision when "double" (files
+// from before the fields keep their bytes); everything else it writes.
 inline bool WriterOmits(const std::string& path, const Json& value) {
-  const std::string suffix = ".time_power";
-  return path.size() > suffix.size() &&
-         path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0 &&
-         value.is_number() && value.get<double>() == 1.0;
+  auto ends_with = [&](const std::string& suffix) {
+    return path.size() > suffix.size() &&
+           path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  return (ends_with(".time_power") && value.is_number() && value.get<double>() == 1.0) ||
+         (ends_with(".precision") && value == "double");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Installs Hion's build and test dependencies from Debian's archive.
 #
-#   scripts/install-deps.sh            core: compiler, CMake, Eigen, Ceres, nlohmann-json, GoogleTest
+#   scripts/install-deps.sh            core: compiler, CMake, Eigen, Ceres, OpenBLAS, nlohmann-json, GoogleTest
 #   scripts/install-deps.sh --cross    also the Cortex-M cross toolchain and QEMU
 #
 # Packages already present are skipped; nothing is installed when all are. Runs as root (no sudo
 # needed) or through sudo when it is available.
 set -euo pipefail
 
-core=(g++ clang cmake ninja-build pkg-config libeigen3-dev libceres-dev nlohmann-json3-dev
+core=(g++ clang cmake ninja-build pkg-config libeigen3-dev libceres-dev libopenblas-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3)
 cross=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm)
 

@@ -185,10 +185,7 @@ PincTrainingConfig ReadConfig(const Json& top, const std::string& path) {
     const std::string p = ElementPath(sp, i);
     const Json& st = Object(s[i], p, {"solver", "rounds", "iterations", "points"});
     model::StageSpec stage;
-    const std::string solver = model::ReadString(Required(st, p, "solver"), FieldPath(p, "solver"));
-    if (solver == "lbfgs") stage.solver = model::StageSpec::Solver::kLbfgs;
-    else if (solver == "lm") stage.solver = model::StageSpec::Solver::kLevenbergMarquardt;
-    else Fail(FieldPath(p, "solver"), "unknown solver \"" + solver + "\" (known: lbfgs, lm)");
+    stage.solver = model::ReadSolver(Required(st, p, "solver"), FieldPath(p, "solver"));
     stage.rounds = static_cast<int>(
         model::ReadInteger(Required(st, p, "rounds"), FieldPath(p, "rounds"), 1, model::kMaxRounds));
     stage.iterations = static_cast<int>(model::ReadInteger(Required(st, p, "iterations"),
@@ -213,7 +210,7 @@ Json ConfigToJson(const PincTrainingConfig& c, bool top_level) {
   }
   j["schedule"] = Json::array();
   for (const auto& s : c.schedule)
-    j["schedule"].push_back({{"solver", s.solver == model::StageSpec::Solver::kLbfgs ? "lbfgs" : "lm"},
+    j["schedule"].push_back({{"solver", model::SolverName(s.solver)},
                              {"rounds", s.rounds},
                              {"iterations", s.iterations},
                              {"points", s.points}});

@@ -90,26 +90,9 @@ bool TrainSystem(const System& system, const PincTrainingConfig& config,
   // Before any allocation for it: the weights must fit the readers' cap, and each stage's dense
   // Jacobian (N residuals a point) and, for LM, its normal matrix the memory there is.
   const double params = network.num_params();
-  const std::string count = std::to_string(network.num_params());
-  if (params * model::kWeightsBytesPerParam > double(model::kMaxWeightsBytes)) {
-    *error = "network: " + count + " parameters would make a weights file of about " +
-             model::MemoryText(params * model::kWeightsBytesPerParam) + ", more than the " +
-             std::to_string(model::kMaxWeightsBytes >> 20) + " MiB a weights file may be";
+  if (!model::CheckWeightsFileSize(params, "network", error)) return false;
+  if (!train::CheckScheduleMemory(config.schedule, N, params, sizeof(PincSample<N, M>), error))
     return false;
-  }
-  for (std::size_t i = 0; i < config.schedule.size(); ++i) {
-    const model::StageSpec& stage = config.schedule[i];
-    const bool lm = stage.solver == model::StageSpec::Solver::kLevenbergMarquardt;
-    const double bytes = 8.0 * double(stage.points) * N * params + (lm ? 8.0 * params * params : 0.0) +
-                         double(stage.points) * sizeof(PincSample<N, M>) + 8.0 * 16 * params;
-    if (!model::CheckMemory(bytes, "schedule[" + std::to_string(i) + "] (" + count +
-                                       " parameters; a " + std::to_string(stage.points) +
-                                       "-point Jacobian" +
-                                       (lm ? " and the " + count + "^2 normal matrix of "
-                                             "Levenberg-Marquardt)" : ")"),
-                            error))
-      return false;
-  }
   train::TrainingState state;  // Ceres' default initial trust-region radius, 1e4
   state.params.assign(static_cast<std::size_t>(network.num_params()), 0.0);
   InitializeUniform(network.net(), model::SplitMix64(config.seed), state.params.data());

@@ -1,6 +1,8 @@
 // Hion model — reading and writing training configs and weights files (docs/formats.md).
 #include "hion/model/formats.h"
 
+#include "hion/model/resources.h"
+
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
@@ -15,6 +17,7 @@
 #include "hion/model/files.h"
 #include "hion/model/json_reader.h"
 #include "hion/model/json_text.h"
+#include "hion/model/resources.h"
 #include "hion/model/systems.h"
 
 namespace hion::model {
@@ -403,18 +406,20 @@ void ReadNamedNonNegatives(const Json& j, const std::string& path,
 }
 
 StageSpec ReadStage(const Json& j, const std::string& path) {
-  const ObjectReader fields(j, path, {"solver", "rounds", "iterations", "points", "time_power"});
+  const ObjectReader fields(j, path,
+                            {"solver", "rounds", "iterations", "points", "time_power", "precision"});
   fields.RejectUnknownFields();
   StageSpec stage;
-  const std::string solver = ReadString(fields.Required("solver", "expected \"lbfgs\" or \"lm\""),
-                                        fields.PathOf("solver"));
-  if (solver == "lbfgs") {
-    stage.solver = StageSpec::Solver::kLbfgs;
-  } else if (solver == "lm") {
-    stage.solver = StageSpec::Solver::kLevenbergMarquardt;
-  } else {
-    Fail(fields.PathOf("solver"),
-         "unknown solver " + Describe(Json(solver)) + " (known: lbfgs, lm)");
+  stage.solver = ReadSolver(fields.Required("solver", "expected \"lbfgs\", \"lm\" or \"lm_blas\""),
+                            fields.PathOf("solver"));
+  if (const Json* v = fields.Find("precision")) {
+    if (stage.solver != StageSpec::Solver::kLevenbergMarquardtBlas)
+      Fail(fields.PathOf("precision"), "only the solver \"lm_blas\" takes a precision");
+    const std::string precision = ReadString(*v, fields.PathOf("precision"));
+    if (precision == "double") stage.precision = StageSpec::Precision::kDouble;
+    else if (precision == "mixed") stage.precision = StageSpec::Precision::kMixed;
+    else Fail(fields.PathOf("precision"),
+              "unknown precision " + Describe(*v) + " (known: double, mixed)");
   }
   const auto read = [&](const char* name, int max, int* value) {
     if (const Json* v = fields.Find(name)) *value = ReadInt(*v, fields.PathOf(name), 1, max);
@@ -518,12 +523,13 @@ Json ArchitectureToJson(const NetworkSpec& network) {
 }
 
 Json StageToJson(const StageSpec& stage) {
-  Json j = {{"solver", stage.solver == StageSpec::Solver::kLbfgs ? "lbfgs" : "lm"},
+  Json j = {{"solver", SolverName(stage.solver)},
             {"rounds", stage.rounds},
             {"iterations", stage.iterations},
             {"points", stage.points}};
   // Written only when set, so files from configs without it keep their bytes.
   if (stage.time_power != 1.0) j["time_power"] = stage.time_power;
+  if (stage.precision != StageSpec::Precision::kDouble) j["precision"] = "mixed";
   return j;
 }
 
@@ -654,6 +660,32 @@ bool SaveFile(const std::string& path, const Spec& spec, std::string* error, Par
 }
 
 }  // namespace
+
+bool CheckWeightsFileSize(double params, const std::string& networks, std::string* error) {
+  if (params * kWeightsBytesPerParam <= double(kMaxWeightsBytes)) return true;
+  *error = networks + ": " + std::to_string(static_cast<long long>(params)) +
+           " parameters would make a weights file of about " +
+           MemoryText(params * kWeightsBytesPerParam) + ", more than the " +
+           std::to_string(kMaxWeightsBytes >> 20) + " MiB a weights file may be";
+  return false;
+}
+
+const char* SolverName(StageSpec::Solver solver) {
+  switch (solver) {
+    case StageSpec::Solver::kLbfgs: return "lbfgs";
+    case StageSpec::Solver::kLevenbergMarquardt: return "lm";
+    case StageSpec::Solver::kLevenbergMarquardtBlas: return "lm_blas";
+  }
+  return "?";
+}
+
+StageSpec::Solver ReadSolver(const Json& value, const std::string& path) {
+  const std::string solver = ReadString(value, path);
+  for (StageSpec::Solver s : {StageSpec::Solver::kLbfgs, StageSpec::Solver::kLevenbergMarquardt,
+                              StageSpec::Solver::kLevenbergMarquardtBlas})
+    if (solver == SolverName(s)) return s;
+  Fail(path, "unknown solver " + Describe(value) + " (known: lbfgs, lm, lm_blas)");
+}
 
 void CheckScheduleLength(const std::vector<StageSpec>& schedule, const std::string& path) {
   long long total = 0;  // each term < 2^47, and the sum is checked after each one

@@ -47,6 +47,13 @@ TEST(JsonIoRoundTrip, ConfigIsExactAndReserialisesToTheSameBytes) {
   config.seed = std::numeric_limits<std::uint64_t>::max();
   config.threads = 3;
   config.checkpoint_seconds = 0.1;
+  StageSpec blas_mixed;
+  blas_mixed.solver = StageSpec::Solver::kLevenbergMarquardtBlas;
+  blas_mixed.precision = StageSpec::Precision::kMixed;
+  StageSpec blas_double = blas_mixed;
+  blas_double.precision = StageSpec::Precision::kDouble;
+  config.schedule.push_back(blas_mixed);
+  config.schedule.push_back(blas_double);
 
   const std::string text = Format(TrainingConfigToJson(config));
   TrainingConfig read;
@@ -475,7 +482,26 @@ TEST(JsonIoRejectsConfig, BadSchedule) {
   EXPECT_EQ(ConfigError(With(ConfigJson(), "/schedule", Json::array())),
             "schedule: expected at least one stage; found none");
   EXPECT_EQ(ConfigError(With(ConfigJson(), "/schedule/0/solver", "bfgs")),
-            "schedule[0].solver: unknown solver \"bfgs\" (known: lbfgs, lm)");
+            "schedule[0].solver: unknown solver \"bfgs\" (known: lbfgs, lm, lm_blas)");
+  EXPECT_EQ(ConfigError(With(With(ConfigJson(), "/schedule/0/solver", "lm"), "/schedule/0/precision",
+                             "mixed")),
+            "schedule[0].precision: only the solver \"lm_blas\" takes a precision");
+  EXPECT_EQ(ConfigError(With(With(ConfigJson(), "/schedule/0/solver", "lm_blas"),
+                             "/schedule/0/precision", "half")),
+            "schedule[0].precision: unknown precision \"half\" (known: double, mixed)");
+}
+
+// "precision" is written only where it is not the default, so files of configs without it
+// keep their bytes; "lm_blas" with "double" reads back as written.
+TEST(JsonIoRoundTrip, PrecisionIsWrittenOnlyWhenMixed) {
+  TrainingConfig config = Config(ConfigJson());
+  config.schedule.resize(1);
+  config.schedule[0].solver = StageSpec::Solver::kLevenbergMarquardtBlas;
+  const std::string plain = Format(TrainingConfigToJson(config));
+  EXPECT_THAT(plain, HasSubstr("\"lm_blas\""));
+  EXPECT_EQ(plain.find("precision"), std::string::npos);
+  config.schedule[0].precision = StageSpec::Precision::kMixed;
+  EXPECT_THAT(Format(TrainingConfigToJson(config)), HasSubstr("\"precision\": \"mixed\""));
 }
 
 TEST(JsonIoRejectsConfig, ThreadsOutOfRange) {

@@ -222,6 +222,7 @@ inline void ExpectSameConfig(const TrainingConfig& a, const TrainingConfig& b) {
     EXPECT_EQ(a.schedule[i].iterations, b.schedule[i].iterations) << i;
     EXPECT_EQ(a.schedule[i].points, b.schedule[i].points) << i;
     EXPECT_EQ(Bits(a.schedule[i].time_power), Bits(b.schedule[i].time_power)) << i;
+    EXPECT_EQ(a.schedule[i].precision, b.schedule[i].precision) << i;
   }
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.threads, b.threads);

@@ -358,7 +358,13 @@ rejected_case(hion-train.too-large-for-this-machine MAKE c.json FROM good.config
 rejected_case(hion-train.empty-schedule MAKE c.json FROM good.config.json SET schedule=[] RUN "${tr}"
   EXPECT "${trerr}schedule: expected at least one stage; found none")
 rejected_case(hion-train.unknown-solver MAKE c.json FROM good.config.json SET [[schedule.0.solver="adam"]]
-  RUN "${tr}" EXPECT "${trerr}schedule\\[0\\]\\.solver: unknown solver \"adam\" \\(known: lbfgs, lm\\)")
+  RUN "${tr}" EXPECT "${trerr}schedule\\[0\\]\\.solver: unknown solver \"adam\" \\(known: lbfgs, lm, lm_blas\\)")
+rejected_case(hion-train.precision-without-lm-blas MAKE c.json FROM good.config.json
+  SET [[schedule.0.precision="mixed"]] RUN "${tr}"
+  EXPECT "${trerr}schedule\\[0\\]\\.precision: only the solver \"lm_blas\" takes a precision")
+rejected_case(hion-train.unknown-precision MAKE c.json FROM good.config.json
+  SET [[schedule.0.solver="lm_blas"]] [[schedule.0.precision="half"]] RUN "${tr}"
+  EXPECT "${trerr}schedule\\[0\\]\\.precision: unknown precision \"half\" \\(known: double, mixed\\)")
 rejected_case(hion-train.zero-points MAKE c.json FROM good.config.json SET schedule.0.points=0
   RUN "${tr}" EXPECT "${trerr}schedule\\[0\\]\\.points: expected an integer in \\[1, 10000000\\]; found 0")
 rejected_case(hion-train.absurd-iterations MAKE c.json FROM good.config.json

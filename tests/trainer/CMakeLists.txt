@@ -4,6 +4,7 @@ set_property(DIRECTORY PROPERTY LABELS trainer)  # ctest -L trainer (tests/READM
 hion_add_test(pmp_cost_test hion::trainer)
 hion_add_test(trainer_test hion::trainer)
 hion_add_test(schedule_test hion::trainer)
+hion_add_test(levenberg_marquardt_test hion::trainer)
 hion_add_test(evaluation_test hion::trainer)
 hion_add_test(pmp_residuals_test hion::trainer)
 hion_add_test(optimality_test hion::trainer)

@@ -70,9 +70,7 @@ ScheduleRun RunFrom(TrainingState* state, int poisoned_stage = -1, int poisoned_
     ++run.iterations_reported;
     EXPECT_EQ(it.params, state->params.data());
   };
-  hooks.on_solve = [&](const ceres::Solver::Summary& s) {
-    run.last_radius.push_back(s.iterations.empty() ? 0.0 : s.iterations.back().trust_region_radius);
-  };
+  hooks.on_solve = [&](const SolveReport& s) { run.last_radius.push_back(s.radius); };
   hooks.on_round_done = [&](const ScheduleIteration& end, const TrainingState&) {
     run.rounds_done.emplace_back(end.stage, end.round);
     run.iterations_done += end.iteration;
@@ -152,7 +150,7 @@ TEST(Schedule, DivergenceRestoresTheRoundsStartAndSaysWhere) {
   EXPECT_EQ(run.divergence.stage, 1);
   EXPECT_EQ(run.divergence.round, 1);
   EXPECT_FALSE(run.divergence.what.empty());
-  EXPECT_FALSE(run.divergence.ceres_message.empty());
+  EXPECT_FALSE(run.divergence.solver_message.empty());
   // The state is the checkpoint after round (1, 0): the weights, position and counts it had.
   const TrainingState& before = reference.checkpoints[2];
   EXPECT_TRUE(SameBits(state.params, before.params));

@@ -116,6 +116,35 @@ TEST(TrainerTest, OneThreadGivesTheSameBytesAsTwo) {
   EXPECT_EQ(one.weights.costate_params, two.weights.costate_params);
 }
 
+// The trainer's own LM ("lm_blas", both precisions) at the shipped width, where OpenBLAS runs
+// its product on both threads: one and two threads give the same weights, a run resumed from a
+// checkpoint between its rounds the same bytes, and the loss falls.
+TEST(TrainerTest, LmBlasIsDeterministicOnOneAndTwoThreadsAndResumes) {
+  model::TrainingConfig config = TinyConfig();
+  config.state_network = {20, 2, 1};
+  config.costate_network = {20, 2, 1};
+  model::StageSpec exact{model::StageSpec::Solver::kLevenbergMarquardtBlas, 2, 4, 300};
+  model::StageSpec mixed = exact;
+  mixed.precision = model::StageSpec::Precision::kMixed;
+  config.schedule = {exact, mixed};
+  config.checkpoint_seconds = 1e-9;
+  TrainingState start;
+  std::string error;
+  ASSERT_TRUE(InitialParams(config, &start.params, &error)) << error;
+  ASSERT_GT(start.params.size(), 2000u);
+  const TrainingRun two = RunTraining(config, start);
+  EXPECT_LT(two.last_cost, two.first_cost / 5.0) << two.first_cost << " -> " << two.last_cost;
+  ASSERT_GE(two.checkpoints.size(), 3u);
+  const TrainingState& middle = two.checkpoints[1];  // before the first mixed round
+  ASSERT_EQ(middle.stage, 1);
+  ASSERT_EQ(middle.round, 0);
+  EXPECT_EQ(Bytes(RunTraining(config, middle).weights), Bytes(two.weights));
+  config.threads = 1;
+  const TrainingRun one = RunTraining(config, start);
+  EXPECT_EQ(one.weights.state_params, two.weights.state_params);
+  EXPECT_EQ(one.weights.costate_params, two.weights.costate_params);
+}
+
 TEST(TrainerTest, RejectsWeightsThatDoNotFitTheArchitecture) {
   model::TrainingConfig config = TinyConfig();
   TrainingState state;

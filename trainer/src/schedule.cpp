@@ -8,6 +8,8 @@
 #include <utility>
 
 #include "hion/finite.h"
+#include "hion/train/levenberg_marquardt.h"
+#include "hion/model/resources.h"
 
 namespace hion::train {
 namespace {
@@ -19,7 +21,8 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-int SolverIndex(Solver solver) { return solver == Solver::kLbfgs ? 0 : 1; }
+int SolverIndex(Solver solver) { return static_cast<int>(solver); }
+constexpr int kSolvers = 3;
 
 /// The ETA: the iterations still scheduled, each at its solver's measured seconds per iteration
 /// (an LM iteration costs ~20 L-BFGS ones), falling back to the overall rate.
@@ -35,8 +38,9 @@ class RemainingTime {
 
   /// Seconds left from iteration `iteration` of round `round` of stage `stage` on.
   double From(int stage, int round, int iteration) const {
-    const double overall_s = seconds_[0] + seconds_[1];
-    const long overall_n = iterations_[0] + iterations_[1];
+    double overall_s = 0.0;
+    long overall_n = 0;
+    for (int k = 0; k < kSolvers; ++k) overall_s += seconds_[k], overall_n += iterations_[k];
     double seconds = 0.0;
     for (int s = stage; s < static_cast<int>(schedule_.size()); ++s) {
       const model::StageSpec& spec = schedule_[s];
@@ -53,8 +57,8 @@ class RemainingTime {
 
  private:
   const std::vector<model::StageSpec>& schedule_;
-  double seconds_[2] = {0, 0};
-  long iterations_[2] = {0, 0};
+  double seconds_[kSolvers] = {0, 0, 0};
+  long iterations_[kSolvers] = {0, 0, 0};
 };
 
 /// Zero tolerances: a stage runs its iterations. LM starts from `radius`.
@@ -82,36 +86,36 @@ ceres::Solver::Options SolverOptions(const model::StageSpec& spec, int threads, 
   return options;
 }
 
-/// The one iteration callback: remembers LM's radius, times the solver, reports the iteration.
-class RoundCallback final : public ceres::IterationCallback {
+/// Every iteration of a round, from either solver: remembers LM's radius, times the solver,
+/// reports the iteration.
+class RoundObserver {
  public:
-  RoundCallback(int stage, int round, const model::StageSpec& spec, const TrainingState& state,
+  RoundObserver(int stage, int round, const model::StageSpec& spec, const TrainingState& state,
                 double seconds_before, Clock::time_point run_start, RemainingTime* remaining,
                 const ScheduleHooks& hooks)
       : stage_(stage), round_(round), spec_(spec), state_(state), seconds_before_(seconds_before),
         run_start_(run_start), remaining_(remaining), hooks_(hooks),
         radius_(state.trust_region_radius) {}
 
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
-    radius_ = it.trust_region_radius;
-    if (it.iteration > iterations_seen_) {  // fold this round's rate in as it goes
+  void Iteration(int iteration, double cost, double radius) {
+    radius_ = radius;
+    if (iteration > iterations_seen_) {  // fold this round's rate in as it goes
       const double seconds = SecondsSince(round_start_);
-      remaining_->Count(spec_.solver, it.iteration - iterations_seen_, seconds - seconds_counted_);
+      remaining_->Count(spec_.solver, iteration - iterations_seen_, seconds - seconds_counted_);
       seconds_counted_ = seconds;
-      iterations_seen_ = it.iteration;
+      iterations_seen_ = iteration;
     }
     if (hooks_.on_iteration) {
       ScheduleIteration i;
       i.stage = stage_;
       i.round = round_;
-      i.iteration = it.iteration;
-      i.cost = it.cost;
+      i.iteration = iteration;
+      i.cost = cost;
       i.params = state_.params.data();
       i.elapsed = seconds_before_ + SecondsSince(run_start_);
-      i.eta = remaining_->From(stage_, round_, it.iteration);
+      i.eta = remaining_->From(stage_, round_, iteration);
       hooks_.on_iteration(i);
     }
-    return ceres::SOLVER_CONTINUE;
   }
 
   /// The trust-region radius of the last iteration (the round's start value before any).
@@ -130,12 +134,69 @@ class RoundCallback final : public ceres::IterationCallback {
   double seconds_counted_ = 0.0;
 };
 
-/// Why a finished solve counts as diverged, or null when it does not.
-const char* DivergenceOf(const ceres::Solver::Summary& summary, const std::vector<double>& params) {
-  if (!AllFinite(params)) return "non-finite weights";
-  if (!std::isfinite(summary.final_cost)) return "non-finite cost";
-  if (summary.termination_type == ceres::FAILURE) return "the solver failed";
-  return nullptr;
+/// Ceres' callback, handing each iteration to the round's observer.
+class CeresCallback final : public ceres::IterationCallback {
+ public:
+  explicit CeresCallback(RoundObserver* observer) : observer_(observer) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    observer_->Iteration(it.iteration, it.cost, it.trust_region_radius);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  RoundObserver* observer_;
+};
+
+/// One round's solve on `problem` from `params`, by the stage's solver. False when the solver
+/// failed; the report says what it did.
+bool SolveRound(const model::StageSpec& spec, int threads, double radius, ceres::Problem* problem,
+                double* params, int num_params, RoundObserver* observer, SolveReport* report) {
+  if (spec.solver == Solver::kLevenbergMarquardtBlas) {
+    std::vector<ceres::ResidualBlockId> ids;
+    problem->GetResidualBlocks(&ids);
+    std::vector<const ceres::CostFunction*> blocks;
+    for (ceres::ResidualBlockId id : ids) blocks.push_back(problem->GetCostFunctionForResidualBlock(id));
+    LevenbergMarquardtOptions options;
+    options.max_iterations = spec.iterations;
+    options.initial_radius = radius;
+    options.threads = threads;
+    options.precision = spec.precision == model::StageSpec::Precision::kMixed
+                            ? LevenbergMarquardtOptions::Precision::kMixed
+                            : LevenbergMarquardtOptions::Precision::kDouble;
+    options.on_iteration = [&](int iteration, double cost, double r, bool) {
+      observer->Iteration(iteration, cost, r);
+    };
+    LevenbergMarquardtSummary summary;
+    SolveLevenbergMarquardt(blocks, num_params, params, options, &summary);
+    report->initial_cost = summary.initial_cost;
+    report->final_cost = summary.final_cost;
+    report->iterations = summary.iterations;
+    report->accepted = summary.accepted;
+    report->radius = summary.radius;
+    report->jacobian_seconds = summary.jacobian_seconds + summary.residual_seconds;
+    report->linear_solver_seconds = summary.normal_seconds + summary.solve_seconds;
+    report->total_seconds = summary.total_seconds;
+    report->text = summary.Report();
+    report->message = summary.message;
+    return !summary.failed;
+  }
+  ceres::Solver::Options options = SolverOptions(spec, threads, radius);
+  CeresCallback callback(observer);
+  options.callbacks.push_back(&callback);
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, problem, &summary);
+  report->initial_cost = summary.initial_cost;
+  report->final_cost = summary.final_cost;
+  report->iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+  report->accepted = summary.num_successful_steps;
+  report->radius = observer->radius();
+  report->jacobian_seconds = summary.jacobian_evaluation_time_in_seconds +
+                             summary.residual_evaluation_time_in_seconds;
+  report->linear_solver_seconds = summary.linear_solver_time_in_seconds;
+  report->total_seconds = summary.total_time_in_seconds;
+  report->text = summary.FullReport();
+  report->message = summary.message;
+  return summary.termination_type != ceres::FAILURE;
 }
 
 /// Moves `state` past round `round` of stage `stage` of `schedule`.
@@ -160,22 +221,25 @@ bool RunSchedule(const std::vector<model::StageSpec>& schedule, int threads,
     for (int round = stage == state->stage ? state->round : 0; round < spec.rounds; ++round) {
       ceres::Problem problem;
       hooks.add_round(stage, round, state->params.data(), &problem);
-      ceres::Solver::Options options = SolverOptions(spec, threads, state->trust_region_radius);
-      RoundCallback callback(stage, round, spec, *state, seconds_before, start, &remaining, hooks);
-      options.callbacks.push_back(&callback);
-
+      RoundObserver observer(stage, round, spec, *state, seconds_before, start, &remaining, hooks);
       const std::vector<double> before = state->params;
-      ceres::Solver::Summary summary;
-      ceres::Solve(options, &problem, &summary);
-      if (hooks.on_solve) hooks.on_solve(summary);
-      if (const char* what = DivergenceOf(summary, state->params)) {
+      SolveReport report;
+      const bool solved = SolveRound(spec, threads, state->trust_region_radius, &problem,
+                                     state->params.data(), static_cast<int>(state->params.size()),
+                                     &observer, &report);
+      if (hooks.on_solve) hooks.on_solve(report);
+      const char* what = !AllFinite(state->params)        ? "non-finite weights"
+                         : !std::isfinite(report.final_cost) ? "non-finite cost"
+                         : !solved                            ? "the solver failed"
+                                                              : nullptr;
+      if (what) {
         state->params = before;
-        if (divergence) *divergence = {stage, round, what, summary.message};
+        if (divergence) *divergence = {stage, round, what, report.message};
         return false;
       }
-      const int iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+      const int iterations = report.iterations;
       state->iterations += iterations;
-      if (spec.solver == Solver::kLevenbergMarquardt) state->trust_region_radius = callback.radius();
+      if (model::FormsNormalMatrix(spec.solver)) state->trust_region_radius = report.radius;
       AdvancePast(schedule, stage, round, state);
       state->seconds = seconds_before + SecondsSince(start);
       if (hooks.on_round_done) {
@@ -183,7 +247,7 @@ bool RunSchedule(const std::vector<model::StageSpec>& schedule, int threads,
         end.stage = stage;
         end.round = round;
         end.iteration = iterations;
-        end.cost = summary.final_cost;
+        end.cost = report.final_cost;
         end.params = state->params.data();
         end.elapsed = state->seconds;
         end.eta = remaining.From(state->stage, state->round, 0);
@@ -195,6 +259,32 @@ bool RunSchedule(const std::vector<model::StageSpec>& schedule, int threads,
         last_checkpoint = Clock::now();
       }
     }
+  }
+  return true;
+}
+
+bool CheckScheduleMemory(const std::vector<model::StageSpec>& schedule, int residuals_per_point,
+                         double params, double bytes_per_point, std::string* error) {
+  const std::string count = std::to_string(static_cast<long long>(params));
+  for (std::size_t i = 0; i < schedule.size(); ++i) {
+    const model::StageSpec& stage = schedule[i];
+    const double jacobian = 8.0 * double(stage.points) * residuals_per_point * params;
+    double bytes = jacobian + double(stage.points) * bytes_per_point + 8.0 * 16 * params;
+    switch (stage.solver) {
+      case Solver::kLbfgs: break;
+      case Solver::kLevenbergMarquardt: bytes += 8.0 * params * params; break;
+      case Solver::kLevenbergMarquardtBlas:  // JᵀJ and its damped copy; mixed: a float J too
+        bytes += stage.precision == model::StageSpec::Precision::kMixed
+                     ? jacobian / 2 + 8.0 * params * params
+                     : 16.0 * params * params;
+        break;
+    }
+    const bool lm = model::FormsNormalMatrix(stage.solver);
+    const std::string work =
+        "schedule[" + std::to_string(i) + "] (" + count + " parameters; a " +
+        std::to_string(stage.points) + "-point Jacobian" +
+        (lm ? " and the " + count + "^2 normal matrix of Levenberg-Marquardt)" : ")");
+    if (!model::CheckMemory(bytes, work, error)) return false;
   }
   return true;
 }
@@ -218,7 +308,9 @@ std::string DescribeDivergence(const ScheduleDivergence& divergence,
          std::to_string(divergence.stage + 1) + "/" + std::to_string(schedule.size()) +
          ", round " + std::to_string(divergence.round + 1) + "/" +
          std::to_string(schedule[divergence.stage].rounds) +
-         " (Ceres: " + divergence.ceres_message + ")";
+         " (" + (schedule[divergence.stage].solver == Solver::kLevenbergMarquardtBlas ? "lm_blas"
+                                                                                 : "Ceres") +
+         ": " + divergence.solver_message + ")";
 }
 
 }  // namespace hion::train

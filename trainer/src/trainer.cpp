@@ -101,9 +101,7 @@ bool RunTrainingSchedule(const S& setup, const model::TrainingConfig& config, Tr
       observer.on_progress(p);
     };
   }
-  if (observer.on_solve_report) {
-    hooks.on_solve = [&](const ceres::Solver::Summary& s) { observer.on_solve_report(s.FullReport()); };
-  }
+  hooks.on_solve = observer.on_solve;
   hooks.on_checkpoint = observer.on_checkpoint;
   hooks.checkpoint_seconds = config.checkpoint_seconds;
 
@@ -141,30 +139,8 @@ bool CheckTrainingMemory(const model::TrainingConfig& config, std::string* error
                    [&](const auto& setup) {
     using L = PmpLayout<typename std::decay_t<decltype(setup)>::Model>;
     const double params = setup.model->num_params();
-    const std::string count = std::to_string(setup.model->num_params());
-    // The weights must be readable when written: every reader takes at most kMaxWeightsBytes.
-    if (params * model::kWeightsBytesPerParam > double(model::kMaxWeightsBytes)) {
-      *error = "state_network, costate_network: " + count + " parameters would make a weights "
-               "file of about " + model::MemoryText(params * model::kWeightsBytesPerParam) +
-               ", more than the " + std::to_string(model::kMaxWeightsBytes >> 20) +
-               " MiB a weights file may be";
-      return false;
-    }
-    for (std::size_t i = 0; i < config.schedule.size(); ++i) {
-      const model::StageSpec& stage = config.schedule[i];
-      // The dense Jacobian of the two residual blocks, and for LM the dense normal matrix;
-      // a few copies of the parameter vector.
-      const bool lm = stage.solver == model::StageSpec::Solver::kLevenbergMarquardt;
-      const double jacobian = 8.0 * double(stage.points) * L::kResiduals * params;
-      const double normal = lm ? 8.0 * params * params : 0.0;
-      const double bytes = jacobian + normal + 8.0 * 16 * params;
-      const std::string work =
-          "schedule[" + std::to_string(i) + "] (" + count + " parameters; a " +
-          std::to_string(stage.points) + "-point Jacobian" +
-          (lm ? " and the " + count + "^2 normal matrix of Levenberg-Marquardt)" : ")");
-      if (!model::CheckMemory(bytes, work, error)) return false;
-    }
-    return true;
+    if (!model::CheckWeightsFileSize(params, "state_network, costate_network", error)) return false;
+    return CheckScheduleMemory(config.schedule, L::kResiduals, params, 0.0, error);
   });
 }
 

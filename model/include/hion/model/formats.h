@@ -64,6 +64,15 @@ inline constexpr int kMaxIterations = 100'000'000;
 inline constexpr int kMaxPoints = 10'000'000;
 inline constexpr int kMaxThreads = 1024;
 
+/// Fails, naming `networks` (e.g. "state_network, costate_network"), when `params` weights
+/// would make a weights file larger than every reader takes (kMaxWeightsBytes): checked before
+/// training, so that what is trained can be read.
+bool CheckWeightsFileSize(double params, const std::string& networks, std::string* error);
+
+/// Reads a stage's "solver" value at `path` (both trainers' schedules); throws InvalidDocument
+/// naming the known solvers.
+StageSpec::Solver ReadSolver(const nlohmann::json& value, const std::string& path);
+
 /// Throws InvalidDocument at `path` when a schedule's iterations in all (rounds × iterations,
 /// summed over the stages) exceed what the int iteration counter of checkpoints and of the
 /// weights' provenance holds. For the schedules of both trainers.

@@ -64,10 +64,15 @@ struct ResidualWeights {
   double stationarity = 1.0;       ///< dH/du
 };
 
-/// One stage of the optimisation schedule: `rounds` Ceres solves of `iterations` each, with
-/// fresh collocation points drawn before every round.
+/// One stage of the optimisation schedule: `rounds` solves of `iterations` each, with fresh
+/// collocation points drawn before every round.
 struct StageSpec {
-  enum class Solver { kLbfgs, kLevenbergMarquardt };
+  /// kLbfgs: Ceres' line search with L-BFGS directions ("lbfgs"); kLevenbergMarquardt: Ceres'
+  /// Levenberg–Marquardt with its dense normal Cholesky ("lm"); kLevenbergMarquardtBlas: the
+  /// trainer's own Levenberg–Marquardt on the CPU's BLAS ("lm_blas", levenberg_marquardt.h).
+  enum class Solver { kLbfgs, kLevenbergMarquardt, kLevenbergMarquardtBlas };
+  /// Of the normal equations of "lm_blas": double, or single precision refined in double.
+  enum class Precision { kDouble, kMixed };
   Solver solver = Solver::kLevenbergMarquardt;
   int rounds = 1;
   int iterations = 50;
@@ -76,7 +81,16 @@ struct StageSpec {
   /// put more points near t̂ = 0, where the optimal control of a singular problem changes fastest
   /// (density ∝ t̂^(1/time_power − 1)).
   double time_power = 1.0;
+  Precision precision = Precision::kDouble;  ///< "lm_blas" only
 };
+
+/// The solver's name in configs: "lbfgs", "lm" or "lm_blas".
+const char* SolverName(StageSpec::Solver solver);
+
+/// True for the solvers that form a dense normal matrix (parameters² doubles).
+inline bool FormsNormalMatrix(StageSpec::Solver solver) {
+  return solver != StageSpec::Solver::kLbfgs;
+}
 
 /// A training run (`hion-train CONFIG.json`).
 struct TrainingConfig {

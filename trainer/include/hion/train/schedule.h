@@ -40,7 +40,7 @@ struct ScheduleIteration {
 struct ScheduleDivergence {
   int stage = 0, round = 0;     ///< 0-based
   std::string what;             ///< "non-finite weights", "non-finite cost" or "the solver failed"
-  std::string ceres_message;    ///< ceres::Solver::Summary::message
+  std::string solver_message;   ///< the solver's own word on why it stopped
 };
 
 /// What a schedule run needs from its trainer; all but add_round optional.
@@ -50,8 +50,8 @@ struct ScheduleHooks {
   std::function<void(int stage, int round, double* params, ceres::Problem* problem)> add_round;
   /// After every Ceres iteration of every round, iteration 0 included.
   std::function<void(const ScheduleIteration&)> on_iteration;
-  /// After every Ceres solve, before its result is checked.
-  std::function<void(const ceres::Solver::Summary&)> on_solve;
+  /// After every solve, before its result is checked.
+  std::function<void(const SolveReport&)> on_solve;
   /// After every round that stayed finite, the state already advanced past it.
   std::function<void(const ScheduleIteration&, const TrainingState&)> on_round_done;
   /// After a round, when checkpoint_seconds have passed since the run started or since the last
@@ -67,6 +67,12 @@ struct ScheduleHooks {
 bool RunSchedule(const std::vector<model::StageSpec>& schedule, int threads,
                  const ScheduleHooks& hooks, TrainingState* state,
                  ScheduleDivergence* divergence);
+
+/// Fails, naming the stage, when a stage of `schedule` would need more memory than the machine
+/// has: its dense Jacobian (`residuals_per_point` rows a point), the normal matrices of the LM
+/// solvers, `bytes_per_point` of the trainer's own per point, a few parameter vectors.
+bool CheckScheduleMemory(const std::vector<model::StageSpec>& schedule, int residuals_per_point,
+                         double params, double bytes_per_point, std::string* error);
 
 /// The progress report of iteration `it` of a run of `schedule`.
 ScheduleProgress ProgressOf(const ScheduleIteration& it, const std::vector<model::StageSpec>& schedule);

@@ -46,14 +46,27 @@ struct TrainingProgress : ScheduleProgress {
   bool has_groups = false;
 };
 
+/// What one solve of a schedule did (Ceres' or the trainer's own Levenberg–Marquardt).
+struct SolveReport {
+  double initial_cost = 0.0, final_cost = 0.0;
+  int iterations = 0;                ///< iterations (for LM: trial steps, accepted or not)
+  int accepted = 0;                  ///< LM: trial steps taken (Ceres: successful steps)
+  double radius = 0.0;               ///< LM: the trust-region radius at the end
+  double jacobian_seconds = 0.0;     ///< residual and Jacobian evaluation
+  double linear_solver_seconds = 0.0;  ///< LM: forming and factoring the normal matrix, solves
+  double total_seconds = 0.0;
+  std::string message;               ///< why the solver stopped
+  std::string text;                  ///< the solver's own report (Ceres' FullReport())
+};
+
 /// Callbacks of a training run; all optional.
 struct TrainingObserver {
   std::function<void(const TrainingProgress&)> on_progress;
   /// Called between rounds, at most every checkpoint_seconds, and after the last round.
   std::function<void(const TrainingState&)> on_checkpoint;
   double progress_seconds = 2.0;  ///< at most this often, on_progress gets residual groups
-  /// Called after each Ceres solve with its report (ceres::Solver::Summary::FullReport()).
-  std::function<void(const std::string&)> on_solve_report;
+  /// Called after each solve with its report.
+  std::function<void(const SolveReport&)> on_solve;
 };
 
 /// Number of parameters of the state and co-state generators a config describes.

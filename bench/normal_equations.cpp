@@ -1,0 +1,139 @@
+// hion-normal-equations — the linear algebra of one Levenberg–Marquardt iteration, alone: forming
+// the normal matrix JᵀJ of a dense Jacobian and factoring it (Cholesky), by each candidate.
+//
+//   hion-normal-equations [--params 1611,2413,5779] [--residuals 5000,15000] [--repeats 3]
+//
+// J is row-major, residuals × params, as the trainer's cost functions write it. Candidates:
+//
+//   eigen        what Ceres' DENSE_NORMAL_CHOLESKY runs with its EIGEN dense library:
+//                selfadjointView<Upper>().rankUpdate(Jᵀ), then Eigen::LLT (one thread; Eigen
+//                as Debian's Ceres and this build compile it, SSE2);
+//   blas64 / t   OpenBLAS dsyrk/dgemm over column panels on t threads + LAPACK dpotrf on one
+//                (dense_blas.h: the CPU's own kernels, chosen at run time; the same bits for
+//                any t);
+//   blas32 / t   the same in single precision (ssyrk + spotrf) of J cast to float: mixed
+//                precision, with the cast's time included.
+//
+// Prints one JSON object per line: candidate, threads, residuals, params, median seconds of the
+// product and of the factorisation, GFLOP/s of the product (m·n² flops), and for the float path
+// the largest relative difference of its normal matrix from the double one.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "hion/train/dense_blas.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+std::vector<int> ParseList(const std::string& s) {
+  std::vector<int> v;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const int x = std::atoi(item.c_str());
+    if (x > 0) v.push_back(x);
+  }
+  return v;
+}
+
+template <class F>
+double MedianSeconds(int repeats, F&& f) {
+  std::vector<double> t;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = Clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+void Print(const char* candidate, int threads, int m, int n, double product, double factor,
+           double max_rel_diff) {
+  const double gflops = double(m) * n * n / product * 1e-9;
+  std::printf("{\"candidate\": \"%s\", \"threads\": %d, \"residuals\": %d, \"params\": %d, "
+              "\"product_s\": %.4g, \"cholesky_s\": %.4g, \"product_gflops\": %.3g",
+              candidate, threads, m, n, product, factor, gflops);
+  if (max_rel_diff >= 0) std::printf(", \"max_rel_diff\": %.3g", max_rel_diff);
+  std::printf("}\n");
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> params = {1611, 2413, 5779}, residuals = {5000, 15000};
+  int repeats = 3;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has = i + 1 < argc;
+    if (a == "--params" && has) params = ParseList(argv[++i]);
+    else if (a == "--residuals" && has) residuals = ParseList(argv[++i]);
+    else if (a == "--repeats" && has) repeats = std::max(1, std::atoi(argv[++i]));
+    else {
+      std::fprintf(stderr, "usage: hion-normal-equations [--params LIST] [--residuals LIST] "
+                           "[--repeats N]\n");
+      return 2;
+    }
+  }
+  for (int n : params) {
+    for (int m : residuals) {
+      RowMajor jacobian = RowMajor::Random(m, n);
+      Eigen::MatrixXd normal(n, n);
+      // Eigen, as Ceres.
+      const double eigen_product = MedianSeconds(repeats, [&] {
+        normal.setZero();
+        normal.selfadjointView<Eigen::Upper>().rankUpdate(jacobian.transpose());
+      });
+      normal.diagonal().array() += double(m);  // well conditioned, as LM's damping makes it
+      Eigen::MatrixXd reference = normal;
+      const double eigen_factor = MedianSeconds(repeats, [&] {
+        Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt(normal);
+        if (llt.info() != Eigen::Success) std::abort();
+      });
+      Print("eigen", 1, m, n, eigen_product, eigen_factor, -1);
+
+      for (int threads : {1, 2}) {
+        Eigen::MatrixXd c(n, n);
+        const double product = MedianSeconds(repeats, [&] {
+          hion::train::NormalMatrixUpper(jacobian.data(), m, n, c.data(), threads);
+        });
+        const double factor = MedianSeconds(repeats, [&] {
+          Eigen::MatrixXd f = reference;
+          if (!hion::train::CholeskyUpper(f.data(), n)) std::abort();
+        });
+        Print("blas64", threads, m, n, product, factor, -1);
+
+        Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jf;
+        Eigen::MatrixXf cf(n, n);
+        const double product32 = MedianSeconds(repeats, [&] {
+          jf = jacobian.cast<float>();
+          hion::train::NormalMatrixUpper(jf.data(), m, n, cf.data(), threads);
+        });
+        const Eigen::MatrixXf reference32 = reference.cast<float>();
+        const double factor32 = MedianSeconds(repeats, [&] {
+          Eigen::MatrixXf f = reference32;
+          if (!hion::train::CholeskyUpper(f.data(), n)) std::abort();
+        });
+        double diff = 0.0;
+        for (int col = 0; col < n; ++col)
+          for (int row = 0; row <= col; ++row)
+            diff = std::max(diff, std::abs(double(cf(row, col)) - c(row, col)) /
+                                      std::sqrt(c(row, row) * c(col, col)));
+        Print("blas32", threads, m, n, product32, factor32, diff);
+      }
+    }
+  }
+  return 0;
+}

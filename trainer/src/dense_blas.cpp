@@ -1,0 +1,155 @@
+// Hion trainer — dense linear algebra on OpenBLAS. See dense_blas.h.
+#include "hion/train/dense_blas.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+// The Fortran interfaces of BLAS and LAPACK (OpenBLAS exports both). The trailing lengths are
+// the hidden string-length arguments of gfortran's calling convention.
+extern "C" {
+void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
+            const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
+            const double* beta, double* c, const int* ldc, std::size_t, std::size_t);
+void sgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
+            const float* alpha, const float* a, const int* lda, const float* b, const int* ldb,
+            const float* beta, float* c, const int* ldc, std::size_t, std::size_t);
+void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
+            const double* a, const int* lda, const double* beta, double* c, const int* ldc,
+            std::size_t, std::size_t);
+void ssyrk_(const char* uplo, const char* trans, const int* n, const int* k, const float* alpha,
+            const float* a, const int* lda, const float* beta, float* c, const int* ldc,
+            std::size_t, std::size_t);
+void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
+            const int* lda, const double* x, const int* incx, const double* beta, double* y,
+            const int* incy, std::size_t);
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
+void spotrf_(const char* uplo, const int* n, float* a, const int* lda, int* info, std::size_t);
+void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
+             double* b, const int* ldb, int* info, std::size_t);
+void spotrs_(const char* uplo, const int* n, const int* nrhs, const float* a, const int* lda,
+             float* b, const int* ldb, int* info, std::size_t);
+void openblas_set_num_threads(int threads);
+char* openblas_get_config(void);
+}
+
+namespace hion::train {
+namespace {
+
+// OpenBLAS runs every call on the calling thread only: its own threading splits sums
+// differently for different thread counts (measured: one and two threads gave other bits), so
+// the trainer parallelises the product itself over a partition that does not depend on them.
+const bool kSingleThreadedBlas = [] {
+  openblas_set_num_threads(1);
+  return true;
+}();
+
+void Gemm(const char* ta, const char* tb, int m, int n, int k, const double* a, int lda,
+          const double* b, int ldb, double* c, int ldc) {
+  const double one = 1.0, zero = 0.0;
+  dgemm_(ta, tb, &m, &n, &k, &one, a, &lda, b, &ldb, &zero, c, &ldc, 1, 1);
+}
+void Gemm(const char* ta, const char* tb, int m, int n, int k, const float* a, int lda,
+          const float* b, int ldb, float* c, int ldc) {
+  const float one = 1.0f, zero = 0.0f;
+  sgemm_(ta, tb, &m, &n, &k, &one, a, &lda, b, &ldb, &zero, c, &ldc, 1, 1);
+}
+void Syrk(int n, int k, const double* a, int lda, double* c, int ldc) {
+  const double one = 1.0, zero = 0.0;
+  dsyrk_("U", "N", &n, &k, &one, a, &lda, &zero, c, &ldc, 1, 1);
+}
+void Syrk(int n, int k, const float* a, int lda, float* c, int ldc) {
+  const float one = 1.0f, zero = 0.0f;
+  ssyrk_("U", "N", &n, &k, &one, a, &lda, &zero, c, &ldc, 1, 1);
+}
+
+/// Column panels of the n × n upper triangle with about equal work (panel [c0, c1) costs
+/// ∝ c1² − c0²); a function of n alone.
+std::vector<int> PanelBounds(int n) {
+  constexpr int kPanels = 8, kMinWidth = 64;
+  const int panels = std::max(1, std::min(kPanels, n / kMinWidth));
+  std::vector<int> bounds;
+  for (int p = 0; p <= panels; ++p)
+    bounds.push_back(static_cast<int>(std::lround(n * std::sqrt(double(p) / panels))));
+  bounds.back() = n;
+  return bounds;
+}
+
+// A row-major m × n J is the column-major n × m matrix A = Jᵀ (leading dimension n), so JᵀJ
+// is A Aᵀ. Panel [c0, c1) of its upper triangle: the diagonal block by syrk of A's rows
+// c0..c1, the block above it, rows 0..c0, by gemm of A's rows 0..c0 and c0..c1.
+template <class T>
+void NormalMatrixPanels(const T* jacobian, int m, int n, T* normal, int threads) {
+  const std::vector<int> bounds = PanelBounds(n);
+  const int panels = static_cast<int>(bounds.size()) - 1;
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int p; (p = next.fetch_add(1)) < panels;) {
+      const int c0 = bounds[p], width = bounds[p + 1] - bounds[p];
+      if (width == 0) continue;
+      Syrk(width, m, jacobian + c0, n, normal + std::ptrdiff_t(c0) * n + c0, n);
+      if (c0 > 0) Gemm("N", "T", c0, width, m, jacobian, n, jacobian + c0, n,
+                       normal + std::ptrdiff_t(c0) * n, n);
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < std::min(threads, panels); ++t) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+}
+
+}  // namespace
+
+std::string BlasDescription() {
+  (void)kSingleThreadedBlas;
+  return std::string("OpenBLAS ") + openblas_get_config();
+}
+
+void NormalMatrixUpper(const double* jacobian, int m, int n, double* normal, int threads) {
+  NormalMatrixPanels(jacobian, m, n, normal, threads);
+}
+
+void NormalMatrixUpper(const float* jacobian, int m, int n, float* normal, int threads) {
+  NormalMatrixPanels(jacobian, m, n, normal, threads);
+}
+
+void TransposeTimes(const double* jacobian, int m, int n, const double* residuals,
+                    double* gradient) {
+  const double one = 1.0, zero = 0.0;
+  const int inc = 1;
+  dgemv_("N", &n, &m, &one, jacobian, &n, residuals, &inc, &zero, gradient, &inc, 1);
+}
+
+void Times(const double* jacobian, int m, int n, const double* x, double* out) {
+  const double one = 1.0, zero = 0.0;
+  const int inc = 1;
+  dgemv_("T", &n, &m, &one, jacobian, &n, x, &inc, &zero, out, &inc, 1);
+}
+
+bool CholeskyUpper(double* a, int n) {
+  int info = 0;
+  dpotrf_("U", &n, a, &n, &info, 1);
+  return info == 0;
+}
+
+bool CholeskyUpper(float* a, int n) {
+  int info = 0;
+  spotrf_("U", &n, a, &n, &info, 1);
+  return info == 0;
+}
+
+void CholeskySolveUpper(const double* factor, int n, double* b) {
+  int info = 0;
+  const int one = 1;
+  dpotrs_("U", &n, &one, factor, &n, b, &n, &info, 1);
+}
+
+void CholeskySolveUpper(const float* factor, int n, float* b) {
+  int info = 0;
+  const int one = 1;
+  spotrs_("U", &n, &one, factor, &n, b, &n, &info, 1);
+}
+
+}  // namespace hion::train
