@@ -4,9 +4,10 @@
 // reference. Unlike "the loss fell", this fails when the residuals, the Hamiltonian or the
 // control definition are wrong in a way that still lets the loss fall (a co-state equation with
 // the wrong sign is minimised just as well, by the wrong controller).
-#include <gtest/gtest.h>
-
 #include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 #include "hion/model/formats.h"
 #include "hion/train/evaluation.h"
@@ -24,7 +25,33 @@ TEST(OptimalityTest, SmallConfigTrainsToTheTranscriptionOptimum) {
   TrainingState start;
   ASSERT_TRUE(InitialParams(config, &start.params, &error)) << error;
   model::WeightsFile weights;
-  ASSERT_TRUE(Train(config, start, "", TrainingObserver{}, &weights, &error)) << error;
+  TrainingObserver observer;
+  std::vector<RoundCheck> checks;
+  std::vector<std::vector<double>> round_params;
+  observer.held_out_samples = 32;
+  observer.on_round = [&](const RoundCheck& c) {
+    checks.push_back(c);
+    round_params.push_back(*c.params);
+  };
+  ASSERT_TRUE(Train(config, start, "", observer, &weights, &error)) << error;
+
+  // The progress check after every round is hion-evaluate --no-oracle of the weights so far:
+  // after the last round, of the weights written.
+  int rounds = 0;
+  for (const auto& stage : config.schedule) rounds += stage.rounds;
+  ASSERT_EQ(static_cast<int>(checks.size()), rounds);
+  EXPECT_EQ(round_params.back(), model::FlatParams(weights));
+  EvaluationOptions quick;
+  quick.samples = 32;
+  quick.oracle = false;
+  quick.residual_points = 0;
+  Evaluation q;
+  ASSERT_TRUE(EvaluateWeights(weights, quick, &q, &error)) << error;
+  EXPECT_EQ(checks.back().terminal_error_median, q.terminal_error.median);
+  EXPECT_EQ(checks.back().terminal_error_p95, q.terminal_error.p95);
+  EXPECT_EQ(q.cost_ratio.count, 0);  // no oracle, no J*
+  EXPECT_EQ(q.oracle_failures, 0);
+  EXPECT_LT(checks.back().terminal_error_median, checks.front().terminal_error_median);
 
   EvaluationOptions options;
   options.samples = 50;
@@ -35,6 +62,13 @@ TEST(OptimalityTest, SmallConfigTrainsToTheTranscriptionOptimum) {
   Evaluation e;
   ASSERT_TRUE(EvaluateWeights(weights, options, &e, &error)) << error;
   EXPECT_EQ(e.oracle_failures, 0);
+  options.oracle = false;  // the same samples and plan: only J* and its ratios go
+  Evaluation without;
+  ASSERT_TRUE(EvaluateWeights(weights, options, &without, &error)) << error;
+  EXPECT_EQ(without.terminal_error.median, e.terminal_error.median);
+  EXPECT_EQ(without.plant_terminal_error.p95, e.plant_terminal_error.p95);
+  EXPECT_EQ(without.cost_ratio.count, 0);
+  EXPECT_EQ(without.plant_cost_ratio.count, 0);
   ASSERT_EQ(e.cost_ratio.count, options.samples);
   // Measured when written (hion-evaluate, these options): median 1.00002, p95 1.00045; terminal
   // error median 2.0e-4, p95 6.6e-4. The bars leave room for another compiler's rounding.

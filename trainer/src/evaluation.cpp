@@ -123,10 +123,12 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
           for (int k = 0; k < S::N; ++k) plant_final[k] = plant[k];
           s.plant_terminal_error = TerminalError(model, plant_final, p.x_r);
           s.plant_cost = plant[S::N];
-          const auto solution = oracle.Solve(p.x_o, p.x_r, horizon);
-          s.oracle_cost = solution.converged ? solution.cost
-                                             : std::numeric_limits<double>::quiet_NaN();
-          if (!solution.converged) ++result.oracle_failures;
+          s.oracle_cost = std::numeric_limits<double>::quiet_NaN();
+          if (options.oracle) {
+            const auto solution = oracle.Solve(p.x_o, p.x_r, horizon);
+            if (solution.converged) s.oracle_cost = solution.cost;
+            else ++result.oracle_failures;
+          }
           const auto limit =
               CalculusOfVariationsLimit(weights.problem.cost, System::kPrimitives,
                                         System::kOrder, p.x_o[0], p.x_r[0], horizon);
@@ -155,7 +157,8 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
   result.oracle_limit_ratio = ComputeQuantiles(oracle_limit);
   result.plant_terminal_error = ComputeQuantiles(plant_terminal);
   result.plant_cost_ratio = ComputeQuantiles(plant_ratio);
-  if (!EvaluateResiduals(weights, weights.provenance.config.weights, options.residual_points,
+  if (options.residual_points > 0 &&
+      !EvaluateResiduals(weights, weights.provenance.config.weights, options.residual_points,
                          options.seed + 1, &result.residuals, error))
     return false;
   *out = std::move(result);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <utility>
 
@@ -18,6 +19,7 @@
 #include "hion/initialization.h"
 #include "hion/tmano.h"
 #include "hion/train/collocation.h"
+#include "hion/train/evaluation.h"
 #include "hion/train/pmp_cost.h"
 #include "hion/train/schedule.h"
 #include "hion/model/formats.h"
@@ -102,6 +104,41 @@ bool RunTrainingSchedule(const S& setup, const model::TrainingConfig& config, Tr
     };
   }
   hooks.on_solve = observer.on_solve;
+  if (observer.on_round) {
+    hooks.on_round_done = [&](const ScheduleIteration& end, const TrainingState& state) {
+      const auto start = Clock::now();
+      RoundCheck check;
+      check.stage = end.stage;
+      check.stages = static_cast<int>(config.schedule.size());
+      check.round = end.round;
+      check.rounds = config.schedule[end.stage].rounds;
+      check.elapsed = end.elapsed;
+      check.eta = end.eta;
+      check.params = &state.params;
+      check.iterations = state.iterations;
+      check.samples = observer.held_out_samples;
+      check.terminal_error_median = check.terminal_error_p95 = check.limit_ratio_median =
+          std::numeric_limits<double>::quiet_NaN();
+      model::WeightsFile w;
+      std::string ignored;
+      if (observer.held_out_samples > 0 &&
+          MakeWeightsFile(config, state.params, "", state.iterations, &w, &ignored)) {
+        EvaluationOptions options;
+        options.samples = observer.held_out_samples;
+        options.oracle = false;
+        options.residual_points = 0;
+        options.quadrature_intervals = 1000;
+        Evaluation e;
+        if (EvaluateWeights(w, options, &e, &ignored)) {
+          check.terminal_error_median = e.terminal_error.median;
+          check.terminal_error_p95 = e.terminal_error.p95;
+          if (e.limit_ratio.count > 0) check.limit_ratio_median = e.limit_ratio.median;
+        }
+      }
+      check.check_seconds = SecondsSince(start);
+      observer.on_round(check);
+    };
+  }
   hooks.on_checkpoint = observer.on_checkpoint;
   hooks.checkpoint_seconds = config.checkpoint_seconds;
 
@@ -156,6 +193,31 @@ bool InitialParams(const model::TrainingConfig& config, std::vector<double>* par
                    });
 }
 
+bool MakeWeightsFile(const model::TrainingConfig& config, const std::vector<double>& params,
+                     const std::string& parent, int iterations, model::WeightsFile* out,
+                     std::string* error) {
+  int state_params = 0, costate_params = 0;
+  if (!CountParams(config.problem, config.state_network, config.costate_network, &state_params,
+                   &costate_params, error))
+    return false;
+  if (static_cast<int>(params.size()) != state_params + costate_params) {
+    *error = "weights: expected " + std::to_string(state_params + costate_params) +
+             " parameters for this architecture, found " + std::to_string(params.size());
+    return false;
+  }
+  model::WeightsFile w;
+  w.problem = config.problem;
+  w.state_network = config.state_network;
+  w.costate_network = config.costate_network;
+  w.state_params.assign(params.begin(), params.begin() + state_params);
+  w.costate_params.assign(params.begin() + state_params, params.end());
+  w.provenance.config = config;
+  w.provenance.parent = parent;
+  w.provenance.iterations = iterations;
+  *out = std::move(w);
+  return true;
+}
+
 bool Train(const model::TrainingConfig& config, TrainingState state, const std::string& parent,
            const TrainingObserver& observer, model::WeightsFile* out, std::string* error) {
   if (config.schedule.empty()) {
@@ -179,15 +241,8 @@ bool Train(const model::TrainingConfig& config, TrainingState state, const std::
                      model::ResidualReport report;
                      if (!RunTrainingSchedule(setup, config, &state, observer, &report, error)) return false;
                      model::WeightsFile w;
-                     w.problem = config.problem;
-                     w.state_network = config.state_network;
-                     w.costate_network = config.costate_network;
-                     const auto split = state.params.begin() + model.costate_offset();
-                     w.state_params.assign(state.params.begin(), split);
-                     w.costate_params.assign(split, state.params.end());
-                     w.provenance.config = config;
-                     w.provenance.parent = parent;
-                     w.provenance.iterations = state.iterations;
+                     if (!MakeWeightsFile(config, state.params, parent, state.iterations, &w, error))
+                       return false;
                      w.provenance.residuals = report;
                      *out = std::move(w);
                      return true;

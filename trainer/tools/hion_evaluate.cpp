@@ -23,6 +23,7 @@ using namespace hion::train;
 struct Arguments {
   std::string weights_path, json_path;
   EvaluationOptions options;
+  bool no_oracle = false;
 };
 
 // What --help says besides the flags (its line breaks are kept).
@@ -61,6 +62,10 @@ hion::cli::Tool MakeTool(Arguments* a) {
                .Default(std::to_string(a->options.oracle_intervals)));
   tool.Add(hion::cli::Value("--json", "OUT", "also write the results as JSON (replaced atomically)",
                             &a->json_path));
+  tool.Add(hion::cli::Switch("--no-oracle",
+                             "skip the direct-transcription oracle: J* and the ratios to it are "
+                             "n/a; J_h / J_lim and the terminal errors stay (seconds, not minutes)",
+                             &a->no_oracle));
   return tool;
 }
 
@@ -75,9 +80,11 @@ void PrintReport(const Arguments& a, const hion::model::WeightsFile& weights, co
     if (q.count == 0) std::printf("%-26s n/a\n", name);
     else std::printf("%-26s median %.6g  p95 %.6g  max %.6g  (n=%d)\n", name, q.median, q.p95, q.max, q.count);
   };
-  std::printf("%s: %s, horizon %g, %d held-out samples (seed %llu), oracle N = %d\n",
+  std::printf("%s: %s, horizon %g, %d held-out samples (seed %llu), %s\n",
               weights_path.c_str(), weights.problem.system.c_str(), weights.problem.horizon,
-              options.samples, static_cast<unsigned long long>(options.seed), options.oracle_intervals);
+              options.samples, static_cast<unsigned long long>(options.seed),
+              options.oracle ? ("oracle N = " + std::to_string(options.oracle_intervals)).c_str()
+                             : "no oracle");
   line("terminal error", e.terminal_error);
   line("J_h / J* (transcription)", e.cost_ratio);
   line("J_h / J_lim (closed form)", e.limit_ratio);
@@ -96,7 +103,7 @@ std::string ReportJson(const Arguments& a, const Evaluation& e) {
       {"weights", hion::model::ValidUtf8(a.weights_path)},
       {"samples", options.samples},
       {"seed", options.seed},
-      {"oracle_intervals", options.oracle_intervals},
+      {"oracle_intervals", options.oracle ? nlohmann::json(options.oracle_intervals) : nlohmann::json()},
       {"terminal_error", QuantilesJson(e.terminal_error)},
       {"cost_ratio", QuantilesJson(e.cost_ratio)},
       {"limit_ratio", QuantilesJson(e.limit_ratio)},
@@ -128,6 +135,7 @@ int Main(int argc, char** argv) {
   // Before the evaluation, not after it.
   if (!hion::cli::CheckOutputs({a.json_path}, hion::model::CheckOutputPath, &error)) return tool.Fail(error);
   Evaluation e;
+  a.options.oracle = !a.no_oracle;
   if (!EvaluateWeights(weights, a.options, &e, &error)) return tool.Fail(error);
   PrintReport(a, weights, e);
   if (!a.json_path.empty() && !hion::model::WriteFileAtomically(a.json_path, ReportJson(a, e), &error))

@@ -1,7 +1,7 @@
 // hion-train: fits a T-mano controller to the PMP conditions of a config.
 //
 //   hion-train CONFIG.json -o OUT.json [--init WEIGHTS.json] [--resume CHECKPOINT.json]
-//              [--checkpoint PATH] [--quiet]
+//              [--checkpoint PATH] [--held-out N] [--snapshots DIR] [--quiet]
 //
 // --init fine-tunes existing weights under the config (another cost, constants, horizon or
 // distribution; the architecture must match). Checkpoints go to PATH (default OUT.checkpoint)
@@ -9,6 +9,7 @@
 // 1 training or I/O failure (no weights written), 2 usage. `hion-train --help` lists the flags.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,8 @@ namespace {
 using namespace hion::train;
 
 struct Arguments {
-  std::string config_path, out_path, init_path, resume_path, checkpoint_path;
+  std::string config_path, out_path, init_path, resume_path, checkpoint_path, snapshots_dir;
+  int held_out = 64;
   bool quiet = false;
 };
 
@@ -65,6 +67,17 @@ hion::cli::Tool MakeTool(Arguments* a) {
   tool.Add(Value("--checkpoint", "PATH", "where checkpoints go between rounds", &a->checkpoint_path)
                .Default("OUT.json.checkpoint")
                .MissingValue("--checkpoint needs a path"));
+  tool.Add(Value("--held-out", "N",
+                 "held-out samples checked after every round (terminal error, J_h / J_lim "
+                 "without the oracle, as hion-evaluate --no-oracle); 0: no check, in [0, 100000]",
+                 hion::cli::IntegerIn(0, 100000, &a->held_out, "bad value for {flag}"))
+               .Default("64"));
+  tool.Add(Value("--snapshots", "DIR",
+                 "also write the weights after every round to DIR/round-NNNN.json and a line "
+                 "per round (elapsed seconds, held-out figures) to DIR/rounds.tsv: "
+                 "time-to-quality curves (bench/time-to-quality.sh)",
+                 &a->snapshots_dir)
+               .MissingValue("--snapshots needs a directory"));
   tool.Add(Switch("--quiet", "no progress lines", &a->quiet));
   return tool;
 }
@@ -149,6 +162,44 @@ void PrintProgress(const TrainingProgress& p) {
                p.groups.stationarity, Duration(p.elapsed).c_str(), Duration(p.eta).c_str());
 }
 
+void PrintRoundCheck(const RoundCheck& c) {
+  if (c.samples == 0) return;
+  char ratio[64] = "";
+  if (std::isfinite(c.limit_ratio_median))
+    std::snprintf(ratio, sizeof ratio, ", J_h/J_lim median %.4f", c.limit_ratio_median);
+  std::fprintf(stderr,
+               "[stage %d/%d round %d/%d done] held-out (%d samples): terminal error median "
+               "%.2e p95 %.2e%s | %s elapsed, ETA %s\n",
+               c.stage + 1, c.stages, c.round + 1, c.rounds, c.samples, c.terminal_error_median,
+               c.terminal_error_p95, ratio, Duration(c.elapsed).c_str(), Duration(c.eta).c_str());
+}
+
+/// --snapshots: every round's weights and a line of rounds.tsv. False, with a message, when
+/// they cannot be written (training goes on; the curve is what is lost).
+bool WriteSnapshot(const std::string& dir, const hion::model::TrainingConfig& config,
+                   const std::string& parent, const RoundCheck& c, int index,
+                   std::string* error) {
+  hion::model::WeightsFile w;
+  if (!MakeWeightsFile(config, *c.params, parent, c.iterations, &w, error))
+    return false;
+  char name[32];
+  std::snprintf(name, sizeof name, "round-%04d.json", index);
+  if (!hion::model::SaveWeightsFile(dir + "/" + name, w, error)) return false;
+  const std::string tsv = dir + "/rounds.tsv";
+  FILE* f = std::fopen(tsv.c_str(), index == 0 ? "w" : "a");
+  if (!f) {
+    *error = tsv + ": cannot be written";
+    return false;
+  }
+  if (index == 0)
+    std::fprintf(f, "round\tstage\tstage_round\telapsed_s\tcheck_s\tsamples\tterminal_median\t"
+                    "terminal_p95\tlimit_ratio_median\tweights\n");
+  std::fprintf(f, "%d\t%d\t%d\t%.3f\t%.3f\t%d\t%.6g\t%.6g\t%.6g\t%s\n", index, c.stage + 1,
+               c.round + 1, c.elapsed, c.check_seconds, c.samples, c.terminal_error_median,
+               c.terminal_error_p95, c.limit_ratio_median, name);
+  return std::fclose(f) == 0;
+}
+
 // Whether the checkpoints were written, for the message when training fails.
 struct CheckpointLog {
   bool failed = false, written = false;
@@ -159,6 +210,21 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
                   const TrainingState& state, const std::string& parent) {
   TrainingObserver observer;
   if (!a.quiet) observer.on_progress = PrintProgress;
+  observer.held_out_samples = a.held_out;
+  int snapshots = 0;
+  bool snapshot_warned = false;
+  if (!a.quiet || !a.snapshots_dir.empty()) {
+    observer.on_round = [&](const RoundCheck& c) {
+      if (!a.quiet) PrintRoundCheck(c);
+      if (a.snapshots_dir.empty()) return;
+      std::string e;
+      if (!WriteSnapshot(a.snapshots_dir, config, parent, c, snapshots++, &e) &&
+          !snapshot_warned) {
+        tool.Warn("snapshot not written (no more warnings): " + e);
+        snapshot_warned = true;
+      }
+    };
+  }
   CheckpointLog log;
   observer.on_checkpoint = [&](const TrainingState& s) {
     std::string e;
@@ -222,6 +288,12 @@ int Main(int argc, char** argv) {
   // Before the work, not after it: a missing directory or a directory at -o fails now.
   if (!hion::cli::CheckOutputs({a.out_path, a.checkpoint_path}, hion::model::CheckOutputPath, &error))
     return tool.Fail(error);
+  if (!a.snapshots_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(a.snapshots_dir, ec);
+    if (!std::filesystem::is_directory(a.snapshots_dir, ec))
+      return tool.Fail("--snapshots: " + a.snapshots_dir + " is not a directory and cannot be made one");
+  }
   return TrainAndWrite(tool, a, config, state, parent);
 }
 

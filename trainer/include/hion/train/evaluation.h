@@ -28,7 +28,11 @@ struct EvaluationOptions {
   int oracle_intervals = 400;     ///< N of the direct-transcription grid
   /// Simpson intervals for J_h; the plant's RK4 takes half as many steps, on the same nodes
   int quadrature_intervals = 8000;
-  int residual_points = 2000;
+  int residual_points = 2000;     ///< 0: no PMP residual report
+  /// false: no direct-transcription solve, so J* and every ratio to it are n/a (NaN); J_h /
+  /// J_lim and the terminal errors stay. Two orders of magnitude faster: for progress reports
+  /// and time-to-quality curves.
+  bool oracle = true;
 };
 
 /// One held-out sample.

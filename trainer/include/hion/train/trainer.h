@@ -59,6 +59,21 @@ struct SolveReport {
   std::string text;                  ///< the solver's own report (Ceres' FullReport())
 };
 
+/// The held-out check after a round: the weights so far on held-out (x_o, x_r) of the problem's
+/// own distribution (EvaluateWeights without the oracle: the same samples as hion-evaluate's
+/// default seed, a coarser cost quadrature).
+struct RoundCheck {
+  int stage = 0, stages = 0, round = 0, rounds = 0;  ///< the round just done, 0-based
+  double elapsed = 0.0, eta = 0.0;                   ///< seconds
+  const std::vector<double>* params = nullptr;       ///< the weights after the round
+  int iterations = 0;                                ///< iterations so far
+  int samples = 0;
+  double terminal_error_median = 0.0, terminal_error_p95 = 0.0;
+  /// Median J_h / J_lim; NaN where the problem has no closed-form limit
+  double limit_ratio_median = 0.0;
+  double check_seconds = 0.0;                        ///< what the check itself took
+};
+
 /// Callbacks of a training run; all optional.
 struct TrainingObserver {
   std::function<void(const TrainingProgress&)> on_progress;
@@ -67,6 +82,9 @@ struct TrainingObserver {
   double progress_seconds = 2.0;  ///< at most this often, on_progress gets residual groups
   /// Called after each solve with its report.
   std::function<void(const SolveReport&)> on_solve;
+  /// Called after every round with its held-out check on held_out_samples samples (none: 0).
+  std::function<void(const RoundCheck&)> on_round;
+  int held_out_samples = 64;
 };
 
 /// Number of parameters of the state and co-state generators a config describes.
@@ -81,6 +99,12 @@ bool CheckTrainingMemory(const model::TrainingConfig& config, std::string* error
 
 /// Fresh initial weights for a config (deterministic in config.seed).
 bool InitialParams(const model::TrainingConfig& config, std::vector<double>* params, std::string* error);
+
+/// The weights file of `params` under `config`, as Train() writes it (its provenance without
+/// the residual report). Fails when `params` does not fit the config's architecture.
+bool MakeWeightsFile(const model::TrainingConfig& config, const std::vector<double>& params,
+                     const std::string& parent, int iterations, model::WeightsFile* out,
+                     std::string* error);
 
 /// Runs the schedule from `state` (fresh: InitialParams, or weights to fine-tune, stage 0) and
 /// fills `out`. Fails with a message, leaving `out` untouched, on divergence (non-finite cost
