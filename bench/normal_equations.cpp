@@ -8,9 +8,9 @@
 //   eigen        what Ceres' DENSE_NORMAL_CHOLESKY runs with its EIGEN dense library:
 //                selfadjointView<Upper>().rankUpdate(Jᵀ), then Eigen::LLT (one thread; Eigen
 //                as Debian's Ceres and this build compile it, SSE2);
-//   blas64 / t   OpenBLAS dsyrk/dgemm over column panels on t threads + LAPACK dpotrf on one
-//                (dense_blas.h: the CPU's own kernels, chosen at run time; the same bits for
-//                any t);
+//   blas64 / t   OpenBLAS dsyrk/dgemm over column panels and a blocked Cholesky (dpotrf,
+//                dtrsm, dsyrk, dgemm over column blocks), both on t threads (dense_blas.h: the
+//                CPU's own kernels, chosen at run time; the same bits for any t);
 //   blas32 / t   the same in single precision (ssyrk + spotrf) of J cast to float: mixed
 //                precision, with the cast's time included.
 //
@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
         });
         const double factor = MedianSeconds(repeats, [&] {
           Eigen::MatrixXd f = reference;
-          if (!hion::train::CholeskyUpper(f.data(), n)) std::abort();
+          if (!hion::train::CholeskyUpper(f.data(), n, threads)) std::abort();
         });
         Print("blas64", threads, m, n, product, factor, -1);
 
@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
         const Eigen::MatrixXf reference32 = reference.cast<float>();
         const double factor32 = MedianSeconds(repeats, [&] {
           Eigen::MatrixXf f = reference32;
-          if (!hion::train::CholeskyUpper(f.data(), n)) std::abort();
+          if (!hion::train::CholeskyUpper(f.data(), n, threads)) std::abort();
         });
         double diff = 0.0;
         for (int col = 0; col < n; ++col)

@@ -7,7 +7,9 @@
 #   old  bench/time-to-quality/vdp-compare-ceres.config.json: the schedule vdp-compare was
 #        trained with before (Ceres L-BFGS 3000 iterations, then Ceres LM; its base and its
 #        fine-tune as one run from scratch);
-#   new  weights/vdp-compare.config.json as shipped.
+#   new  bench/time-to-quality/vdp-compare-lm-blas.config.json: the same problem from scratch
+#        with lm_blas only (8×15 iterations at 1000 points, 12×8 at 3000 with t̂ power 2, 20×8
+#        at 3000 with t̂ power 3).
 #
 # Each run is `hion-train --snapshots`: after every round, 64 held-out samples (hion-evaluate's
 # default seed, no oracle, 1000 quadrature intervals) give the terminal error and J_h / J_lim
@@ -44,7 +46,7 @@ run() {  # name config budget
   fi
 }
 run old "$here/time-to-quality/vdp-compare-ceres.config.json" "${OLD_BUDGET:-2400}"
-run new "$repo/weights/vdp-compare.config.json" "${NEW_BUDGET:-1200}"
+run new "$here/time-to-quality/vdp-compare-lm-blas.config.json" "${NEW_BUDGET:-1200}"
 
 python3 - "$out" <<'PY'
 import csv, math, os, sys

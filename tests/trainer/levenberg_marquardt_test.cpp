@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
@@ -149,11 +150,14 @@ TEST(LevenbergMarquardtTest, FollowsCeresIterationByIteration) {
       rejected += i > 0 && !own.accepted[i];
       // A rejected trial keeps the weights, so its cost is the last accepted one; Ceres
       // reports the rejected candidate's.
-      if (i == 0 || own.accepted[i])
+      if (i == 0 || own.accepted[i]) {
         EXPECT_NEAR(own.costs[i], ceres_run.costs[i], 1e-10 * ceres_run.costs[0])
             << "iteration " << i << ", radius " << radius;
+      }
     }
-    if (radius == 1e4) EXPECT_GE(rejected, 3);  // the rejection path was followed too
+    if (radius == 1e4) {
+      EXPECT_GE(rejected, 3);  // the rejection path was followed too
+    }
     for (int k = 0; k < kParams; ++k) EXPECT_NEAR(own.x[k], ceres_run.x[k], 1e-8) << "weight " << k;
     EXPECT_NEAR(std::log(own.summary.radius), std::log(ceres_run.radius), 1e-6);
     EXPECT_GT(own.summary.accepted, 15);
@@ -240,7 +244,7 @@ TEST(DenseBlasTest, NormalMatrixAndCholeskyAgreeWithEigen) {
 
   Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0), x = b;
   Eigen::MatrixXd factor = normal;
-  ASSERT_TRUE(CholeskyUpper(factor.data(), n));
+  ASSERT_TRUE(CholeskyUpper(factor.data(), n, 2));
   CholeskySolveUpper(factor.data(), n, x.data());
   EXPECT_LT((expected * x - b).norm(), 1e-10 * b.norm());
 
@@ -251,7 +255,7 @@ TEST(DenseBlasTest, NormalMatrixAndCholeskyAgreeWithEigen) {
   EXPECT_LT((jx - j * x).norm(), 1e-12 * jx.norm());
 
   Eigen::MatrixXd indefinite = -Eigen::MatrixXd::Identity(n, n);
-  EXPECT_FALSE(CholeskyUpper(indefinite.data(), n));
+  EXPECT_FALSE(CholeskyUpper(indefinite.data(), n, 2));
   EXPECT_NE(BlasDescription().find("OpenBLAS"), std::string::npos);
 }
 
@@ -282,6 +286,43 @@ TEST(DenseBlasTest, NormalMatrixPanelsAreCompleteAndThreadIndependent) {
   for (int c = 0; c < n; ++c)
     for (int r = 0; r <= c; ++r)
       ASSERT_NEAR(one32(r, c), expected(r, c), 1e-4 * m) << r << ", " << c;
+}
+
+// The blocked Cholesky at a size of several blocks (n = 700, blocks of 192): its factor
+// reproduces A (UᵀU = A to rounding, against Eigen's own product), solves as LAPACK's would,
+// gives the same bits on one, two and three threads in both precisions, and refuses a matrix
+// whose first blocks are positive definite but whose trailing part is not.
+TEST(DenseBlasTest, BlockedCholeskyFactorsAndIsThreadIndependent) {
+  const int m = 900, n = 700;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j(m, n);
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < n; ++c) j(r, c) = std::sin(0.7 + r * 0.91 + c * 0.137);
+  Eigen::MatrixXd a = j.transpose() * j;
+  a.diagonal().array() += 1.0;
+  Eigen::MatrixXd one = a, other(n, n);
+  ASSERT_TRUE(CholeskyUpper(one.data(), n, 1));
+  const Eigen::MatrixXd u = one.triangularView<Eigen::Upper>();
+  EXPECT_LT((u.transpose() * u - a).cwiseAbs().maxCoeff(), 1e-10 * a.cwiseAbs().maxCoeff());
+  const Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt(a);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, 1.0, -1.0);
+  Eigen::VectorXd x = b;
+  CholeskySolveUpper(one.data(), n, x.data());
+  EXPECT_LT((x - llt.solve(b)).norm(), 1e-9 * x.norm());
+  for (int threads : {2, 3}) {
+    other = a;
+    ASSERT_TRUE(CholeskyUpper(other.data(), n, threads));
+    EXPECT_EQ(Eigen::MatrixXd(one.triangularView<Eigen::Upper>()),
+              Eigen::MatrixXd(other.triangularView<Eigen::Upper>())) << threads << " threads";
+  }
+  Eigen::MatrixXf one32 = a.cast<float>(), two32 = one32;
+  ASSERT_TRUE(CholeskyUpper(one32.data(), n, 1));
+  ASSERT_TRUE(CholeskyUpper(two32.data(), n, 2));
+  EXPECT_EQ(Eigen::MatrixXf(one32.triangularView<Eigen::Upper>()),
+            Eigen::MatrixXf(two32.triangularView<Eigen::Upper>()));
+
+  Eigen::MatrixXd indefinite = a;
+  indefinite(n - 5, n - 5) = -1.0;  // in the last block: found only after the updates
+  EXPECT_FALSE(CholeskyUpper(indefinite.data(), n, 2));
 }
 
 }  // namespace

@@ -31,6 +31,12 @@ void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, c
              double* b, const int* ldb, int* info, std::size_t);
 void spotrs_(const char* uplo, const int* n, const int* nrhs, const float* a, const int* lda,
              float* b, const int* ldb, int* info, std::size_t);
+void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
+            const int* n, const double* alpha, const double* a, const int* lda, double* b,
+            const int* ldb, std::size_t, std::size_t, std::size_t, std::size_t);
+void strsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
+            const int* n, const float* alpha, const float* a, const int* lda, float* b,
+            const int* ldb, std::size_t, std::size_t, std::size_t, std::size_t);
 void openblas_set_num_threads(int threads);
 char* openblas_get_config(void);
 }
@@ -63,6 +69,90 @@ void Syrk(int n, int k, const double* a, int lda, double* c, int ldc) {
 void Syrk(int n, int k, const float* a, int lda, float* c, int ldc) {
   const float one = 1.0f, zero = 0.0f;
   ssyrk_("U", "N", &n, &k, &one, a, &lda, &zero, c, &ldc, 1, 1);
+}
+
+// The Cholesky's pieces: C −= AᵀB, C −= AᵀA (upper), B := U⁻ᵀB, and the diagonal block's own
+// factorisation, in each precision.
+void GemmTnMinus(int m, int n, int k, const double* a, int lda, const double* b, int ldb, double* c,
+                 int ldc) {
+  const double minus = -1.0, one = 1.0;
+  dgemm_("T", "N", &m, &n, &k, &minus, a, &lda, b, &ldb, &one, c, &ldc, 1, 1);
+}
+void GemmTnMinus(int m, int n, int k, const float* a, int lda, const float* b, int ldb, float* c,
+                 int ldc) {
+  const float minus = -1.0f, one = 1.0f;
+  sgemm_("T", "N", &m, &n, &k, &minus, a, &lda, b, &ldb, &one, c, &ldc, 1, 1);
+}
+void SyrkTMinus(int n, int k, const double* a, int lda, double* c, int ldc) {
+  const double minus = -1.0, one = 1.0;
+  dsyrk_("U", "T", &n, &k, &minus, a, &lda, &one, c, &ldc, 1, 1);
+}
+void SyrkTMinus(int n, int k, const float* a, int lda, float* c, int ldc) {
+  const float minus = -1.0f, one = 1.0f;
+  ssyrk_("U", "T", &n, &k, &minus, a, &lda, &one, c, &ldc, 1, 1);
+}
+void TrsmUpperTransposed(int m, int n, const double* u, int ldu, double* b, int ldb) {
+  const double one = 1.0;
+  dtrsm_("L", "U", "T", "N", &m, &n, &one, u, &ldu, b, &ldb, 1, 1, 1, 1);
+}
+void TrsmUpperTransposed(int m, int n, const float* u, int ldu, float* b, int ldb) {
+  const float one = 1.0f;
+  strsm_("L", "U", "T", "N", &m, &n, &one, u, &ldu, b, &ldb, 1, 1, 1, 1);
+}
+bool Potrf(int n, double* a, int lda) {
+  int info = 0;
+  dpotrf_("U", &n, a, &lda, &info, 1);
+  return info == 0;
+}
+bool Potrf(int n, float* a, int lda) {
+  int info = 0;
+  spotrf_("U", &n, a, &lda, &info, 1);
+  return info == 0;
+}
+
+/// Runs work(i) for i in [0, count) on `threads` threads (the caller's among them).
+template <class F>
+void ParallelFor(int count, int threads, const F& work) {
+  std::atomic<int> next{0};
+  auto run = [&] {
+    for (int i; (i = next.fetch_add(1)) < count;) work(i);
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < std::min(threads, count); ++t) workers.emplace_back(run);
+  run();
+  for (std::thread& w : workers) w.join();
+}
+
+/// Blocked right-looking Cholesky A = UᵀU of the upper triangle, in place: for each block
+/// column k, the diagonal block's own factorisation, the block row to its right solved with
+/// it (trsm), and the trailing triangle updated (syrk on its diagonal blocks, gemm above
+/// them). Blocks of kBlock columns, fixed by n alone; the trsm and the update run over them on
+/// `threads` threads, so the bits do not depend on the thread count.
+template <class T>
+bool BlockedCholesky(T* a, int n, int threads) {
+  constexpr int kBlock = 192;
+  if (n <= kBlock) return Potrf(n, a, n);
+  const int blocks = (n + kBlock - 1) / kBlock;
+  auto at = [&](int row, int col) { return a + std::ptrdiff_t(col) * n + row; };
+  for (int kb = 0; kb < blocks; ++kb) {
+    const int k0 = kb * kBlock, kw = std::min(kBlock, n - k0);
+    if (!Potrf(kw, at(k0, k0), n)) return false;
+    const int rest = blocks - kb - 1;
+    if (rest == 0) break;
+    // The block row right of the diagonal block: U_kkᵀ X = A_kj.
+    ParallelFor(rest, threads, [&](int i) {
+      const int j0 = (kb + 1 + i) * kBlock, jw = std::min(kBlock, n - j0);
+      TrsmUpperTransposed(kw, jw, at(k0, k0), n, at(k0, j0), n);
+    });
+    // The trailing triangle, block column by block column: A_ij −= U_kiᵀ U_kj.
+    const int t0 = (kb + 1) * kBlock;
+    ParallelFor(rest, threads, [&](int i) {
+      const int j0 = (kb + 1 + i) * kBlock, jw = std::min(kBlock, n - j0);
+      SyrkTMinus(jw, kw, at(k0, j0), n, at(j0, j0), n);
+      if (j0 > t0) GemmTnMinus(j0 - t0, jw, kw, at(k0, t0), n, at(k0, j0), n, at(t0, j0), n);
+    });
+  }
+  return true;
 }
 
 /// Column panels of the n × n upper triangle with about equal work (panel [c0, c1) costs
@@ -128,17 +218,9 @@ void Times(const double* jacobian, int m, int n, const double* x, double* out) {
   dgemv_("T", &n, &m, &one, jacobian, &n, x, &inc, &zero, out, &inc, 1);
 }
 
-bool CholeskyUpper(double* a, int n) {
-  int info = 0;
-  dpotrf_("U", &n, a, &n, &info, 1);
-  return info == 0;
-}
+bool CholeskyUpper(double* a, int n, int threads) { return BlockedCholesky(a, n, threads); }
 
-bool CholeskyUpper(float* a, int n) {
-  int info = 0;
-  spotrf_("U", &n, a, &n, &info, 1);
-  return info == 0;
-}
+bool CholeskyUpper(float* a, int n, int threads) { return BlockedCholesky(a, n, threads); }
 
 void CholeskySolveUpper(const double* factor, int n, double* b) {
   int info = 0;

@@ -168,7 +168,7 @@ void SolveLevenbergMarquardt(const std::vector<const ceres::CostFunction*>& bloc
       if (mixed) {
         damped32 = normal32;
         damped32.diagonal() += damping.cast<float>();
-        factored = CholeskyUpper(damped32.data(), n);
+        factored = CholeskyUpper(damped32.data(), n, options.threads);
         if (!factored) return;
         rhs32 = step.cast<float>();
         CholeskySolveUpper(damped32.data(), n, rhs32.data());
@@ -185,7 +185,7 @@ void SolveLevenbergMarquardt(const std::vector<const ceres::CostFunction*>& bloc
       } else {
         damped = normal;
         damped.diagonal() += damping;
-        factored = CholeskyUpper(damped.data(), n);
+        factored = CholeskyUpper(damped.data(), n, options.threads);
         if (!factored) return;
         CholeskySolveUpper(damped.data(), n, step.data());
       }

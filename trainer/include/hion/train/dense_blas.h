@@ -10,9 +10,10 @@
 // n × n matrices are column-major and only their upper triangle is read or written.
 //
 // Determinism: the results do not depend on the thread count. OpenBLAS' own threading does
-// change the rounding with the number of threads, so every OpenBLAS call runs on one thread and
-// NormalMatrixUpper splits the triangle into column panels that depend on n alone, computed on
-// `threads` threads (tests/trainer/levenberg_marquardt_test.cpp).
+// change the rounding with the number of threads, so every OpenBLAS call runs on one thread;
+// NormalMatrixUpper splits the triangle into column panels, and CholeskyUpper into column
+// blocks, that depend on n alone and are computed on `threads` threads
+// (tests/trainer/levenberg_marquardt_test.cpp).
 #ifndef HION_TRAIN_DENSE_BLAS_H_
 #define HION_TRAIN_DENSE_BLAS_H_
 
@@ -34,10 +35,11 @@ void TransposeTimes(const double* jacobian, int m, int n, const double* residual
 /// `out` (m) = J x of the row-major m × n `jacobian` and `x` (n).
 void Times(const double* jacobian, int m, int n, const double* x, double* out);
 
-/// Cholesky factor U (UᵀU = A) of the upper triangle of `a`, in place. False when A is not
-/// positive definite (to working precision).
-bool CholeskyUpper(double* a, int n);
-bool CholeskyUpper(float* a, int n);
+/// Cholesky factor U (UᵀU = A) of the upper triangle of `a`, in place, on `threads` threads
+/// (blocked; the same bits for any thread count). False when A is not positive definite (to
+/// working precision).
+bool CholeskyUpper(double* a, int n, int threads);
+bool CholeskyUpper(float* a, int n, int threads);
 
 /// Solves UᵀU x = b in place of `b`, U from CholeskyUpper.
 void CholeskySolveUpper(const double* factor, int n, double* b);
