@@ -3,6 +3,8 @@
 // one, LM's radius is carried from round to round, divergence restores the round's start.
 #include "hion/train/schedule.h"
 
+#include "hion/model/formats.h"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -159,6 +161,37 @@ TEST(Schedule, DivergenceRestoresTheRoundsStartAndSaysWhere) {
   EXPECT_EQ(state.iterations, before.iterations);
   EXPECT_EQ(run.checkpoints.size(), 3u);  // none for the diverged round
   EXPECT_EQ(run.rounds_done.size(), 3u);
+}
+
+// The cost reported with every iteration is that of the weights the round stands on: with a
+// radius far too large, both LM solvers reject trials (Ceres reports a rejected trial's own,
+// higher cost as its iteration's), and the reported costs never rise within a round.
+TEST(Schedule, ReportsTheCostOfTheAcceptedWeightsOnly) {
+  for (Solver solver : {Solver::kLevenbergMarquardt, Solver::kLevenbergMarquardtBlas}) {
+    model::StageSpec lm;
+    lm.solver = solver;
+    lm.rounds = 2;
+    lm.iterations = 25;
+    TrainingState state = Fresh();
+    state.trust_region_radius = 1e12;
+    std::vector<std::vector<double>> costs(2);
+    int rejected = 0;
+    ScheduleHooks hooks;
+    hooks.add_round = [&](int, int round, double* params, ceres::Problem* problem) {
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<RoundResiduals, 2, 2>(
+                                    new RoundResiduals{1.0 + round, false}),
+                                nullptr, params);
+    };
+    hooks.on_iteration = [&](const ScheduleIteration& it) { costs[it.round].push_back(it.cost); };
+    hooks.on_solve = [&](const SolveReport& r) { rejected += r.iterations - r.accepted; };
+    ASSERT_TRUE(RunSchedule({lm}, 1, hooks, &state, nullptr));
+    EXPECT_GT(rejected, 0) << model::SolverName(solver);
+    for (const auto& round : costs) {
+      ASSERT_FALSE(round.empty());
+      for (std::size_t i = 1; i < round.size(); ++i)
+        EXPECT_LE(round[i], round[i - 1]) << model::SolverName(solver) << ", iteration " << i;
+    }
+  }
 }
 
 }  // namespace

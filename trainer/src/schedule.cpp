@@ -24,33 +24,37 @@ double SecondsSince(Clock::time_point start) {
 int SolverIndex(Solver solver) { return static_cast<int>(solver); }
 constexpr int kSolvers = 3;
 
-/// The ETA: the iterations still scheduled, each at its solver's measured seconds per iteration
-/// (an LM iteration costs ~20 L-BFGS ones), falling back to the overall rate.
+/// The ETA: the iterations still scheduled, each at its solver's measured seconds per
+/// iteration and collocation point (an iteration's work grows with its points: the Jacobian,
+/// and for LM the normal matrix, are linear in them; an LM iteration costs ~20 L-BFGS ones),
+/// falling back to the overall rate. So a stage with other points than the last starts with
+/// an ETA of its own size.
 class RemainingTime {
  public:
   explicit RemainingTime(const std::vector<model::StageSpec>& schedule) : schedule_(schedule) {}
 
-  /// Folds in `iterations` more iterations of `solver` that took `seconds`.
-  void Count(Solver solver, int iterations, double seconds) {
+  /// Folds in `iterations` more iterations of `solver` on `points` points that took `seconds`.
+  void Count(Solver solver, int iterations, int points, double seconds) {
     seconds_[SolverIndex(solver)] += seconds;
-    iterations_[SolverIndex(solver)] += iterations;
+    work_[SolverIndex(solver)] += double(iterations) * points;
   }
 
-  /// Seconds left from iteration `iteration` of round `round` of stage `stage` on.
+  /// Seconds left from iteration `iteration` of round `round` of stage `stage` on; −1 before
+  /// any iteration was timed.
   double From(int stage, int round, int iteration) const {
-    double overall_s = 0.0;
-    long overall_n = 0;
-    for (int k = 0; k < kSolvers; ++k) overall_s += seconds_[k], overall_n += iterations_[k];
+    double overall_s = 0.0, overall_work = 0.0;
+    for (int k = 0; k < kSolvers; ++k) overall_s += seconds_[k], overall_work += work_[k];
+    if (overall_work == 0) return -1.0;  // nothing measured yet
     double seconds = 0.0;
     for (int s = stage; s < static_cast<int>(schedule_.size()); ++s) {
       const model::StageSpec& spec = schedule_[s];
       long left = static_cast<long>(spec.rounds) * spec.iterations;
       if (s == stage) left -= static_cast<long>(round) * spec.iterations + iteration;
       const int k = SolverIndex(spec.solver);
-      const double rate = iterations_[k] > 0 ? seconds_[k] / iterations_[k]
-                          : overall_n > 0    ? overall_s / overall_n
+      const double rate = work_[k] > 0     ? seconds_[k] / work_[k]
+                          : overall_work > 0 ? overall_s / overall_work
                                              : 0.0;
-      seconds += rate * std::max(0L, left);
+      seconds += rate * double(std::max(0L, left)) * spec.points;
     }
     return seconds;
   }
@@ -58,7 +62,7 @@ class RemainingTime {
  private:
   const std::vector<model::StageSpec>& schedule_;
   double seconds_[kSolvers] = {0, 0, 0};
-  long iterations_[kSolvers] = {0, 0, 0};
+  double work_[kSolvers] = {0, 0, 0};  ///< iterations × points
 };
 
 /// Zero tolerances: a stage runs its iterations. LM starts from `radius`.
@@ -101,7 +105,8 @@ class RoundObserver {
     radius_ = radius;
     if (iteration > iterations_seen_) {  // fold this round's rate in as it goes
       const double seconds = SecondsSince(round_start_);
-      remaining_->Count(spec_.solver, iteration - iterations_seen_, seconds - seconds_counted_);
+      remaining_->Count(spec_.solver, iteration - iterations_seen_, spec_.points,
+                        seconds - seconds_counted_);
       seconds_counted_ = seconds;
       iterations_seen_ = iteration;
     }
@@ -139,12 +144,16 @@ class CeresCallback final : public ceres::IterationCallback {
  public:
   explicit CeresCallback(RoundObserver* observer) : observer_(observer) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
-    observer_->Iteration(it.iteration, it.cost, it.trust_region_radius);
+    // Ceres reports a rejected trial's own cost as the iteration's; the weights stay where the
+    // last accepted step left them, and so does the cost reported here.
+    if (it.iteration == 0 || it.step_is_successful) cost_ = it.cost;
+    observer_->Iteration(it.iteration, cost_, it.trust_region_radius);
     return ceres::SOLVER_CONTINUE;
   }
 
  private:
   RoundObserver* observer_;
+  double cost_ = 0.0;
 };
 
 /// One round's solve on `problem` from `params`, by the stage's solver. False when the solver

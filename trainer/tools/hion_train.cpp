@@ -145,6 +145,7 @@ bool LoadStart(const Arguments& a, const hion::model::TrainingConfig& config, Tr
 }
 
 std::string Duration(double seconds) {
+  if (seconds < 0) return "unknown";
   char buf[32];
   if (seconds < 120) std::snprintf(buf, sizeof buf, "%.0fs", seconds);
   else if (seconds < 7200) std::snprintf(buf, sizeof buf, "%.1fmin", seconds / 60);

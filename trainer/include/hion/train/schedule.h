@@ -33,7 +33,7 @@ struct ScheduleIteration {
   double cost = 0.0;             ///< Ceres cost (½ Σ r²) at this iterate
   const double* params = nullptr;  ///< the weights at this iterate (TrainingState::params)
   double elapsed = 0.0;          ///< seconds, including TrainingState::seconds of earlier runs
-  double eta = 0.0;              ///< seconds, from the iterations still scheduled
+  double eta = 0.0;              ///< seconds, from the iterations still scheduled; −1: unknown yet
 };
 
 /// Where and why a schedule run stopped early.

@@ -37,7 +37,7 @@ struct ScheduleProgress {
   int stage = 0, stages = 0, round = 0, rounds = 0, iteration = 0;  ///< stage, round: 0-based
   double cost = 0.0;     ///< Ceres cost ½ Σ r² (for hion-train half the paper's weighted loss)
   double elapsed = 0.0;  ///< seconds
-  double eta = 0.0;      ///< seconds, from the iterations still scheduled
+  double eta = 0.0;      ///< seconds, from the iterations still scheduled; −1: unknown yet
 };
 
 /// What the trainer reports while it runs.
