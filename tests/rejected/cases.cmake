@@ -380,6 +380,10 @@ rejected_case(hion-train.diverges MAKE c.json FROM good.config.json
   SET [[problem.system="van_der_pol"]] [[problem.constants={"mu": 1e300}]] RUN "${tr} --quiet"
   EXPECT "^hion-train: error: training diverged \\(.*\\) at stage 1/1, round 1/1 \\(Ceres: .*\\); no weights written; no checkpoint was written$")
 # --init and --resume
+rejected_case(hion-train.snapshots-not-a-directory FILES good.config.json
+  RUN "hion-train good.config.json -o out.json --snapshots good.config.json"
+  INPUT "a file where the snapshot directory goes"
+  EXPECT [=[^hion-train: error: --snapshots: good\.config\.json is not a directory and cannot be made one]=])
 rejected_case(hion-train.init-missing FILES good.config.json
   RUN "hion-train good.config.json -o out.json --init missing.json"
   INPUT "no such file"

@@ -15,5 +15,11 @@ add_test(NAME hion_train_cli_same_bytes
                  -DCONFIG=${HION_TEST_DATA_DIR}/tiny-double-integrator.config.json
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_train_twice
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_train_twice.cmake)
+add_test(NAME hion_train_cli_snapshots
+         COMMAND ${CMAKE_COMMAND} -DTRAIN=$<TARGET_FILE:hion-train>
+                 -DEVALUATE=$<TARGET_FILE:hion-evaluate>
+                 -DCONFIG=${HION_TEST_DATA_DIR}/small-double-integrator.config.json
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_snapshots
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_snapshots.cmake)
 hion_add_test(shipped_weights_test hion::trainer)
 target_compile_definitions(shipped_weights_test PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
