@@ -5,6 +5,7 @@
 #   hion_train_cli_diverges     training that diverges: exit 1, no weights, last checkpoint intact
 #   hion_train_cli_interrupted  SIGKILL during training: every file left loads; resuming gives the
 #                               bytes of an uninterrupted run
+#   hion_train_cli_terminated   SIGTERM/SIGINT: the printed resume command gives those bytes
 # All labelled `rejected`: ctest -L rejected.
 foreach(tool hion-train hion-evaluate hion-codegen hion-sim hion-train-pinc)
   if(NOT TARGET ${tool})
@@ -55,10 +56,15 @@ add_test(NAME hion_train_cli_interrupted
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/train_interrupted.sh $<TARGET_FILE:hion-train>
                  ${CMAKE_CURRENT_SOURCE_DIR}/inputs/interrupted.config.json
                  ${CMAKE_CURRENT_BINARY_DIR}/interrupted)
+add_test(NAME hion_train_cli_terminated
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/train_terminated.sh $<TARGET_FILE:hion-train>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/inputs/interrupted.config.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/terminated)
 add_test(NAME hion_train_cli_unwritable
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/train_unwritable.sh $<TARGET_FILE:hion-train>
                  ${CMAKE_CURRENT_SOURCE_DIR}/inputs/interrupted.config.json
                  ${CMAKE_CURRENT_BINARY_DIR}/unwritable)
-set_tests_properties(hion_train_cli_diverges hion_train_cli_interrupted hion_train_cli_unwritable
+set_tests_properties(hion_train_cli_diverges hion_train_cli_interrupted hion_train_cli_terminated
+                     hion_train_cli_unwritable
                      rejected.table
                      PROPERTIES LABELS rejected TIMEOUT 120)

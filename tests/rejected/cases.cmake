@@ -403,7 +403,7 @@ rejected_case(hion-train.init-other-system FILES good.config.json
 rejected_case(hion-train.init-other-architecture FILES good.weights.json
   MAKE c.json FROM good.config.json SET state_network.width=3
   RUN "hion-train c.json -o out.json --init good.weights.json"
-  EXPECT [=[^hion-train: error: --init: the weights' network architecture differs from the config's]=])
+  EXPECT [=[^hion-train: error: --init: the weights' state_network\.width is [0-9]+, the config's 3 \(fine-tuning keeps the architecture\)]=])
 rejected_case(hion-train.init-truncated FILES good.config.json MAKE w.json FROM good.weights.json
   TRUNCATE 2000 RUN "hion-train good.config.json -o out.json --init w.json"
   EXPECT [=[^hion-train: error: w\.json: .*not valid JSON at byte 2001]=])

@@ -7,12 +7,17 @@
 // distribution; the architecture must match). Checkpoints go to PATH (default OUT.checkpoint)
 // between rounds; --resume continues one exactly. Progress goes to stderr. Exit status: 0 done,
 // 1 training or I/O failure (no weights written), 2 usage. `hion-train --help` lists the flags.
+#include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+
+#include <unistd.h>
 
 #include "hion/cli/cli.h"
 #include "hion/train/checkpoint.h"
@@ -35,7 +40,9 @@ constexpr char kDescription[] = R"(
 --init fine-tunes existing weights under the config (another cost, constants, horizon or
 distribution; the architecture must match). Checkpoints are written between rounds and removed
 when the weights are written; --resume continues one exactly, to the bytes of an uninterrupted
-run. Progress goes to stderr. Formats: docs/formats.md; training: docs/training.md.)";
+run. On SIGINT or SIGTERM it prints the command that resumes from the last checkpoint. Progress
+goes to stderr: the cost of the accepted weights with its residual groups, and after every round
+a held-out check (terminal error, J_h / J_lim where a closed form exists) with the ETA. Formats: docs/formats.md; training: docs/training.md.)";
 
 hion::cli::Tool MakeTool(Arguments* a) {
   hion::cli::ToolInfo info("hion-train",
@@ -125,13 +132,26 @@ bool LoadStart(const Arguments& a, const hion::model::TrainingConfig& config, Tr
                config.problem.system + "'";
       return false;
     }
-    auto same = [](const hion::model::NetworkSpec& x, const hion::model::NetworkSpec& y) {
-      return x.width == y.width && x.depth == y.depth && x.blocks == y.blocks;
-    };
-    if (!same(init.state_network, config.state_network) ||
-        !same(init.costate_network, config.costate_network)) {
-      *error = "--init: the weights' network architecture differs from the config's";
-      return false;
+    // The first field that differs, named as the config names it.
+    const struct {
+      const char* name;
+      const hion::model::NetworkSpec &weights, &config;
+    } networks[] = {{"state_network", init.state_network, config.state_network},
+                    {"costate_network", init.costate_network, config.costate_network}};
+    for (const auto& n : networks) {
+      const struct {
+        const char* field;
+        int weights, config;
+      } fields[] = {{"width", n.weights.width, n.config.width},
+                    {"depth", n.weights.depth, n.config.depth},
+                    {"blocks", n.weights.blocks, n.config.blocks}};
+      for (const auto& f : fields) {
+        if (f.weights == f.config) continue;
+        *error = std::string("--init: the weights' ") + n.name + "." + f.field + " is " +
+                 std::to_string(f.weights) + ", the config's " + std::to_string(f.config) +
+                 " (fine-tuning keeps the architecture)";
+        return false;
+      }
     }
     state->params = hion::model::FlatParams(init);
     *parent = hion::model::ValidUtf8(a.init_path);  // recorded as text in the weights
@@ -201,6 +221,50 @@ bool WriteSnapshot(const std::string& dir, const hion::model::TrainingConfig& co
   return std::fclose(f) == 0;
 }
 
+// What a SIGINT or SIGTERM prints before the process dies of it: how to resume. The handler
+// may only write(2) a prepared buffer; two buffers, switched by one sig_atomic_t, so that a
+// signal arriving while the message is replaced reads a complete one.
+struct InterruptMessage {
+  char text[2][8192];
+  std::size_t size[2] = {0, 0};
+  volatile std::sig_atomic_t current = 0;
+};
+InterruptMessage g_interrupt;
+
+void SetInterruptMessage(const std::string& message) {
+  const int next = 1 - g_interrupt.current;
+  const std::size_t n = std::min(message.size(), sizeof g_interrupt.text[next]);
+  std::memcpy(g_interrupt.text[next], message.data(), n);
+  g_interrupt.size[next] = n;
+  g_interrupt.current = next;
+}
+
+extern "C" void OnInterrupt(int signal) {
+  const int i = g_interrupt.current;
+  if (::write(STDERR_FILENO, g_interrupt.text[i], g_interrupt.size[i]) < 0) {
+  }
+  std::signal(signal, SIG_DFL);  // die of the signal, as the caller expects (exit 128 + signal)
+  std::raise(signal);
+}
+
+// The argument quoted for a POSIX shell when it needs it.
+std::string ShellQuoted(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./=:+,@%") == std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string ResumeCommand(const Arguments& a) {
+  return "hion-train " + ShellQuoted(a.config_path) + " -o " + ShellQuoted(a.out_path) +
+         " --resume " + ShellQuoted(a.checkpoint_path) +
+         (a.checkpoint_path == a.out_path + ".checkpoint"
+              ? std::string()
+              : " --checkpoint " + ShellQuoted(a.checkpoint_path));
+}
+
 // Whether the checkpoints were written, for the message when training fails.
 struct CheckpointLog {
   bool failed = false, written = false;
@@ -227,6 +291,15 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
     };
   }
   CheckpointLog log;
+  const bool resuming_in_place =
+      !a.resume_path.empty() && hion::model::SamePath(a.resume_path, a.checkpoint_path);
+  SetInterruptMessage(resuming_in_place
+                          ? "\nhion-train: interrupted; the checkpoint " + a.checkpoint_path +
+                                " is intact: resume with\n  " + ResumeCommand(a) + "\n"
+                          : "\nhion-train: interrupted before the first checkpoint; no weights "
+                            "written, nothing to resume (run again)\n");
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
   observer.on_checkpoint = [&](const TrainingState& s) {
     std::string e;
     if (!SaveCheckpoint(a.checkpoint_path, {config, parent, s}, &e)) {
@@ -234,6 +307,14 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
       log.failed = true;
     } else {
       log.written = true;
+      const bool done = s.stage >= static_cast<int>(config.schedule.size());
+      if (!a.quiet && !done)
+        std::fprintf(stderr, "hion-train: checkpoint %s written (next: stage %d, round %d)\n",
+                     a.checkpoint_path.c_str(), s.stage + 1, s.round + 1);
+      SetInterruptMessage("\nhion-train: interrupted; no weights written; the checkpoint " +
+                          a.checkpoint_path + " (next: stage " + std::to_string(s.stage + 1) +
+                          ", round " + std::to_string(s.round + 1) +
+                          ") is intact: resume with\n  " + ResumeCommand(a) + "\n");
     }
   };
   std::string error;
