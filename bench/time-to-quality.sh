@@ -14,8 +14,9 @@
 # Each run is `hion-train --snapshots`: after every round, 64 held-out samples (hion-evaluate's
 # default seed, no oracle, 1000 quadrature intervals) give the terminal error and J_h / J_lim
 # against wall time (the check's own time is recorded and subtracted). The old run is stopped
-# after OLD_BUDGET seconds (default 2400; the full run takes about 108 minutes), the new after
-# NEW_BUDGET (default 1200). Writes OUTDIR/{old,new}/ (rounds.tsv, the round-NNNN.json
+# after OLD_BUDGET seconds (default 2400: on a quiet 2-core machine the whole old schedule takes
+# about 31 minutes; weights/training-times.txt's 108 were measured on a loaded one), the new
+# after NEW_BUDGET (default 1200). Writes OUTDIR/{old,new}/ (rounds.tsv, the round-NNNN.json
 # snapshots), OUTDIR/time-to-quality.md (table: every round, and the first time each run meets
 # the bars) and, with gnuplot, OUTDIR/time-to-quality.png. BUILD_DIR (default build) gives
 # hion-train, built if missing.
@@ -118,14 +119,16 @@ set grid
 set key top right
 set logscale y
 set ylabel "terminal error, median"
+set format y "10^{%L}"
 plot "$out/old.dat" using 1:2 with linespoints title "old: Ceres L-BFGS + LM", \
-     "$out/new.dat" using 1:2 with linespoints title "new: lm_blas", \
+     "$out/new.dat" using 1:2 with linespoints title 'new: lm\_blas', \
      1e-3 with lines dashtype 2 lc rgb "gray" title "bar 1e-3"
 unset logscale y
+set format y "%g"
 set ylabel "J_h / J_{lim}, median"
 set yrange [1:1.2]
 plot "$out/old.dat" using 1:3 with linespoints title "old: Ceres L-BFGS + LM", \
-     "$out/new.dat" using 1:3 with linespoints title "new: lm_blas", \
+     "$out/new.dat" using 1:3 with linespoints title 'new: lm\_blas', \
      1.02 with lines dashtype 2 lc rgb "gray" title "bar 1.02"
 unset multiplot
 EOF

@@ -135,6 +135,9 @@ inline void CheckConfig(const model::TrainingConfig& config) {
                         s.solver == model::StageSpec::Solver::kLevenbergMarquardtBlas,
                     "precision");
   }
+  for (const auto* bar : {&config.bars.terminal_error_median, &config.bars.terminal_error_p95,
+                          &config.bars.cost_ratio_median})
+    HION_FUZZ_CHECK(!*bar || (Finite(**bar) && **bar > 0), "bars");
   HION_FUZZ_CHECK(config.threads >= 1 && config.threads <= model::kMaxThreads, "threads");
   HION_FUZZ_CHECK(Finite(config.checkpoint_seconds) && config.checkpoint_seconds > 0,
                   "checkpoint_seconds");

@@ -438,7 +438,8 @@ StageSpec ReadStage(const Json& j, const std::string& path) {
 TrainingConfig ReadConfig(const Json& j, const std::string& path) {
   const ObjectReader top(j, path,
                          {"format", "version", "problem", "state_network", "costate_network",
-                          "residual_weights", "schedule", "seed", "threads", "checkpoint_seconds"});
+                          "residual_weights", "schedule", "seed", "threads", "checkpoint_seconds",
+                          "bars"});
   // Format first: given a weights file, "wrong format" says more than "unknown field".
   CheckFormatAndVersion(top, kConfigFormat);
   top.RejectUnknownFields();
@@ -472,6 +473,17 @@ TrainingConfig ReadConfig(const Json& j, const std::string& path) {
   }
   if (const Json* seconds = top.Find("checkpoint_seconds")) {
     config.checkpoint_seconds = ReadPositive(*seconds, top.PathOf("checkpoint_seconds"));
+  }
+  if (const Json* bars = top.Find("bars")) {
+    const ObjectReader fields(*bars, top.PathOf("bars"),
+                              {"terminal_error_median", "terminal_error_p95", "cost_ratio_median"});
+    fields.RejectUnknownFields();
+    for (const auto& [name, bar] :
+         {std::pair{"terminal_error_median", &config.bars.terminal_error_median},
+          std::pair{"terminal_error_p95", &config.bars.terminal_error_p95},
+          std::pair{"cost_ratio_median", &config.bars.cost_ratio_median}}) {
+      if (const Json* v = fields.Find(name)) *bar = ReadPositive(*v, fields.PathOf(name));
+    }
   }
   return config;
 }
@@ -746,6 +758,14 @@ nlohmann::json TrainingConfigToJson(const TrainingConfig& config) {
   j["seed"] = config.seed;
   j["threads"] = config.threads;
   j["checkpoint_seconds"] = config.checkpoint_seconds;
+  // Only when set, so files of configs without bars keep their bytes.
+  if (!config.bars.empty()) {
+    Json bars = Json::object();
+    if (config.bars.terminal_error_median) bars["terminal_error_median"] = *config.bars.terminal_error_median;
+    if (config.bars.terminal_error_p95) bars["terminal_error_p95"] = *config.bars.terminal_error_p95;
+    if (config.bars.cost_ratio_median) bars["cost_ratio_median"] = *config.bars.cost_ratio_median;
+    j["bars"] = std::move(bars);
+  }
   return j;
 }
 

@@ -54,6 +54,8 @@ TEST(JsonIoRoundTrip, ConfigIsExactAndReserialisesToTheSameBytes) {
   blas_double.precision = StageSpec::Precision::kDouble;
   config.schedule.push_back(blas_mixed);
   config.schedule.push_back(blas_double);
+  config.bars.terminal_error_median = 1e-3;
+  config.bars.cost_ratio_median = 1.0 + 1.0 / 3.0;
 
   const std::string text = Format(TrainingConfigToJson(config));
   TrainingConfig read;
@@ -489,6 +491,21 @@ TEST(JsonIoRejectsConfig, BadSchedule) {
   EXPECT_EQ(ConfigError(With(With(ConfigJson(), "/schedule/0/solver", "lm_blas"),
                              "/schedule/0/precision", "half")),
             "schedule[0].precision: unknown precision \"half\" (known: double, mixed)");
+}
+
+// Bars are written only when one is set (files of configs without them keep their bytes) and
+// only those set; a bar must be a positive number, and the block holds only the known bars.
+TEST(JsonIoRoundTrip, BarsAreWrittenOnlyWhenSet) {
+  TrainingConfig config = Config(ConfigJson());
+  EXPECT_EQ(Format(TrainingConfigToJson(config)).find("bars"), std::string::npos);
+  config.bars.terminal_error_p95 = 0.01;
+  const std::string text = Format(TrainingConfigToJson(config));
+  EXPECT_THAT(text, HasSubstr("\"terminal_error_p95\": 0.01"));
+  EXPECT_EQ(text.find("cost_ratio_median"), std::string::npos);
+  EXPECT_EQ(ConfigError(With(ConfigJson(), "/bars", Json{{"cost_ratio_median", 0}})),
+            "bars.cost_ratio_median: expected a number > 0; found 0");
+  EXPECT_THAT(ConfigError(With(ConfigJson(), "/bars", Json{{"j_over_jstar", 1.1}})),
+              StartsWith("bars.j_over_jstar: unknown field (known: "));
 }
 
 // "precision" is written only where it is not the default, so files of configs without it

@@ -227,6 +227,9 @@ inline void ExpectSameConfig(const TrainingConfig& a, const TrainingConfig& b) {
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.threads, b.threads);
   EXPECT_EQ(Bits(a.checkpoint_seconds), Bits(b.checkpoint_seconds));
+  EXPECT_EQ(a.bars.terminal_error_median, b.bars.terminal_error_median);
+  EXPECT_EQ(a.bars.terminal_error_p95, b.bars.terminal_error_p95);
+  EXPECT_EQ(a.bars.cost_ratio_median, b.bars.cost_ratio_median);
 }
 
 inline void ExpectSameWeights(const WeightsFile& a, const WeightsFile& b) {

@@ -365,6 +365,9 @@ rejected_case(hion-train.precision-without-lm-blas MAKE c.json FROM good.config.
 rejected_case(hion-train.unknown-precision MAKE c.json FROM good.config.json
   SET [[schedule.0.solver="lm_blas"]] [[schedule.0.precision="half"]] RUN "${tr}"
   EXPECT "${trerr}schedule\\[0\\]\\.precision: unknown precision \"half\" \\(known: double, mixed\\)")
+rejected_case(hion-train.zero-bar MAKE c.json FROM good.config.json
+  SET [=[bars={"terminal_error_median": 0}]=] RUN "${tr}"
+  EXPECT "${trerr}bars\\.terminal_error_median: expected a number > 0; found 0")
 rejected_case(hion-train.zero-points MAKE c.json FROM good.config.json SET schedule.0.points=0
   RUN "${tr}" EXPECT "${trerr}schedule\\[0\\]\\.points: expected an integer in \\[1, 10000000\\]; found 0")
 rejected_case(hion-train.absurd-iterations MAKE c.json FROM good.config.json

@@ -51,5 +51,34 @@ TEST(QuantilesTest, InterpolatesOrderStatisticsAndSkipsNaN) {
   EXPECT_DOUBLE_EQ(q.max, 5.0);
 }
 
+// The verdict against a config's bars: each set bar judged on its quantity (the cost bar on
+// J_h / J_lim where a limit was evaluated, else on J_h / J*), none for quantities not evaluated.
+TEST(JudgeBarsTest, JudgesTheSetBarsOnWhatWasEvaluated) {
+  Evaluation e;
+  e.terminal_error = {4e-4, 2e-2, 0.1, 10};
+  e.cost_ratio = {1.03, 1.2, 2.0, 10};
+  model::QualityBars bars;
+  EXPECT_TRUE(JudgeBars(bars, e).empty());
+  bars.terminal_error_median = 1e-3;
+  bars.terminal_error_p95 = 1e-2;
+  bars.cost_ratio_median = 1.02;
+  std::vector<BarVerdict> v = JudgeBars(bars, e);
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[0].name, "terminal error median");
+  EXPECT_TRUE(v[0].met);
+  EXPECT_EQ(v[1].value, 2e-2);
+  EXPECT_FALSE(v[1].met);
+  EXPECT_EQ(v[2].name, "J_h / J* median");
+  EXPECT_FALSE(v[2].met);
+  e.limit_ratio = {1.01, 1.3, 3.0, 10};  // a limit exists: the cost bar is judged on it
+  v = JudgeBars(bars, e);
+  EXPECT_EQ(v[2].name, "J_h / J_lim median");
+  EXPECT_TRUE(v[2].met);
+  e.cost_ratio = {};  // no oracle and no limit: no cost verdict
+  e.limit_ratio = {};
+  v = JudgeBars(bars, e);
+  EXPECT_EQ(v.size(), 2u);
+}
+
 }  // namespace
 }  // namespace hion::train

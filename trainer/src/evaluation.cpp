@@ -165,4 +165,21 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
   return true;
 }
 
+std::vector<BarVerdict> JudgeBars(const model::QualityBars& bars, const Evaluation& e) {
+  std::vector<BarVerdict> out;
+  auto judge = [&](const char* name, const Quantiles& q, double value,
+                   const std::optional<double>& bar) {
+    if (!bar || q.count == 0) return;
+    out.push_back({name, value, *bar, value <= *bar});
+  };
+  judge("terminal error median", e.terminal_error, e.terminal_error.median,
+        bars.terminal_error_median);
+  judge("terminal error p95", e.terminal_error, e.terminal_error.p95, bars.terminal_error_p95);
+  if (e.limit_ratio.count > 0)
+    judge("J_h / J_lim median", e.limit_ratio, e.limit_ratio.median, bars.cost_ratio_median);
+  else
+    judge("J_h / J* median", e.cost_ratio, e.cost_ratio.median, bars.cost_ratio_median);
+  return out;
+}
+
 }  // namespace hion::train

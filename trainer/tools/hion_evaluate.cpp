@@ -95,11 +95,31 @@ void PrintReport(const Arguments& a, const hion::model::WeightsFile& weights, co
   std::printf("%-26s terminal %.3g  costate %.3g  terminal-costate %.3g  stationarity %.3g\n",
               "PMP residual RMS", e.residuals.terminal_state, e.residuals.costate,
               e.residuals.terminal_costate, e.residuals.stationarity);
+  const std::vector<BarVerdict> verdicts = JudgeBars(weights.provenance.config.bars, e);
+  if (verdicts.empty()) {
+    std::printf("%-26s %s\n", "verdict",
+                weights.provenance.config.bars.empty()
+                    ? "no bars in the weights' config"
+                    : "no bar applies to what was evaluated");
+    return;
+  }
+  bool all = true;
+  for (const BarVerdict& v : verdicts) {
+    std::printf("%-26s %s %.4g %s %.4g\n", v.met ? "bar met" : "bar NOT met", v.name.c_str(),
+                v.value, v.met ? "<=" : ">", v.bar);
+    all = all && v.met;
+  }
+  std::printf("%-26s %s\n", "verdict", all ? "every bar met" : "a bar is not met");
 }
 
-std::string ReportJson(const Arguments& a, const Evaluation& e) {
+std::string ReportJson(const Arguments& a, const hion::model::WeightsFile& weights,
+                       const Evaluation& e) {
   const EvaluationOptions& options = a.options;
+  nlohmann::json bars = nlohmann::json::array();
+  for (const BarVerdict& v : JudgeBars(weights.provenance.config.bars, e))
+    bars.push_back({{"name", v.name}, {"value", v.value}, {"bar", v.bar}, {"met", v.met}});
   const nlohmann::json j = {
+      {"bars", bars},
       {"weights", hion::model::ValidUtf8(a.weights_path)},
       {"samples", options.samples},
       {"seed", options.seed},
@@ -138,7 +158,7 @@ int Main(int argc, char** argv) {
   a.options.oracle = !a.no_oracle;
   if (!EvaluateWeights(weights, a.options, &e, &error)) return tool.Fail(error);
   PrintReport(a, weights, e);
-  if (!a.json_path.empty() && !hion::model::WriteFileAtomically(a.json_path, ReportJson(a, e), &error))
+  if (!a.json_path.empty() && !hion::model::WriteFileAtomically(a.json_path, ReportJson(a, weights, e), &error))
     return tool.Fail(error);
   return 0;
 }

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -183,16 +184,29 @@ void PrintProgress(const TrainingProgress& p) {
                p.groups.stationarity, Duration(p.elapsed).c_str(), Duration(p.eta).c_str());
 }
 
-void PrintRoundCheck(const RoundCheck& c) {
+// " (bar B)" after a figure, when the config has that bar.
+std::string BarText(const std::optional<double>& bar) {
+  if (!bar) return "";
+  char text[48];
+  std::snprintf(text, sizeof text, " (bar %.3g)", *bar);
+  return text;
+}
+
+void PrintRoundCheck(const RoundCheck& c, const hion::model::QualityBars& bars) {
   if (c.samples == 0) return;
-  char ratio[64] = "";
-  if (std::isfinite(c.limit_ratio_median))
-    std::snprintf(ratio, sizeof ratio, ", J_h/J_lim median %.4f", c.limit_ratio_median);
+  std::string ratio;
+  if (std::isfinite(c.limit_ratio_median)) {
+    char text[64];
+    std::snprintf(text, sizeof text, ", J_h/J_lim median %.4f", c.limit_ratio_median);
+    ratio = text + BarText(bars.cost_ratio_median);
+  }
   std::fprintf(stderr,
                "[stage %d/%d round %d/%d done] held-out (%d samples): terminal error median "
-               "%.2e p95 %.2e%s | %s elapsed, ETA %s\n",
+               "%.2e%s p95 %.2e%s%s | %s elapsed, ETA %s\n",
                c.stage + 1, c.stages, c.round + 1, c.rounds, c.samples, c.terminal_error_median,
-               c.terminal_error_p95, ratio, Duration(c.elapsed).c_str(), Duration(c.eta).c_str());
+               BarText(bars.terminal_error_median).c_str(), c.terminal_error_p95,
+               BarText(bars.terminal_error_p95).c_str(), ratio.c_str(),
+               Duration(c.elapsed).c_str(), Duration(c.eta).c_str());
 }
 
 /// --snapshots: every round's weights and a line of rounds.tsv. False, with a message, when
@@ -280,7 +294,7 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
   bool snapshot_warned = false;
   if (!a.quiet || !a.snapshots_dir.empty()) {
     observer.on_round = [&](const RoundCheck& c) {
-      if (!a.quiet) PrintRoundCheck(c);
+      if (!a.quiet) PrintRoundCheck(c, config.bars);
       if (a.snapshots_dir.empty()) return;
       std::string e;
       if (!WriteSnapshot(a.snapshots_dir, config, parent, c, snapshots++, &e) &&

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -92,6 +93,17 @@ inline bool FormsNormalMatrix(StageSpec::Solver solver) {
   return solver != StageSpec::Solver::kLbfgs;
 }
 
+/// What a trained controller must reach on held-out samples of its own distribution (the bars
+/// of weights/RESULTS.md); each optional. hion-train's held-out check shows them beside its
+/// figures, hion-evaluate gives its verdict against them.
+struct QualityBars {
+  std::optional<double> terminal_error_median;  ///< of max_j |x_h,j(t_f) − x_r,j|
+  std::optional<double> terminal_error_p95;
+  /// On the median of J_h / J_lim where the problem has a closed-form limit, else of J_h / J*
+  std::optional<double> cost_ratio_median;
+  bool empty() const { return !terminal_error_median && !terminal_error_p95 && !cost_ratio_median; }
+};
+
 /// A training run (`hion-train CONFIG.json`).
 struct TrainingConfig {
   ProblemSpec problem;
@@ -102,6 +114,7 @@ struct TrainingConfig {
   std::uint64_t seed = 1;
   int threads = 2;
   double checkpoint_seconds = 60.0;  ///< at most this long between checkpoints
+  QualityBars bars;                  ///< written only when one is set
 };
 
 /// RMS of each residual group on the last collocation set.

@@ -67,6 +67,18 @@ struct Evaluation {
   model::ResidualReport residuals;
 };
 
+/// One bar of a config's QualityBars against an evaluation.
+struct BarVerdict {
+  std::string name;   ///< "terminal error median", "J_h / J_lim median", ...
+  double value = 0.0, bar = 0.0;
+  bool met = false;   ///< value ≤ bar
+};
+
+/// The bars of `bars` that `e` can judge, in the order of QualityBars: the cost bar on the median
+/// of J_h / J_lim where the problem has a closed-form limit, else of J_h / J*, and left out when
+/// `e` has neither (an evaluation without the oracle of a problem without a limit).
+std::vector<BarVerdict> JudgeBars(const model::QualityBars& bars, const Evaluation& e);
+
 /// Evaluates a weights file. False with a message if the file does not describe a known setup.
 bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions& options,
                      Evaluation* out, std::string* error);
