@@ -83,7 +83,7 @@ add_executable(hion-eval-loop EXCLUDE_FROM_ALL eval_loop.cpp)
 target_link_libraries(hion-eval-loop PRIVATE hion_bench_support hion_bench_generated)
 
 add_executable(hion-normal-equations EXCLUDE_FROM_ALL normal_equations.cpp)
-target_link_libraries(hion-normal-equations PRIVATE hion::trainer)
+target_link_libraries(hion-normal-equations PRIVATE hion_bench_support)
 
 add_executable(hion-lm-iteration EXCLUDE_FROM_ALL lm_iteration.cpp)
 target_link_libraries(hion-lm-iteration PRIVATE hion_bench_support)

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "hion/bench/arguments.h"
 #include "hion/model/formats.h"
 #include "hion/train/trainer.h"
 
@@ -34,16 +35,7 @@
 
 namespace {
 
-std::vector<int> ParseList(const std::string& s) {
-  std::vector<int> v;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    const int x = std::atoi(item.c_str());
-    if (x > 0) v.push_back(x);
-  }
-  return v;
-}
+using hion::bench::ParseList;
 
 std::string DefaultConfig() {
   std::string w = HION_BENCH_VDP_COMPARE_WEIGHTS;  // .../weights/vdp-compare.json

@@ -29,6 +29,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "hion/bench/arguments.h"
 #include "hion/train/dense_blas.h"
 
 namespace {
@@ -36,16 +37,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-std::vector<int> ParseList(const std::string& s) {
-  std::vector<int> v;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    const int x = std::atoi(item.c_str());
-    if (x > 0) v.push_back(x);
-  }
-  return v;
-}
+using hion::bench::ParseList;
 
 template <class F>
 double MedianSeconds(int repeats, F&& f) {

@@ -1,11 +1,10 @@
 // Hion trainer — dense linear algebra on OpenBLAS. See dense_blas.h.
 #include "hion/train/dense_blas.h"
 
-#include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
 #include <vector>
+
+#include "hion/train/parallel_for.h"
 
 // The Fortran interfaces of BLAS and LAPACK (OpenBLAS exports both). The trailing lengths are
 // the hidden string-length arguments of gfortran's calling convention.
@@ -52,45 +51,25 @@ const bool kSingleThreadedBlas = [] {
   return true;
 }();
 
-void Gemm(const char* ta, const char* tb, int m, int n, int k, const double* a, int lda,
-          const double* b, int ldb, double* c, int ldc) {
-  const double one = 1.0, zero = 0.0;
-  dgemm_(ta, tb, &m, &n, &k, &one, a, &lda, b, &ldb, &zero, c, &ldc, 1, 1);
+// C := alpha op(A) op(B) + beta C, and C := alpha op(A) op(A)ᵀ + beta C on the upper triangle
+// (trans "N": A A ᵀ; "T": Aᵀ A), in each precision.
+void Gemm(const char* ta, const char* tb, int m, int n, int k, double alpha, const double* a,
+          int lda, const double* b, int ldb, double beta, double* c, int ldc) {
+  dgemm_(ta, tb, &m, &n, &k, &alpha, a, &lda, b, &ldb, &beta, c, &ldc, 1, 1);
 }
-void Gemm(const char* ta, const char* tb, int m, int n, int k, const float* a, int lda,
-          const float* b, int ldb, float* c, int ldc) {
-  const float one = 1.0f, zero = 0.0f;
-  sgemm_(ta, tb, &m, &n, &k, &one, a, &lda, b, &ldb, &zero, c, &ldc, 1, 1);
+void Gemm(const char* ta, const char* tb, int m, int n, int k, float alpha, const float* a,
+          int lda, const float* b, int ldb, float beta, float* c, int ldc) {
+  sgemm_(ta, tb, &m, &n, &k, &alpha, a, &lda, b, &ldb, &beta, c, &ldc, 1, 1);
 }
-void Syrk(int n, int k, const double* a, int lda, double* c, int ldc) {
-  const double one = 1.0, zero = 0.0;
-  dsyrk_("U", "N", &n, &k, &one, a, &lda, &zero, c, &ldc, 1, 1);
+void Syrk(const char* trans, int n, int k, double alpha, const double* a, int lda, double beta,
+          double* c, int ldc) {
+  dsyrk_("U", trans, &n, &k, &alpha, a, &lda, &beta, c, &ldc, 1, 1);
 }
-void Syrk(int n, int k, const float* a, int lda, float* c, int ldc) {
-  const float one = 1.0f, zero = 0.0f;
-  ssyrk_("U", "N", &n, &k, &one, a, &lda, &zero, c, &ldc, 1, 1);
+void Syrk(const char* trans, int n, int k, float alpha, const float* a, int lda, float beta,
+          float* c, int ldc) {
+  ssyrk_("U", trans, &n, &k, &alpha, a, &lda, &beta, c, &ldc, 1, 1);
 }
-
-// The Cholesky's pieces: C −= AᵀB, C −= AᵀA (upper), B := U⁻ᵀB, and the diagonal block's own
-// factorisation, in each precision.
-void GemmTnMinus(int m, int n, int k, const double* a, int lda, const double* b, int ldb, double* c,
-                 int ldc) {
-  const double minus = -1.0, one = 1.0;
-  dgemm_("T", "N", &m, &n, &k, &minus, a, &lda, b, &ldb, &one, c, &ldc, 1, 1);
-}
-void GemmTnMinus(int m, int n, int k, const float* a, int lda, const float* b, int ldb, float* c,
-                 int ldc) {
-  const float minus = -1.0f, one = 1.0f;
-  sgemm_("T", "N", &m, &n, &k, &minus, a, &lda, b, &ldb, &one, c, &ldc, 1, 1);
-}
-void SyrkTMinus(int n, int k, const double* a, int lda, double* c, int ldc) {
-  const double minus = -1.0, one = 1.0;
-  dsyrk_("U", "T", &n, &k, &minus, a, &lda, &one, c, &ldc, 1, 1);
-}
-void SyrkTMinus(int n, int k, const float* a, int lda, float* c, int ldc) {
-  const float minus = -1.0f, one = 1.0f;
-  ssyrk_("U", "T", &n, &k, &minus, a, &lda, &one, c, &ldc, 1, 1);
-}
+// B := U⁻ᵀ B and the diagonal block's own factorisation, for the blocked Cholesky.
 void TrsmUpperTransposed(int m, int n, const double* u, int ldu, double* b, int ldb) {
   const double one = 1.0;
   dtrsm_("L", "U", "T", "N", &m, &n, &one, u, &ldu, b, &ldb, 1, 1, 1, 1);
@@ -108,19 +87,6 @@ bool Potrf(int n, float* a, int lda) {
   int info = 0;
   spotrf_("U", &n, a, &lda, &info, 1);
   return info == 0;
-}
-
-/// Runs work(i) for i in [0, count) on `threads` threads (the caller's among them).
-template <class F>
-void ParallelFor(int count, int threads, const F& work) {
-  std::atomic<int> next{0};
-  auto run = [&] {
-    for (int i; (i = next.fetch_add(1)) < count;) work(i);
-  };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < std::min(threads, count); ++t) workers.emplace_back(run);
-  run();
-  for (std::thread& w : workers) w.join();
 }
 
 /// Blocked right-looking Cholesky A = UᵀU of the upper triangle, in place: for each block
@@ -148,8 +114,9 @@ bool BlockedCholesky(T* a, int n, int threads) {
     const int t0 = (kb + 1) * kBlock;
     ParallelFor(rest, threads, [&](int i) {
       const int j0 = (kb + 1 + i) * kBlock, jw = std::min(kBlock, n - j0);
-      SyrkTMinus(jw, kw, at(k0, j0), n, at(j0, j0), n);
-      if (j0 > t0) GemmTnMinus(j0 - t0, jw, kw, at(k0, t0), n, at(k0, j0), n, at(t0, j0), n);
+      Syrk("T", jw, kw, T(-1), at(k0, j0), n, T(1), at(j0, j0), n);
+      if (j0 > t0) Gemm("T", "N", j0 - t0, jw, kw, T(-1), at(k0, t0), n, at(k0, j0), n, T(1),
+                        at(t0, j0), n);
     });
   }
   return true;
@@ -173,21 +140,13 @@ std::vector<int> PanelBounds(int n) {
 template <class T>
 void NormalMatrixPanels(const T* jacobian, int m, int n, T* normal, int threads) {
   const std::vector<int> bounds = PanelBounds(n);
-  const int panels = static_cast<int>(bounds.size()) - 1;
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int p; (p = next.fetch_add(1)) < panels;) {
-      const int c0 = bounds[p], width = bounds[p + 1] - bounds[p];
-      if (width == 0) continue;
-      Syrk(width, m, jacobian + c0, n, normal + std::ptrdiff_t(c0) * n + c0, n);
-      if (c0 > 0) Gemm("N", "T", c0, width, m, jacobian, n, jacobian + c0, n,
-                       normal + std::ptrdiff_t(c0) * n, n);
-    }
-  };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < std::min(threads, panels); ++t) workers.emplace_back(work);
-  work();
-  for (std::thread& w : workers) w.join();
+  ParallelFor(static_cast<int>(bounds.size()) - 1, threads, [&](int p) {
+    const int c0 = bounds[p], width = bounds[p + 1] - bounds[p];
+    if (width == 0) return;
+    Syrk("N", width, m, T(1), jacobian + c0, n, T(0), normal + std::ptrdiff_t(c0) * n + c0, n);
+    if (c0 > 0) Gemm("N", "T", c0, width, m, T(1), jacobian, n, jacobian + c0, n, T(0),
+                     normal + std::ptrdiff_t(c0) * n, n);
+  });
 }
 
 }  // namespace

@@ -5,11 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include <Eigen/Core>
 
 #include "hion/train/dense_blas.h"
+#include "hion/train/parallel_for.h"
 
 namespace hion::train {
 namespace {
@@ -31,7 +31,7 @@ constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32, kMinRelativeDecrease 
 class StackedResiduals {
  public:
   StackedResiduals(const std::vector<const ceres::CostFunction*>& blocks, int threads)
-      : blocks_(blocks), threads_(std::max(1, std::min<int>(threads, int(blocks.size())))) {
+      : blocks_(blocks), threads_(std::max(1, threads)) {
     for (const ceres::CostFunction* block : blocks_) {
       offsets_.push_back(rows_);
       rows_ += block->num_residuals();
@@ -44,18 +44,12 @@ class StackedResiduals {
   /// Jacobian at `x`. False when a block fails or gives a non-finite residual.
   bool Evaluate(const double* x, int params, double* residuals, double* jacobian) const {
     std::vector<char> ok(blocks_.size(), 0);
-    auto run = [&](int thread) {
-      for (std::size_t b = thread; b < blocks_.size(); b += threads_) {
-        double* jacobians[1] = {jacobian ? jacobian + std::ptrdiff_t(offsets_[b]) * params : nullptr};
-        const double* parameters[1] = {x};
-        ok[b] = blocks_[b]->Evaluate(parameters, residuals + offsets_[b],
-                                     jacobian ? jacobians : nullptr);
-      }
-    };
-    std::vector<std::thread> workers;
-    for (int t = 1; t < threads_; ++t) workers.emplace_back(run, t);
-    run(0);
-    for (std::thread& w : workers) w.join();
+    ParallelFor(static_cast<int>(blocks_.size()), threads_, [&](int b) {
+      double* jacobians[1] = {jacobian ? jacobian + std::ptrdiff_t(offsets_[b]) * params : nullptr};
+      const double* parameters[1] = {x};
+      ok[b] = blocks_[b]->Evaluate(parameters, residuals + offsets_[b],
+                                   jacobian ? jacobians : nullptr);
+    });
     for (char b : ok)
       if (!b) return false;
     for (int i = 0; i < rows_; ++i)
