@@ -238,11 +238,11 @@ def training_times_table(repo):
     if not os.path.exists(path):
         return None
     lines = ["## Training: time to train each shipped controller", "",
-             "From `weights/training-times.txt` (measured by `weights/train-all.sh` when the "
-             "controllers were trained, on the 2 shared cores — not re-measured here); iterations "
-             "and schedule from each weights file's provenance. Rows marked `--init` are fine-tunes "
-             "of the named parent (their time is the fine-tune's only).", "",
-             "| controller | time | Ceres iterations | s / iteration (mean) | weights | schedule |",
+             "From `weights/training-times.txt` (wall time of `weights/train-all.sh` when the "
+             "controllers were trained, on this 2-core machine — not re-measured by this run); "
+             "solver iterations and schedule from each weights file's provenance. Rows marked "
+             "`--init` are fine-tunes of the named parent (their time is the fine-tune's only).", "",
+             "| controller | time | iterations | s / iteration (mean) | weights | schedule |",
              "|---|---|---|---|---|---|"]
     with open(path) as f:
         for line in f:

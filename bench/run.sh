@@ -139,7 +139,7 @@ if d < s["duration"]:
     s["name"] += f"-{d:g}s"
 json.dump(s, open(sys.argv[2], "w"), indent=1)
 EOF
-  "$build/sim/hion-sim" "$scenario" -o "$out/comparison" --repo "$repo" >&2
+  "$build/experiments/hion-sim" "$scenario" -o "$out/comparison" --repo "$repo" >&2
   python3 "$repo/examples/experiments/table1.py" "$out/comparison/metrics.json" > "$out/TABLE1.md"
 fi
 

@@ -7,9 +7,9 @@
 #   old  bench/time-to-quality/vdp-compare-ceres.config.json: the schedule vdp-compare was
 #        trained with before (Ceres L-BFGS 3000 iterations, then Ceres LM; its base and its
 #        fine-tune as one run from scratch);
-#   new  bench/time-to-quality/vdp-compare-lm-blas.config.json: the same problem from scratch
-#        with lm_blas only (8×15 iterations at 1000 points, 12×8 at 3000 with t̂ power 2, 20×8
-#        at 3000 with t̂ power 3).
+#   new  weights/vdp-compare.config.json: the shipped controller's config, the same problem
+#        from scratch with lm_blas only (8×15 iterations at 1000 points, 12×8 at 3000 with t̂
+#        power 2, 28×8 at 3000 with t̂ power 3).
 #
 # Each run is `hion-train --snapshots`: after every round, 64 held-out samples (hion-evaluate's
 # default seed, no oracle, 1000 quadrature intervals) give the terminal error and J_h / J_lim
@@ -19,7 +19,9 @@
 # after NEW_BUDGET (default 1200). Writes OUTDIR/{old,new}/ (rounds.tsv, the round-NNNN.json
 # snapshots), OUTDIR/time-to-quality.md (table: every round, and the first time each run meets
 # the bars) and, with gnuplot, OUTDIR/time-to-quality.png. BUILD_DIR (default build) gives
-# hion-train, built if missing.
+# hion-train, built if missing. RUNS (default "old new") names the runs to train; a run left out
+# is read from OUTDIR/NAME/rounds.tsv of an earlier call (e.g. RUNS=new after a change to the
+# new trainer, keeping the 30-minute old run).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/.." && pwd)
@@ -46,8 +48,15 @@ run() {  # name config budget
     exit 1
   fi
 }
-run old "$here/time-to-quality/vdp-compare-ceres.config.json" "${OLD_BUDGET:-2400}"
-run new "$here/time-to-quality/vdp-compare-lm-blas.config.json" "${NEW_BUDGET:-1200}"
+runs=" ${RUNS:-old new} "
+for name in old new; do
+  if [[ "$runs" != *" $name "* ]] && [ ! -f "$out/$name/rounds.tsv" ]; then
+    echo "time-to-quality.sh: RUNS leaves out '$name' but $out/$name/rounds.tsv does not exist" >&2
+    exit 2
+  fi
+done
+[[ "$runs" == *" old "* ]] && run old "$here/time-to-quality/vdp-compare-ceres.config.json" "${OLD_BUDGET:-2400}"
+[[ "$runs" == *" new "* ]] && run new "$repo/weights/vdp-compare.config.json" "${NEW_BUDGET:-1200}"
 
 python3 - "$out" <<'PY'
 import csv, math, os, sys

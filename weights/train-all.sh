@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Retrains the shipped controllers from their configs (about an hour on 2 cores; see
-# weights/README.md for the measured times). vdp-tracker and the vdp-velocity-k* variants are
-# fine-tuned from vdp-velocity.
+# Retrains the shipped controllers from their configs (about half an hour on 2 cores; the
+# measured times are in training-times.txt). vdp-tracker and the vdp-velocity-k* variants are
+# fine-tuned from vdp-velocity; their line in training-times.txt is the fine-tune alone.
 set -euo pipefail
 cd "$(dirname "$0")"
 train=${HION_TRAIN:-../build/trainer/hion-train}
@@ -15,8 +15,7 @@ run() {  # name [--init parent.json]
 : > training-times.txt
 run double-integrator
 run vdp-velocity
-run vdp-compare-base
-run vdp-compare --init vdp-compare-base.json   # 14 LM rounds with time_power 3 (README.md)
+run vdp-compare                                 # the controller of the comparison (Table 1)
 run vdp-tracker --init vdp-velocity.json
 # Fig. 10 (paper §4.5): vdp-velocity fine-tuned to other transient weights κ in L = κ q'².
 for kappa in 0.1 0.5 2; do run vdp-velocity-k$kappa --init vdp-velocity.json; done

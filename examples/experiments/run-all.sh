@@ -6,7 +6,7 @@
 #
 # Each scenario writes OUTDIR/<scenario>/ (trajectory*.csv, metrics.json, *.png); the runs'
 # one-line summaries are collected in OUTDIR/summary.txt. hion-sim is taken from $HION_SIM, else
-# from $BUILD_DIR/sim/hion-sim (BUILD_DIR default: build), which is built if missing. Without
+# from $BUILD_DIR/experiments/hion-sim (BUILD_DIR default: build), which is built if missing. Without
 # gnuplot the simulations still run and the plots are skipped with a message. The fault scenarios
 # (faults-*.json) give OUTDIR/FAULTS.md (faults_table.py) and are plotted only with PLOT_FAULTS=1;
 # the comparison scenario gives OUTDIR/TABLE1.md (table1.py), also printed.
@@ -18,7 +18,7 @@ build=${BUILD_DIR:-$repo/build}
 
 sim=${HION_SIM:-}
 if [ -z "$sim" ]; then
-  sim=$build/sim/hion-sim
+  sim=$build/experiments/hion-sim
   if [ ! -x "$sim" ]; then
     echo "run-all.sh: building hion-sim in $build" >&2
     [ -f "$build/CMakeCache.txt" ] || cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
