@@ -5,7 +5,9 @@
 #   train_terminated.sh HION_TRAIN CONFIG WORKDIR
 #
 # CONFIG (inputs/interrupted.config.json) checkpoints every 0.02 s over 10 rounds. For each
-# signal, a run is signalled as soon as its first checkpoint appears; its stderr must say
+# signal, a run is signalled as soon as it has said that its first checkpoint is written (the
+# file appears a moment before the line: waiting for the file alone raced with the line, and
+# failed once under load); its stderr must say
 # "resume with" and give the command, which is then run (with HION_TRAIN for "hion-train") in
 # the same directory.
 set -u
@@ -27,7 +29,8 @@ for signal in TERM INT; do
   (cd "$dir" && exec "$train" c.json -o out.json 2> err.txt) &
   pid=$!
   waited=0
-  while [ ! -e "$dir/out.json.checkpoint" ] && [ "$waited" -lt 3000 ] && kill -0 "$pid" 2> /dev/null; do
+  while ! grep -q "checkpoint out.json.checkpoint written" "$dir/err.txt" 2> /dev/null &&
+    [ "$waited" -lt 3000 ] && kill -0 "$pid" 2> /dev/null; do
     sleep 0.005
     waited=$((waited + 5))
   done
