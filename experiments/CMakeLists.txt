@@ -9,5 +9,4 @@ target_compile_options(hion_experiments PRIVATE -Wall -Wextra)
 
 add_executable(hion-sim tools/hion_sim.cpp)
 target_link_libraries(hion-sim PRIVATE hion::experiments hion::cli)
-target_compile_definitions(hion-sim PRIVATE HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(hion-sim PRIVATE -Wall -Wextra)

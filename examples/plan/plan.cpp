@@ -4,23 +4,39 @@
 //
 //   hion-plan [WEIGHTS.json] [--x0 Q] [--v0 V] [--ref R] [--steps N]
 //
-// Default weights: weights/double-integrator.json of the source tree. `hion-plan --help` lists
-// the flags.
+// Default weights: weights/double-integrator.json in the nearest directory at or above the
+// executable that has one (the source tree, for a build inside it); no path is built in.
+// `hion-plan --help` lists the flags.
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "hion/cli/cli.h"
 #include "hion/ocp/direct_transcription.h"
+#include "hion/model/files.h"
 #include "hion/model/formats.h"
 #include "hion/model/setup.h"
 
 namespace {
 
+constexpr char kDefaultWeights[] = "weights/double-integrator.json";
+
+// The default weights file, found from where the executable is, or "" if there is none.
+std::string FindDefaultWeights() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const std::string& dir : hion::model::ThisAndEnclosingDirectories(hion::model::ExecutableDirectory())) {
+    const fs::path candidate = fs::path(dir) / kDefaultWeights;
+    if (fs::is_regular_file(candidate, ec)) return candidate.string();
+  }
+  return "";
+}
+
 struct Options {
-  std::string weights = HION_DEFAULT_WEIGHTS;
+  std::string weights = FindDefaultWeights();
   double x0 = 1.0, v0 = 0.0, ref = -0.5;
   int steps = 10;
 };
@@ -50,7 +66,10 @@ hion::cli::Tool MakeTool(Options* opt) {
     return std::string(text);
   };
   tool.Add(hion::cli::Positional("WEIGHTS.json", "the weights file", &opt->weights)
-               .Default(opt->weights)
+               .Default(opt->weights.empty()
+                            ? std::string("none: no ") + kDefaultWeights + " above this executable"
+                            : opt->weights + " (the nearest " + kDefaultWeights +
+                                  " above this executable)")
                .TooMany("more than one weights file given"));
   tool.Add(Value("--x0", "Q", "the observed position q", FiniteNumber(&opt->x0, bad_number))
                .Default(shown(opt->x0)));
@@ -125,6 +144,9 @@ int Main(int argc, char** argv) {
   const hion::cli::Tool tool = MakeTool(&opt);
   int exit_status = 0;
   if (!tool.ParseOrExit(argc, argv, &exit_status)) return exit_status;
+  if (opt.weights.empty())
+    return tool.UsageError(std::string("no weights file given, and no ") + kDefaultWeights +
+                           " in any directory above this executable");
   hion::model::WeightsFile w;
   std::string error;
   if (!hion::model::LoadWeightsFile(opt.weights, &w, &error)) return tool.Fail(error);

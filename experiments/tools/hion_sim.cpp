@@ -9,7 +9,7 @@
 // controller built, every weights file loaded) before anything runs, and the outputs are
 // written all or none (hion::model::WriteFilesAtomically), never over an input, so a bad
 // scenario writes nothing. Relative paths in the scenario are tried from its directory, then
-// from --repo (default: this source tree).
+// from --repo (default: none), then from each directory above the scenario's.
 // Format: docs/experiments.md. Exit 0 on success, 1 on a bad scenario or a failed run, 2 on
 // usage. `hion-sim --help` lists the flags.
 #include <fcntl.h>
@@ -97,8 +97,9 @@ constexpr char kDescription[] = R"(
 Writes OUTDIR/trajectory.csv (or trajectory-LABEL.csv per run when the scenario has "runs") and
 OUTDIR/metrics.json, and prints one line per run. The scenario is validated completely before
 anything runs, and the outputs are written to temporary files and renamed, so a bad scenario
-writes nothing. Relative paths in the scenario are tried from its directory, then from --repo.
-Format: docs/experiments.md.)";
+writes nothing. Relative paths in the scenario are tried from its directory, then from --repo,
+then from each directory above the scenario's (a scenario in examples/experiments/scenarios/
+finds "weights/vdp-compare.json" at the top of the tree). Format: docs/experiments.md.)";
 
 hion::cli::Tool MakeTool(Arguments* a) {
   hion::cli::ToolInfo info("hion-sim",
@@ -125,9 +126,7 @@ hion::cli::Tool MakeTool(Arguments* a) {
                .Alias("-o"));
   tool.Add(hion::cli::Value("--repo", "DIR", "where relative paths of the scenario are tried second",
                             &a->options.repo_directory)
-               .Default(a->options.repo_directory.empty()
-                            ? "none"
-                            : "this source tree, " + a->options.repo_directory));
+               .Default("none: the scenario's directory, then those above it"));
   tool.Add(hion::cli::Switch("--check", "validate only: build every run, run none", &a->check));
   tool.Add(hion::cli::Switch("--quiet", "no summary lines", &a->quiet));
   return tool;
@@ -135,9 +134,6 @@ hion::cli::Tool MakeTool(Arguments* a) {
 
 int Main(int argc, char** argv) {
   Arguments a;
-#ifdef HION_SOURCE_DIR
-  a.options.repo_directory = HION_SOURCE_DIR;
-#endif
   const hion::cli::Tool tool = MakeTool(&a);
   int status = 0;
   if (!tool.ParseOrExit(argc, argv, &status)) return status;

@@ -23,3 +23,16 @@ hion_cli_tool_test(hion-codegen 2 -o --output --scalar --namespace --derivatives
 hion_cli_tool_test(hion-train-pinc 2 -o --output --held-out --quiet)
 hion_cli_tool_test(hion-sim 2 -o --output --repo --check --quiet)
 hion_cli_tool_test(hion-plan 0 --x0 --v0 --ref --steps)  # no arguments: the default weights' plan
+# The built tree moved elsewhere (no source path built into a tool; defaults found from where the
+# tools and their inputs are).
+if(TARGET hion-sim AND TARGET hion-plan)
+  set(_scanned)
+  foreach(_tool IN ITEMS hion-train hion-evaluate hion-train-pinc hion-codegen)
+    if(TARGET ${_tool})
+      list(APPEND _scanned $<TARGET_FILE:${_tool}>)
+    endif()
+  endforeach()
+  add_test(NAME tools_moved_tree
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/moved_tree.sh ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:hion-sim> $<TARGET_FILE:hion-plan> ${_scanned})
+endif()

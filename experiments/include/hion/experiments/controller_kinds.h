@@ -42,6 +42,7 @@
 #include "hion/sim/any_controller.h"
 #include "hion/sim/hion_controller.h"
 #include "hion/experiments/scenario.h"
+#include "hion/model/files.h"
 #include "hion/model/formats.h"
 #include "hion/model/json_reader.h"
 #include "hion/model/resources.h"
@@ -62,7 +63,8 @@ struct ControllerContext {
   const RunSpec& run;                 ///< the whole run: timing, plant, cost, controller object
   System plant;                       ///< the plant as simulated (plant.constants applied)
   std::string scenario_directory;     ///< relative paths are tried from here first,
-  std::string repo_directory;         ///< then from here (the Hion source tree)
+  std::string repo_directory;         ///< then from here (hion-sim --repo; may be empty),
+                                      ///< then from each directory above scenario_directory
   std::vector<std::string>* inputs = nullptr;  ///< where ResolveInputPath() records what it found
 };
 
@@ -86,7 +88,9 @@ inline std::string CountText(double count) {
 }
 
 /// The file a scenario field names: absolute, else relative to the scenario's directory, else to
-/// the repository. Throws MissingInput (naming the field and the places tried) if none exists.
+/// `repo_directory`, else to the nearest directory above the scenario's that has it (a scenario
+/// in examples/experiments/scenarios/ finds "weights/x.json" at the top of the tree). Throws
+/// MissingInput (naming the field and the places tried) if none exists.
 template <class System>
 std::string ResolveInputPath(const ControllerContext<System>& context, const std::string& field,
                              const std::string& name) {
@@ -94,11 +98,16 @@ std::string ResolveInputPath(const ControllerContext<System>& context, const std
   std::error_code ec;
   const fs::path p(name);
   std::vector<fs::path> tried;
+  std::size_t named = 0;  // the places the message lists; those above the scenario follow
   if (p.is_absolute()) {
     tried.push_back(p);
+    named = 1;
   } else {
     tried.push_back(fs::path(context.scenario_directory) / p);
     if (!context.repo_directory.empty()) tried.push_back(fs::path(context.repo_directory) / p);
+    named = tried.size();
+    const std::vector<std::string> above = model::ThisAndEnclosingDirectories(context.scenario_directory);
+    for (std::size_t i = 1; i < above.size(); ++i) tried.push_back(fs::path(above[i]) / p);
   }
   for (const fs::path& t : tried) {
     if (!fs::is_regular_file(t, ec)) continue;
@@ -106,7 +115,9 @@ std::string ResolveInputPath(const ControllerContext<System>& context, const std
     return t.lexically_normal().string();
   }
   std::string where;
-  for (const fs::path& t : tried) where += (where.empty() ? "" : ", ") + t.lexically_normal().string();
+  for (std::size_t i = 0; i < named; ++i)
+    where += (where.empty() ? "" : ", ") + tried[i].lexically_normal().string();
+  if (tried.size() > named) where += ", then each directory above the scenario's";
   throw MissingInput{field + ": file not found: \"" + name + "\" (tried " + where + ")"};
 }
 
