@@ -21,5 +21,9 @@ add_test(NAME hion_train_cli_snapshots
                  -DCONFIG=${HION_TEST_DATA_DIR}/small-double-integrator.config.json
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_snapshots
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_snapshots.cmake)
+add_test(NAME hion_evaluate_cli_progress
+         COMMAND ${CMAKE_COMMAND} -DEVALUATE=$<TARGET_FILE:hion-evaluate>
+                 -DWEIGHTS=${PROJECT_SOURCE_DIR}/weights/double-integrator.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_evaluate_progress.cmake)
 hion_add_test(shipped_weights_test hion::trainer)
 target_compile_definitions(shipped_weights_test PRIVATE HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")

@@ -134,6 +134,8 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
                                         System::kOrder, p.x_o[0], p.x_r[0], horizon);
           s.limit_cost = limit ? *limit : std::numeric_limits<double>::quiet_NaN();
           result.samples.push_back(std::move(s));
+          if (options.on_sample)
+            options.on_sample(static_cast<int>(result.samples.size()), static_cast<int>(points.size()));
         }
         return true;
       });

@@ -1,11 +1,14 @@
 // hion-evaluate: measures a trained controller on held-out samples of its own distribution.
 //
 //   hion-evaluate WEIGHTS.json [--samples N] [--seed S] [--oracle-intervals N] [--json OUT]
+//                 [--no-oracle] [--quiet]
 //
 // Prints terminal error, open-loop cost against the direct-transcription optimum (and the
 // closed-form limit where one exists), the same two for the plant's own dynamics integrated
-// under the plan's control, and the PMP residual RMS. Exit 0 on success, 1 on a bad
-// file, 2 on usage. `hion-evaluate --help` lists the flags.
+// under the plan's control, and the PMP residual RMS, then a verdict against the bars of the
+// weights' config. Progress (samples done, ETA) goes to stderr unless --quiet. Exit 0 on
+// success, 1 on a bad file, 2 on usage. `hion-evaluate --help` lists the flags.
+#include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -24,6 +27,32 @@ struct Arguments {
   std::string weights_path, json_path;
   EvaluationOptions options;
   bool no_oracle = false;
+  bool quiet = false;
+};
+
+// One stderr line every few seconds while the samples are evaluated (the oracle's solves take
+// most of a minute for 200 samples), and one when they are done.
+class ProgressLines {
+ public:
+  void operator()(int done, int total) {
+    const double elapsed = Seconds();
+    if (done < total && elapsed - last_ < 5.0) return;
+    last_ = elapsed;
+    const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
+    if (done < total)
+      std::fprintf(stderr, "hion-evaluate: %d/%d samples, %.0f s elapsed, ETA %.0f s\n", done, total,
+                   elapsed, eta);
+    else
+      std::fprintf(stderr, "hion-evaluate: %d/%d samples in %.0f s; PMP residuals next\n", done,
+                   total, elapsed);
+  }
+
+ private:
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double last_ = 0.0;
 };
 
 // What --help says besides the flags (its line breaks are kept).
@@ -66,6 +95,7 @@ hion::cli::Tool MakeTool(Arguments* a) {
                              "skip the direct-transcription oracle: J* and the ratios to it are "
                              "n/a; J_h / J_lim and the terminal errors stay (seconds, not minutes)",
                              &a->no_oracle));
+  tool.Add(hion::cli::Switch("--quiet", "no progress lines on stderr", &a->quiet));
   return tool;
 }
 
@@ -156,6 +186,7 @@ int Main(int argc, char** argv) {
   if (!hion::cli::CheckOutputs({a.json_path}, hion::model::CheckOutputPath, &error)) return tool.Fail(error);
   Evaluation e;
   a.options.oracle = !a.no_oracle;
+  if (!a.quiet) a.options.on_sample = ProgressLines();
   if (!EvaluateWeights(weights, a.options, &e, &error)) return tool.Fail(error);
   PrintReport(a, weights, e);
   if (!a.json_path.empty() && !hion::model::WriteFileAtomically(a.json_path, ReportJson(a, weights, e), &error))

@@ -14,6 +14,7 @@
 #define HION_TRAIN_EVALUATION_H_
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,9 @@ struct EvaluationOptions {
   /// J_lim and the terminal errors stay. Two orders of magnitude faster: for progress reports
   /// and time-to-quality curves.
   bool oracle = true;
+  /// Called after each held-out sample with the samples done and their number (progress lines
+  /// of hion-evaluate); empty: not called.
+  std::function<void(int done, int total)> on_sample;
 };
 
 /// One held-out sample.
