@@ -42,7 +42,7 @@ else()
   foreach(period 500 2500)
     add_executable(hion-firmware-host-${period} main.cpp)
     target_link_libraries(hion-firmware-host-${period} PRIVATE hion::runtime hion::target_headers
-                          vdp_compare_controller)
+                          vdp_compare_controller hion::cli)
     target_compile_definitions(hion-firmware-host-${period} PRIVATE HION_SAMPLE_TICKS=${period})
     target_compile_options(hion-firmware-host-${period} PRIVATE -Wall -Wextra -Werror)
   endforeach()

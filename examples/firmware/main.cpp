@@ -4,8 +4,9 @@
 // default 500 = 0.5 s), references 0 -> -0.5 (5 s) -> 0.75 (10 s) -> 1.0 (15 s), with the
 // generated float controller for vdp-compare. The same source builds for the host and for
 // Cortex-M4F/M7 (under QEMU the plant is simulated on the target in the same loop). It prints
-// the trajectory and exits 0 when every step was tracked to 0.02, 2 when the plant diverged,
-// 3 when a step was not reached.
+// the trajectory and exits 0 when every step was tracked to 0.02, 3 when the plant diverged,
+// 4 when a step was not reached. The host program also answers --help and --version (2 on any
+// other argument); the firmware image takes none.
 #include <cmath>
 #include <cstdio>
 
@@ -14,6 +15,13 @@
 #include "hion_target.h"
 #include "simulated_board.h"
 #include "vdp_compare_controller.hpp"
+
+#if !HION_ON_TARGET
+#include <cstdlib>
+#include <string>
+
+#include "hion/cli/cli.h"
+#endif
 
 #ifndef HION_SAMPLE_TICKS
 #define HION_SAMPLE_TICKS 500
@@ -48,9 +56,44 @@ struct HardwareTick {  // the host simulates time: no waiting
 constexpr firmware::ReferenceStep kSchedule[] = {{0, 0.0f}, {5000, -0.5f}, {10000, 0.75f},
                                                  {15000, 1.0f}};
 
+constexpr int kDiverged = 3, kStepMissed = 4;  // exit statuses; 2 is a usage error on the host
+
+#if !HION_ON_TARGET
+/// The host program's command line: --help, --version, nothing else. Returns -1 to run the
+/// loop, else the exit status.
+int HostCommandLine(int argc, char** argv) {
+  const std::string period = std::to_string(HION_SAMPLE_TICKS);
+  hion::cli::ToolInfo info("hion-firmware-host-" + period,
+      "Runs the firmware loop of the comparison scenario on the host, sampling every " + period +
+          " ms.", R"(
+Van der Pol from x = (1, 0), 20 s at a 1 kHz tick, references 0 -> -0.5 (5 s) -> 0.75 (10 s)
+-> 1.0 (15 s), the generated float controller of weights/vdp-compare.json (built in; rebuild to
+change it). The same source is the Cortex-M firmware (examples/firmware/). Prints the trajectory
+(t, x, the plan's x_h, u, x_r per tick), then J, the tracking integral and the worst error at
+the end of each step.)");
+  info.synopsis = {"[--help | --version]"};
+  info.examples = {"hion-firmware-host-" + period + " > trajectory.txt"};
+  info.success = "every reference step was tracked to 0.02";
+  info.failure = "not used (a failed run is 3 or 4)";
+  // What it reads is compiled in: the generated header of the weights.
+  info.reads = {{"hion-generated-header", std::atoi(vdp_compare::kGeneratorVersion),
+                 std::string("built in, from ") + vdp_compare::kSourceName}};
+  info.other_statuses = {{kDiverged, "the plant diverged (|q| or |q'| above 50, or not finite)"},
+                         {kStepMissed, "a reference step was not reached to 0.02"}};
+  const hion::cli::Tool tool(info);
+  int status = 0;
+  return tool.ParseOrExit(argc, argv, &status) ? -1 : status;
+}
+#endif
+
 }  // namespace
 
+#if HION_ON_TARGET
 int main() {
+#else
+int main(int argc, char** argv) {
+  if (const int status = HostCommandLine(argc, argv); status >= 0) return status;
+#endif
   const double x0[2] = {1.0, 0.0};
   firmware::SimulatedBoard<HardwareTick> board(x0, kSchedule, 4);
   const hion::ControllerOptions<float, 2, 1> options(1e-3f);  // the actuator holds each command
@@ -66,7 +109,7 @@ int main() {
               report.replans, report.fallbacks);
   if (report.faulted) {
     std::printf("# DIVERGED\n");
-    return 2;
+    return kDiverged;
   }
-  return board.worst_step_error() <= 0.02 ? 0 : 3;
+  return board.worst_step_error() <= 0.02 ? 0 : kStepMissed;
 }

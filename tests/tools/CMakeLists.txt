@@ -23,6 +23,9 @@ hion_cli_tool_test(hion-codegen 2 -o --output --scalar --namespace --derivatives
 hion_cli_tool_test(hion-train-pinc 2 -o --output --held-out --quiet)
 hion_cli_tool_test(hion-sim 2 -o --output --repo --check --quiet)
 hion_cli_tool_test(hion-plan 0 --x0 --v0 --ref --steps)  # no arguments: the default weights' plan
+# The firmware loop's host programs: no flags but --help and --version; no arguments runs the loop.
+hion_cli_tool_test(hion-firmware-host-500 0)
+hion_cli_tool_test(hion-firmware-host-2500 0)
 # The built tree moved elsewhere (no source path built into a tool; defaults found from where the
 # tools and their inputs are).
 if(TARGET hion-sim AND TARGET hion-plan)

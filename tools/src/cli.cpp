@@ -451,6 +451,8 @@ std::string Tool::HelpText() const {
                                : "the message goes to stderr, and the usage too when no argument "
                                  "was given"),
                  5);
+  for (const auto& [status, meaning] : info_.other_statuses)
+    out += HelpRow(std::to_string(status), meaning, 5);
   if (!info_.examples.empty()) {
     out += "\nexamples:\n";
     for (const std::string& e : info_.examples) out += "  " + e + '\n';

@@ -135,7 +135,9 @@ struct ToolInfo {
   std::vector<std::string> synopsis;  ///< the usage forms without "usage: NAME "; empty: generated
   std::vector<std::string> examples;  ///< command lines for --help
   std::string success = "success";    ///< what exit status 0 means
-  std::string failure;                ///< what exit status 1 means
+  std::string failure;                ///< what exit status 1 means; empty: not used
+  /// Exit statuses above 2 and what each means (a firmware loop's verdicts), for --help.
+  std::vector<std::pair<int, std::string>> other_statuses;
   std::vector<Format> reads, writes;  ///< for --version
   UsageStyle usage_style = UsageStyle::kMessageThenSynopsis;
   std::string unknown_flag_message = "unknown option '{flag}'";
