@@ -171,25 +171,29 @@ const std::vector<double> kAfterTheWindow = {10.0, 15.0, 20.0 + 1e-3};
 
 // Measured ratios (J, ∫e²) and the worst error before a step are in the comments, for the
 // shipped vdp-compare of commit 3f5bec6 ("a"), its retrain of Dec 14 ("b", fault-free J 0.932,
-// max |u| 184.5) and b's fine-tune ("c", fault-free J 0.922, max |u| 333.5); the bounds are the larger times the margin of the file comment. Recovery
+// max |u| 184.5), b's fine-tune ("c", fault-free J 0.922, max |u| 333.5) and the lm_blas
+// controller trained from scratch on Dec 22 ("d", fault-free J 0.922, max |u| 338.4); the bounds
+// are the largest times the margin of the file comment. Recovery
 // bounds: 0.02 (hil_test's bar) without noise; with noise σ the plan starts from a state that is
 // off by the noise, so the error just before a step is of the order of the last observation's
 // error: 0.02 + 3σ.
 const FaultCase kCases[] = {
-    // σ = 0.05: J a 1.074 / b 1.083 / c 1.084, ∫e² 0.983 / 0.972 / 0.970, worst error 0.070 / 0.071 / 0.071.
+    // σ = 0.05: J a 1.074 / b 1.083 / c 1.084 / d 1.084, ∫e² 0.983 / 0.972 / 0.970 / 0.969, worst
+    // error 0.070 / 0.071 / 0.071 / 0.071.
     {"noise_0_05", Spec(0.05, 0, 0, 0, kInf), kEverySettledStep, 0.02 + 3 * 0.05, 1.084 * 1.25, 1.25},
-    // 20 %: 8 of 41 observations lost; J and ∫e² 1.000 (a, b and c).
+    // 20 %: 8 of 41 observations lost; J and ∫e² 1.000 (a, b, c and d).
     {"dropout_20", Spec(0, 0, 0.2, 0, kInf), kEverySettledStep, 0.02, 1.25, 1.25},
-    // ±100 ms: J 1.066 / 1.069 / 1.070, ∫e² 1.124 / 1.134 / 1.135.
-    {"jitter_100ms", Spec(0, 0, 0, 0.1, kInf), kEverySettledStep, 0.02, 1.070 * 1.25, 1.135 * 1.25},
+    // ±100 ms: J 1.066 / 1.069 / 1.070 / 1.070, ∫e² 1.124 / 1.134 / 1.135 / 1.137.
+    {"jitter_100ms", Spec(0, 0, 0, 0.1, kInf), kEverySettledStep, 0.02, 1.070 * 1.25, 1.137 * 1.25},
     // 4 s of NaN readings after the step at 5 s (8 observations rejected): J 1.000 — the plan
     // recedes on its own prediction, which is exact for a perfect model.
     {"nan_burst_4s", Spec(0, 0, 0, 0, kInf, 5.2, 9.2), kEverySettledStep, 0.02, 1.25, 1.25},
     // 50 ms stamped with the arrival time: the plan starts from a 50 ms old state at t̂ = 0:
-    // J 1.006 / 1.005 / 1.005, ∫e² 1.019 / 1.018 / 1.017.
+    // J 1.006 / 1.005 / 1.005 / 1.004, ∫e² 1.019 / 1.018 / 1.017 / 1.016.
     {"delay_50ms_arrival_stamp", Arrival(Spec(0, 0.05, 0, 0, kInf)), kEverySettledStep, 0.02, 1.25, 1.25},
     // The sensor faults at once (σ 0.02, 50 ms stamped on arrival, 20 %, ±50 ms, NaN [5.2, 6.2)),
-    // no actuator limit: J b 5.38 / c 6.37, ∫e² 5.18 / 6.13, worst error 0.030 / 0.030 (each alone costs ≤ 8 %; together
+    // no actuator limit: J b 5.38 / c 6.37 / d 6.32, ∫e² 5.18 / 6.13 / 6.01, worst error 0.030 (b,
+    // c and d; each alone costs ≤ 8 %; together
     // a noisy, late and jittered observation now and then lands where the plan's opening jump
     // matters, hence the larger margin).
     {"combined_sensor_faults", Arrival(Spec(0.02, 0.05, 0.2, 0.05, kInf, 5.2, 6.2)), kEverySettledStep,
@@ -197,19 +201,21 @@ const FaultCase kCases[] = {
     // The loop-breaking faults, applied over [0, 7.5 s) only: recovery by 10 s is asserted. Their
     // degradation depends on the size of the plans' opening jump, so on the weights.
     // |u| ≤ 40: a applies it for the whole run with J 1.179; b (opening |u| 184) breaks: J 147
-    // over the whole run; windowed: J b 83.5 / c 88.3, ∫e² 153 / 166.
-    {"saturation_40", Window(Spec(0, 0, 0, 0, 40), 0, 7.5), kAfterTheWindow, 0.02, 88.3 * 1.5, 166.0 * 1.5},
-    // 10 ms stamped with the measurement time: J a 1.175 / b 13.39 / c 30.0, ∫e² 1.322 / 22.27 / 53.2.
+    // over the whole run; windowed: J b 83.5 / c 88.3 / d 88.6, ∫e² 153 / 166 / 166.9.
+    {"saturation_40", Window(Spec(0, 0, 0, 0, 40), 0, 7.5), kAfterTheWindow, 0.02, 88.6 * 1.5, 166.9 * 1.5},
+    // 10 ms stamped with the measurement time: J a 1.175 / b 13.39 / c 30.0 / d 31.7, ∫e² 1.322 /
+    // 22.27 / 53.2 / 56.5.
     {"delay_10ms_measurement_stamp", Window(Spec(0, 0.01, 0, 0, kInf), 0, 7.5), kAfterTheWindow, 0.02,
-     30.0 * 1.5, 53.2 * 1.5},
-    // 50 ms stamped with the measurement time: J 51.0 / 76.9 / 60.4, ∫e² 69.3 / 138.3 / 109.3 (over the whole
+     31.7 * 1.5, 56.5 * 1.5},
+    // 50 ms stamped with the measurement time: J 51.0 / 76.9 / 60.4 / 70.6, ∫e² 69.3 / 138.3 /
+    // 109.3 / 129.6 (over the whole
     // run the plant diverges).
     {"delay_50ms_measurement_stamp", Window(Spec(0, 0.05, 0, 0, kInf), 0, 7.5), kAfterTheWindow, 0.02,
      76.9 * 1.5, 138.3 * 1.5},
-    // |u| ≤ 10: J 76.2 / 98.0 / 96.7, ∫e² 127 / 182 / 183.1.
-    {"saturation_10", Window(Spec(0, 0, 0, 0, 10), 0, 7.5), kAfterTheWindow, 0.02, 98.0 * 1.5, 183.1 * 1.5},
+    // |u| ≤ 10: J 76.2 / 98.0 / 96.7 / 99.7, ∫e² 127 / 182 / 183.1 / 188.8.
+    {"saturation_10", Window(Spec(0, 0, 0, 0, 10), 0, 7.5), kAfterTheWindow, 0.02, 99.7 * 1.5, 188.8 * 1.5},
     // Everything at its issue level: σ 0.05, 50 ms (measurement stamp), 20 %, ±50 ms, |u| ≤ 20,
-    // NaN [5.2, 6.2): J 98.8 / 123.8 / 113.7, ∫e² 166 / 230 / 215.
+    // NaN [5.2, 6.2): J 98.8 / 123.8 / 113.7 / 115.0, ∫e² 166 / 230 / 215 / 217.9.
     {"combined_severe", Window(Spec(0.05, 0.05, 0.2, 0.05, 20, 5.2, 6.2), 0, 7.5), kAfterTheWindow, 0.02,
      123.8 * 1.5, 230.0 * 1.5},
 };
@@ -241,7 +247,8 @@ TEST(FaultHilTest, RebasedLateObservationsRemoveTheDelayPenalty) {
 // saturated_commands = "replan-from-model" (ControllerOptions::replan_when_saturated, the weights'
 // own system as the plant model) re-plans from the model's prediction after every clamped
 // command. Measured over the whole run (J / J_fault-free, ∫e² ratio; weights b, then c of the
-// table above): |u| ≤ 40 ×1.056 / ×1.156, c ×1.067 / ×1.191; |u| ≤ 10 ×1.242 / ×1.616, c ×1.256 /
+// table above, d ×1.067 / ×1.194, ×1.255 / ×1.672, ×1.476 / ×2.036, ×2.001 / ×2.303):
+// |u| ≤ 40 ×1.056 / ×1.156, c ×1.067 / ×1.191; |u| ≤ 10 ×1.242 / ×1.616, c ×1.256 /
 // ×1.654; |u| ≤ 5 ×1.466 / ×1.974, c ×1.496 / ×2.025 (without it b ×147, ×186, ×143; SLMPC at
 // |u| ≤ 5: J 1.69, above Hion's 1.38). All faults at their issue level (σ 0.05, 50 ms stamped
 // with the measurement time, 20 %, ±50 ms, |u| ≤ 20, NaN [5.2, 6.2)) with both remedies:
@@ -253,10 +260,10 @@ TEST(FaultHilTest, SaturationAwareReplanningBoundsTheActuatorLimitPenalty) {
     double cost_ratio, tracking_ratio, recovery_bound;
   };
   const Case cases[] = {
-      {40, Spec(0, 0, 0, 0, 40), 1.067, 1.191, 0.02},
-      {10, Spec(0, 0, 0, 0, 10), 1.256, 1.654, 0.02},
-      {5, Spec(0, 0, 0, 0, 5), 1.496, 2.025, 0.02},
-      {20, Spec(0.05, 0.05, 0.2, 0.05, 20, 5.2, 6.2), 2.000, 2.297, 0.02 + 3 * 0.05},
+      {40, Spec(0, 0, 0, 0, 40), 1.067, 1.194, 0.02},
+      {10, Spec(0, 0, 0, 0, 10), 1.256, 1.672, 0.02},
+      {5, Spec(0, 0, 0, 0, 5), 1.496, 2.036, 0.02},
+      {20, Spec(0.05, 0.05, 0.2, 0.05, 20, 5.2, 6.2), 2.001, 2.303, 0.02 + 3 * 0.05},
   };
   const auto& base = Baseline().loop;
   for (const Case& c : cases) {
