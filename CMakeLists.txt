@@ -5,15 +5,19 @@ project(hion VERSION 0.1.0 LANGUAGES CXX
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Release unless asked otherwise — for Hion's own build only: a project that includes Hion with
+# add_subdirectory() keeps its own build type.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 # Parts that need more than a C++17 compiler and Eigen can be switched off, e.g. for a
-# cross build of firmware that only uses the header-only runtime.
+# cross build of firmware that only uses the header-only runtime. Included by another project
+# (add_subdirectory), Hion builds the runtime and the generator by default; the Ceres parts
+# (trainer, hion-sim, baselines), tests, examples and benchmarks are asked for with these options.
 option(HION_BUILD_TESTS "Build the GoogleTest suite (needs GoogleTest and Ceres headers)" ${PROJECT_IS_TOP_LEVEL})
 option(HION_BUILD_EXAMPLES "Build the host examples" ${PROJECT_IS_TOP_LEVEL})
-option(HION_WITH_CERES "Build the parts that need Ceres Solver (trainer, Jet-based tests)" ON)
+option(HION_WITH_CERES "Build the parts that need Ceres Solver (trainer, Jet-based tests)" ${PROJECT_IS_TOP_LEVEL})
 option(HION_BUILD_BENCHMARKS "Build the benchmarks in bench/ (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 option(HION_BUILD_FIRMWARE_TESTS "With the tests: cross-build firmware for Cortex-M4F/M7 and run it under QEMU (skipped when arm-none-eabi-g++ is missing)" ON)
 option(HION_SANITIZE "Build every host target with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test-sanitizers.sh); the cross-compiled firmware sub-builds are not affected" OFF)
@@ -59,7 +63,7 @@ else()
   add_subdirectory(tools)  # hion::cli, the command line of every tool (C++17 std only)
   add_subdirectory(model)
   add_subdirectory(codegen)
-  add_subdirectory(sim)
+  add_subdirectory(sim)  # header-only: nothing to build
 endif()
 if(HION_WITH_CERES AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(ocp)

@@ -241,7 +241,14 @@ add_test(NAME codegen_consumer_subdirectory
                  -DGENERATOR=$<TARGET_FILE:hion-codegen>
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
-set_tests_properties(codegen_consumer_package codegen_consumer_subdirectory PROPERTIES
+# add_subdirectory(hion) as a user writes it: the consumer's build type untouched, no Ceres, only
+# the runtime and the generator in its `all`.
+add_test(NAME codegen_consumer_plain_subdirectory
+         COMMAND ${CMAKE_COMMAND} ${_consumer_args} -DMODE=plain
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_plain
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(codegen_consumer_package codegen_consumer_subdirectory
+                     codegen_consumer_plain_subdirectory PROPERTIES
                      TIMEOUT 600 RESOURCE_LOCK codegen_consumer)
 # Ceres hidden from CMake and from the compiler (consumer_test.cmake, WITHOUT_CERES): Hion built
 # with HION_WITH_CERES=OFF (runtime, model, codegen, sim, the firmware loop on the host), run and
@@ -258,8 +265,8 @@ add_test(NAME codegen_consumer_subdirectory_without_ceres
 set_tests_properties(codegen_consumer_package_without_ceres
                      codegen_consumer_subdirectory_without_ceres PROPERTIES
                      TIMEOUT 1200 RESOURCE_LOCK codegen_consumer)
-# The same through add_subdirectory with the generator built inside the consumer's tree, with
-# Ceres present (the default configuration of Hion), only on request.
+# The same through add_subdirectory(... EXCLUDE_FROM_ALL) with the generator built inside the
+# consumer's tree, only on request (codegen_consumer_plain_subdirectory builds it there too).
 option(HION_CODEGEN_FULL_CONSUMER_TEST
        "Register codegen_consumer_subdirectory_build (builds hion-codegen inside a consumer)" OFF)
 if(HION_CODEGEN_FULL_CONSUMER_TEST)

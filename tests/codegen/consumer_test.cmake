@@ -15,7 +15,10 @@
 # before /usr/include) — and Hion is configured with HION_WITH_CERES=OFF. MODE=package then first
 # builds that Ceres-free Hion itself (runtime, model, codegen, sim, the firmware example's host
 # closed loop, which it runs) and installs it; MODE=subdirectory builds hion-codegen inside the
-# consumer. Prints how long configuring and building took.
+# consumer. MODE=plain is add_subdirectory(HION_SOURCE_DIR) without EXCLUDE_FROM_ALL and without a
+# build type, as a user writes it: the consumer's build type must stay unset, and its `all` must
+# build the runtime and the generator only (no trainer, no Ceres).
+# Prints how long configuring and building took.
 cmake_minimum_required(VERSION 3.25)
 
 function(run)
@@ -48,8 +51,12 @@ if(WITHOUT_CERES)
 endif()
 string(TIMESTAMP started "%s")
 
+set(build_type -DCMAKE_BUILD_TYPE=Release)
+if(MODE STREQUAL "plain")
+  set(build_type)  # the consumer gives none, and Hion must not set one for it
+endif()
 set(configure "${CMAKE_COMMAND}" -S "${CONSUMER_SOURCE_DIR}" -B "${WORK_DIR}/build"
-    -G "${CMAKE_GENERATOR}" -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release
+    -G "${CMAKE_GENERATOR}" -DCMAKE_CXX_COMPILER=${CXX} ${build_type}
     -DHION_CONSUMER_MODE=${MODE} "-DWEIGHTS=${weights}" ${hidden_ceres})
 if(MODE STREQUAL "package" AND WITHOUT_CERES)
   # Hion itself without Ceres: configure, build everything it then has, run its closed loop.
@@ -90,7 +97,27 @@ else()
   endif()
 endif()
 run(${configure})
+if(MODE STREQUAL "plain")
+  file(STRINGS "${WORK_DIR}/build/CMakeCache.txt" build_type_line REGEX "^CMAKE_BUILD_TYPE:")
+  if(NOT build_type_line MATCHES "^CMAKE_BUILD_TYPE:[A-Z]+=$")
+    message(FATAL_ERROR "add_subdirectory(hion) changed the consumer's build type: ${build_type_line}")
+  endif()
+  file(STRINGS "${WORK_DIR}/build/CMakeCache.txt" ceres_lines REGEX "^Ceres_DIR:")
+  if(ceres_lines AND NOT ceres_lines MATCHES "NOTFOUND")
+    message(FATAL_ERROR "add_subdirectory(hion) looked for Ceres by default: ${ceres_lines}")
+  endif()
+endif()
 run("${CMAKE_COMMAND}" --build "${WORK_DIR}/build" -j2)
+if(MODE STREQUAL "plain")
+  if(NOT EXISTS "${WORK_DIR}/build/hion/codegen/hion-codegen")
+    message(FATAL_ERROR "the consumer's build did not build hion-codegen")
+  endif()
+  foreach(unwanted trainer/hion-train experiments/hion-sim baselines/hion-train-pinc)
+    if(EXISTS "${WORK_DIR}/build/hion/${unwanted}")
+      message(FATAL_ERROR "the consumer's `all` built hion/${unwanted}, which it did not ask for")
+    endif()
+  endforeach()
+endif()
 string(TIMESTAMP built "%s")
 math(EXPR seconds "${built} - ${started}")
 message(STATUS "consumer (${MODE}${hidden_label}): configure + build ${seconds} s")
