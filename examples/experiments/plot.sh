@@ -10,8 +10,12 @@
 #   open loop:   the Hion plan x_h, u_h, λ_h (solid) against the direct-transcription optimum
 #                (dashed).
 # With several closed-loop runs in DIR it also writes DIR/overview.png: x_0, u and λ_0 of every run
-# on shared axes. Needs gnuplot with the pngcairo terminal (Debian: gnuplot-nox;
-# scripts/install-deps.sh installs it).
+# on shared axes (dash types and widths per run, so that none hides another; λ_0 only of the runs
+# that have co-states). Titles name the scenario (DIR/metrics.json). Where the largest |u| is more
+# than four times its 99th percentile (the opening spikes of an impulsive optimum), the control
+# axis shows ±1.5 × that percentile, the steady command, and a label gives the clipped peak. Needs gnuplot with the pngcairo terminal (Debian: gnuplot-nox;
+# scripts/install-deps.sh installs it). PLOT_KEEP_SCRIPTS=1 keeps each PNG's gnuplot script
+# next to it (PNG.gp).
 set -euo pipefail
 
 if ! command -v gnuplot >/dev/null 2>&1; then
@@ -47,7 +51,43 @@ pretty() {
   esac
 }
 
+# Column names as one enhanced-text list: "x_{0}, x_{1}".
+pretty_list() {
+  local out="" c
+  for c in "$@"; do out+="${out:+, }$(pretty "$c")"; done
+  echo "$out"
+}
+
 palette=("#1f77b4" "#d62728" "#2ca02c" "#9467bd" "#ff7f0e" "#8c564b" "#e377c2" "#17becf")
+
+# The scenario's name from DIR/metrics.json (what hion-sim ran), else the folder's name.
+scenario_name() {
+  local dir=$1 name=""
+  if [ -f "$dir/metrics.json" ]; then
+    name=$(grep -o '"scenario": *"[^"]*"' "$dir/metrics.json" | head -n 1 | sed 's/.*: *"//; s/"$//')
+  fi
+  echo "${name:-$(basename "$dir")}"
+}
+
+# gnuplot commands for the control panel of the files given: when the largest |u| is more than
+# four times the 99th percentile of |u| (the opening spikes of an impulsive optimum), the axis
+# shows ±1.5 × that percentile — the steady command — and a label gives the clipped peak and
+# when it happened; otherwise nothing (autoscale). Columns: every u_<i> (not u_h/u_dt).
+control_range() {
+  awk -F, '
+    FNR == 1 { n = 0; for (i = 1; i <= NF; ++i) if ($i ~ /^u_[0-9]+$/) col[++n] = i; next }
+    { for (k = 1; k <= n; ++k) { v = $(col[k]); if (v == "nan" || v == "") continue;
+        print (v < 0 ? -v : v), $1 } }' "$@" | sort -g | awk '
+    { v[NR] = $1; at = $2 }
+    END {
+      if (NR == 0) exit;
+      p = v[int(0.99 * (NR - 1)) + 1]; peak = v[NR];
+      if (p > 0 && peak > 4 * p) {
+        printf "set yrange [%g:%g]\n", -1.5 * p, 1.5 * p;
+        printf "set label 1 \"clipped: |u| up to %.4g (at t = %.4g s); axis: ±1.5 × its 99th percentile\" at graph 0.01, graph 0.92 left front font \",10\" noenhanced\n", peak, at;
+      }
+    }'
+}
 
 common_header() {
   cat <<GP
@@ -105,30 +145,33 @@ plot_closed_loop() {
     for r in $(columns_like "$file" 'x_r_[0-9]+'); do
       plot+=", '$file' using 1:(column(\"$r\")) with steps lc rgb \"black\" dt 3 title \"$(pretty "$r") (reference)\""
     done
-    echo "set ylabel \"state\""
+    echo "set ylabel \"state $(pretty_list $states)\""
     echo "plot $plot"
     plot="" i=0
     for u in $(columns_like "$file" 'u_[0-9]+'); do
       plot+="${plot:+, }'$file' using 1:(column(\"$u\")) with steps lc rgb \"${palette[$i]}\" title \"$(pretty "$u")\""
       i=$((i + 1))
     done
-    echo "set ylabel \"control\""
+    echo "set ylabel \"control $(pretty_list $(columns_like "$file" 'u_[0-9]+'))\""
+    control_range "$file"
     [ "$has_costate" -eq 1 ] || echo "set xlabel \"t [s]\""
     echo "plot $plot"
+    echo "set autoscale y"
+    echo "unset label 1"
     if [ "$has_costate" -eq 1 ]; then
       plot="" i=0
       for l in $costates; do
         plot+="${plot:+, }'$file' using 1:(column(\"$l\")) with lines lc rgb \"${palette[$i]}\" title \"$(pretty "$l")\""
         i=$((i + 1))
       done
-      echo "set ylabel \"co-state\""
+      echo "set ylabel \"co-state $(pretty_list $costates)\""
       echo "set xlabel \"t [s]\""
       echo "plot $plot"
     fi
     echo "unset multiplot"
   } > "$png.gp"
   gnuplot "$png.gp" > "$png"
-  rm -f "$png.gp"
+  [ -n "${PLOT_KEEP_SCRIPTS:-}" ] || rm -f "$png.gp"
 }
 
 plot_open_loop() {
@@ -157,7 +200,7 @@ plot_open_loop() {
     echo "unset multiplot"
   } > "$png.gp"
   gnuplot "$png.gp" > "$png"
-  rm -f "$png.gp"
+  [ -n "${PLOT_KEEP_SCRIPTS:-}" ] || rm -f "$png.gp"
 }
 
 plot_overview() {
@@ -166,35 +209,52 @@ plot_overview() {
   local files=("$@") png="$dir/overview.png"
   {
     common_header
-    echo "set multiplot layout 3,1 title \"$title: all runs\" font \",13\" noenhanced"
-    local group
-    for group in "x_0:x_0 (plant)" "u_0:control u_0" "lambda_0:co-state λ_0"; do
+    # Runs with co-states (the Hion controllers); the co-state panel shows only these, and is
+    # left out when there are none.
+    local with_costate=() f
+    for f in "${files[@]}"; do
+      if awk -F, 'FNR == 1 { for (i = 1; i <= NF; ++i) if ($i == "lambda_0") c = i; next }
+                  c && $c != "nan" && $c != "" { found = 1; exit } END { exit !found }' "$f"; then
+        with_costate+=("$f")
+      fi
+    done
+    local groups=("x_0:x_0 (plant)" "u_0:control u_0")
+    [ ${#with_costate[@]} -gt 0 ] && groups+=("lambda_0:co-state λ_0")
+    echo "set multiplot layout ${#groups[@]},1 title \"$title: all runs\" font \",13\" noenhanced"
+    local group last=${groups[-1]}
+    for group in "${groups[@]}"; do
       local col=${group%%:*} label=${group#*:} plot="" i=0
-      for f in "${files[@]}"; do
+      local shown=("${files[@]}")
+      [ "$col" = "lambda_0" ] && shown=("${with_costate[@]}")
+      for f in "${shown[@]}"; do
         local run
         run=$(basename "$f" .csv)
         run=${run#trajectory-}
         local style="lines"
         [ "$col" = "u_0" ] && style="steps"
-        plot+="${plot:+, }'$f' using 1:(column(\"$col\")) with $style lc rgb \"${palette[$((i % 8))]}\" noenhanced title \"$run\""
+        # Dash types and widths differ by run, so that a run under another stays visible.
+        plot+="${plot:+, }'$f' using 1:(column(\"$col\")) with $style lc rgb \"${palette[$((i % 8))]}\" dt $((i % 5 + 1)) lw $(( (i % 3) + 1 )) noenhanced title \"$run\""
         i=$((i + 1))
       done
       if [ "$col" = "x_0" ]; then
         plot+=", '${files[0]}' using 1:(column(\"x_r_0\")) with steps lc rgb \"black\" dt 3 title \"x_r\""
       fi
       echo "set ylabel \"$label\""
-      [ "$col" = "lambda_0" ] && echo "set xlabel \"t [s]\""
+      [ "$col" = "u_0" ] && control_range "${files[@]}"
+      [ "$group" = "$last" ] && echo "set xlabel \"t [s]\""
       echo "plot $plot"
+      echo "set autoscale y"
+      echo "unset label 1"
     done
     echo "unset multiplot"
   } > "$png.gp"
   gnuplot "$png.gp" > "$png"
-  rm -f "$png.gp"
+  [ -n "${PLOT_KEEP_SCRIPTS:-}" ] || rm -f "$png.gp"
 }
 
 for dir in "$@"; do
   [ -d "$dir" ] || { echo "plot.sh: $dir: not a directory" >&2; exit 1; }
-  name=$(basename "$dir")
+  name=$(scenario_name "$dir")
   closed=()
   shopt -s nullglob
   for csv in "$dir"/trajectory*.csv; do

@@ -51,3 +51,11 @@ if(TARGET hion-sim)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hion_sim_outputs
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/hion_sim_outputs.cmake)
 endif()
+
+# examples/experiments/plot.sh on a short comparison run (skipped without gnuplot's pngcairo).
+if(TARGET hion-sim)
+  add_test(NAME experiments_plot
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh $<TARGET_FILE:hion-sim>
+                   ${PROJECT_SOURCE_DIR} ${HION_TEST_DATA_DIR}/scenarios/comparison-short.json)
+  set_tests_properties(experiments_plot PROPERTIES SKIP_RETURN_CODE 77)
+endif()
