@@ -1,7 +1,7 @@
 // hion-sim: runs a scenario file (closed loop or open loop) and writes its trajectories and
 // metrics.
 //
-//   hion-sim SCENARIO.json -o OUTDIR [--repo DIR] [--quiet]
+//   hion-sim SCENARIO.json -o OUTDIR [--repo DIR] [--plot] [--quiet]
 //   hion-sim --check SCENARIO.json [--repo DIR]     validate only: build every run, run none
 //
 // Writes OUTDIR/trajectory.csv (or trajectory-LABEL.csv per run when the scenario has "runs")
@@ -13,6 +13,8 @@
 // Format: docs/experiments.md. Exit 0 on success, 1 on a bad scenario or a failed run, 2 on
 // usage. `hion-sim --help` lists the flags.
 #include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -89,7 +91,7 @@ void PrintRun(const nlohmann::json& m) {
 struct Arguments {
   std::string scenario_path, out_dir;
   hion::experiments::ExperimentOptions options;
-  bool quiet = false, check = false;
+  bool quiet = false, check = false, plot = false;
 };
 
 // What --help says besides the flags (its line breaks are kept).
@@ -99,7 +101,33 @@ OUTDIR/metrics.json, and prints one line per run. The scenario is validated comp
 anything runs, and the outputs are written to temporary files and renamed, so a bad scenario
 writes nothing. Relative paths in the scenario are tried from its directory, then from --repo,
 then from each directory above the scenario's (a scenario in examples/experiments/scenarios/
-finds "weights/vdp-compare.json" at the top of the tree). Format: docs/experiments.md.)";
+finds "weights/vdp-compare.json" at the top of the tree). PNG plots of the outputs: --plot, or
+examples/experiments/plot.sh OUTDIR afterwards (gnuplot with pngcairo). Format:
+docs/experiments.md.)";
+
+// examples/experiments/plot.sh in the nearest directory at or above this executable that has
+// it (the source tree, for a build inside it), or "".
+std::string FindPlotScript() {
+  std::error_code ec;
+  for (const std::string& dir :
+       hion::model::ThisAndEnclosingDirectories(hion::model::ExecutableDirectory())) {
+    const std::filesystem::path candidate = std::filesystem::path(dir) / "examples/experiments/plot.sh";
+    if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
+  }
+  return "";
+}
+
+// Runs `bash SCRIPT DIR` (no shell between: the paths are passed as they are) and returns its
+// exit status, or -1 if it could not be started.
+int RunPlotScript(const std::string& script, const std::string& dir) {
+  std::string bash = "bash", script_arg = script, dir_arg = dir;
+  char* const args[] = {bash.data(), script_arg.data(), dir_arg.data(), nullptr};
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, "bash", nullptr, nullptr, args, environ) != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
 
 hion::cli::Tool MakeTool(Arguments* a) {
   hion::cli::ToolInfo info("hion-sim",
@@ -128,6 +156,10 @@ hion::cli::Tool MakeTool(Arguments* a) {
                             &a->options.repo_directory)
                .Default("none: the scenario's directory, then those above it"));
   tool.Add(hion::cli::Switch("--check", "validate only: build every run, run none", &a->check));
+  tool.Add(hion::cli::Switch("--plot",
+                             "then write PNG plots next to the CSVs with examples/experiments/"
+                             "plot.sh (found above this executable; needs gnuplot)",
+                             &a->plot));
   tool.Add(hion::cli::Switch("--quiet", "no summary lines", &a->quiet));
   return tool;
 }
@@ -168,6 +200,18 @@ int Main(int argc, char** argv) {
   if (!a.quiet) {
     std::printf("%s (%s) -> %s\n", scenario.name.c_str(), scenario_path.c_str(), out_dir.c_str());
     for (const auto& o : outputs) PrintRun(o.metrics);
+  }
+  if (a.plot) {
+    const std::string script = FindPlotScript();
+    if (script.empty())
+      return tool.Fail("--plot: no examples/experiments/plot.sh above this executable (the "
+                       "outputs are written; plot them with plot.sh from a Hion source tree)");
+    std::fflush(stdout);
+    const int status = RunPlotScript(script, out_dir);
+    if (status != 0)
+      return tool.Fail("--plot: " + script + " failed" +
+                       (status > 0 ? " (exit " + std::to_string(status) + ")" : "") +
+                       "; the outputs are written");
   }
   return 0;
 }

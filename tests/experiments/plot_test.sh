@@ -1,5 +1,5 @@
 #!/bin/sh
-# plot.sh on a short hion-sim run of the comparison scenario: every trajectory and the overview
+# hion-sim --plot (examples/experiments/plot.sh) on a short run of the comparison scenario: every trajectory and the overview
 # become PNGs; titles name the scenario (from metrics.json), not the output folder; the control
 # axis of the Hion run, whose opening commands are spikes of hundreds, is clipped to its steady
 # command and says so, while SLMPC's (no spikes) is not; the overview's co-state panel lists only
@@ -14,8 +14,10 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 out=$tmp/some-folder
-"$sim" "$scenario" -o "$out" --repo "$src" --quiet
-PLOT_KEEP_SCRIPTS=1 bash "$src/examples/experiments/plot.sh" "$out" > /dev/null
+# hion-sim --plot runs plot.sh (found above the executable) on its outputs; the environment
+# passes through, so PLOT_KEEP_SCRIPTS keeps the gnuplot scripts for the checks below.
+PLOT_KEEP_SCRIPTS=1 "$sim" "$scenario" -o "$out" --repo "$src" --quiet --plot > /dev/null ||
+  fail "hion-sim --plot failed"
 name=$(basename "$scenario" .json)
 for run in hion slmpc pinc ideal-nmpc; do
   png=$out/trajectory-$run.png

@@ -21,7 +21,7 @@ hion_cli_tool_test(hion-train 2 -o --output --init --resume --checkpoint --quiet
 hion_cli_tool_test(hion-evaluate 2 --samples --seed --oracle-intervals --json --no-oracle --quiet)
 hion_cli_tool_test(hion-codegen 2 -o --output --scalar --namespace --derivatives --costate --target)
 hion_cli_tool_test(hion-train-pinc 2 -o --output --held-out --quiet)
-hion_cli_tool_test(hion-sim 2 -o --output --repo --check --quiet)
+hion_cli_tool_test(hion-sim 2 -o --output --repo --check --plot --quiet)
 hion_cli_tool_test(hion-plan 0 --x0 --v0 --ref --steps)  # no arguments: the default weights' plan
 # The firmware loop's host programs: no flags but --help and --version; no arguments runs the loop.
 hion_cli_tool_test(hion-firmware-host-500 0)

@@ -45,6 +45,15 @@ echo "$out" | head -n 1 | grep -q -F "# $tree/weights/double-integrator.json:" |
 grep -q -F "$tree/weights/double-integrator.json" "$tmp/out/metrics.json" ||
   fail "hion-sim's metrics do not name the moved tree's weights"
 
+# --plot needs examples/experiments/plot.sh above hion-sim, which the moved tree does not have:
+# the outputs are written, and it says why there are no plots.
+status=0
+msg=$("$tree/build/experiments/hion-sim" "$tree/examples/experiments/scenarios/fig05-double-integrator.json" \
+  -o "$tmp/out-plot" --quiet --plot 2>&1) || status=$?
+[ "$status" -eq 1 ] || fail "hion-sim --plot without plot.sh exited $status, not 1"
+echo "$msg" | grep -q "no examples/experiments/plot.sh above this executable" || fail "hion-sim --plot: $msg"
+[ -f "$tmp/out-plot/metrics.json" ] || fail "hion-sim --plot without plot.sh did not write its outputs"
+
 # 3. Without the data: a clear error, no guessing from where the tools were built.
 rm -r "$tree/weights"
 status=0
