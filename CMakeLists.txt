@@ -84,14 +84,22 @@ if(HION_FUZZ OR HION_BUILD_TESTS)
   add_subdirectory(fuzz)  # libFuzzer targets (HION_FUZZ) and their replay test (fuzz/README.md)
 endif()
 
+# The Cortex-M toolchain files, linker scripts, startup code, HionFirmware.cmake and qemu-run.sh,
+# as in the source tree (toolchains/README.md): -DCMAKE_TOOLCHAIN_FILE=<prefix>/share/hion/
+# toolchains/arm-cortex-m4f.cmake. Their own tests stay behind.
+install(DIRECTORY toolchains/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hion/toolchains
+        USE_SOURCE_PERMISSIONS PATTERN tests EXCLUDE)
+
 # Package: find_package(hion) gives hion::runtime.
 include(CMakePackageConfigHelpers)
 install(EXPORT hionTargets NAMESPACE hion:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hion)
 configure_package_config_file(cmake/hionConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/hionConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hion)
+# ARCH_INDEPENDENT: a 32-bit firmware build uses the header-only runtime and the (host) generator
+# of a 64-bit host install.
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hionConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hionConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/hionConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hion)

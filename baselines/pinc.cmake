@@ -11,5 +11,5 @@ if(TARGET hion::trainer)
   add_executable(hion-train-pinc ${CMAKE_CURRENT_LIST_DIR}/tools/hion_train_pinc.cpp)
   target_link_libraries(hion-train-pinc PRIVATE hion::pinc hion::cli)
   target_compile_options(hion-train-pinc PRIVATE -Wall -Wextra)
-
+  install(TARGETS hion-train-pinc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -10,3 +10,8 @@ target_compile_options(hion_experiments PRIVATE -Wall -Wextra)
 add_executable(hion-sim tools/hion_sim.cpp)
 target_link_libraries(hion-sim PRIVATE hion::experiments hion::cli)
 target_compile_options(hion-sim PRIVATE -Wall -Wextra)
+
+install(TARGETS hion-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# hion-sim --plot finds it as share/hion/plot.sh above the installed executable.
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/examples/experiments/plot.sh
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/hion)

@@ -7,7 +7,9 @@
 #
 #   hion_firmware_project("<what this build is>")   # after project(): refuses a host build,
 #                                       # Release by default, C++17 without extensions, CTest
-#   hion_firmware_import_runtime()      # defines hion::runtime (header-only runtime + Eigen)
+#   hion_firmware_import_runtime()      # defines hion::runtime (header-only runtime + Eigen):
+#                                       # from the source tree, or (installed under
+#                                       # <prefix>/share/hion/toolchains) find_package(hion)
 #   hion_add_firmware(<name> SOURCES <src>...
 #       [TARGETS m4f m7]                # build only for these cores (default: any)
 #       [LINK_LIBRARIES <lib>...] [INCLUDE_DIRECTORIES <dir>...]
@@ -84,8 +86,16 @@ endmacro()
 macro(hion_firmware_import_runtime)
   if(NOT TARGET hion::runtime)
     find_package(Eigen3 3.3 REQUIRED NO_MODULE NO_CMAKE_FIND_ROOT_PATH)
-    include(GNUInstallDirs)
-    add_subdirectory("${HION_SOURCE_ROOT}/runtime" "${CMAKE_BINARY_DIR}/hion-runtime")
+    if(EXISTS "${HION_SOURCE_ROOT}/runtime/CMakeLists.txt")  # the source tree
+      include(GNUInstallDirs)
+      add_subdirectory("${HION_SOURCE_ROOT}/runtime" "${CMAKE_BINARY_DIR}/hion-runtime")
+    else()
+      # An installed Hion (<prefix>/share/hion/toolchains/): its package, which also gives
+      # hion_add_controller() with the installed host generator.
+      get_filename_component(_hion_prefix "${HION_TOOLCHAINS_DIR}/../../.." ABSOLUTE)
+      find_package(hion REQUIRED CONFIG PATHS "${_hion_prefix}" NO_DEFAULT_PATH
+                   NO_CMAKE_FIND_ROOT_PATH)
+    endif()
   endif()
 endmacro()
 

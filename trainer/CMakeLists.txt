@@ -21,3 +21,5 @@ target_compile_options(hion-train PRIVATE -Wall -Wextra)
 add_executable(hion-evaluate tools/hion_evaluate.cpp)
 target_link_libraries(hion-evaluate PRIVATE hion::trainer hion::cli)
 target_compile_options(hion-evaluate PRIVATE -Wall -Wextra)
+
+install(TARGETS hion-train hion-evaluate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

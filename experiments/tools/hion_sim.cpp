@@ -105,14 +105,17 @@ finds "weights/vdp-compare.json" at the top of the tree). PNG plots of the outpu
 examples/experiments/plot.sh OUTDIR afterwards (gnuplot with pngcairo). Format:
 docs/experiments.md.)";
 
-// examples/experiments/plot.sh in the nearest directory at or above this executable that has
-// it (the source tree, for a build inside it), or "".
+// The plot script in the nearest directory at or above this executable that has it:
+// examples/experiments/plot.sh (the source tree, for a build inside it) or share/hion/plot.sh
+// (an install), or "".
 std::string FindPlotScript() {
   std::error_code ec;
   for (const std::string& dir :
        hion::model::ThisAndEnclosingDirectories(hion::model::ExecutableDirectory())) {
-    const std::filesystem::path candidate = std::filesystem::path(dir) / "examples/experiments/plot.sh";
-    if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
+    for (const char* relative : {"examples/experiments/plot.sh", "share/hion/plot.sh"}) {
+      const std::filesystem::path candidate = std::filesystem::path(dir) / relative;
+      if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
+    }
   }
   return "";
 }
@@ -204,8 +207,9 @@ int Main(int argc, char** argv) {
   if (a.plot) {
     const std::string script = FindPlotScript();
     if (script.empty())
-      return tool.Fail("--plot: no examples/experiments/plot.sh above this executable (the "
-                       "outputs are written; plot them with plot.sh from a Hion source tree)");
+      return tool.Fail("--plot: no examples/experiments/plot.sh or share/hion/plot.sh above this "
+                       "executable (the outputs are written; plot them with plot.sh from a Hion "
+                       "source tree)");
     std::fflush(stdout);
     const int status = RunPlotScript(script, out_dir);
     if (status != 0)

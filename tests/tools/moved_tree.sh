@@ -51,7 +51,7 @@ status=0
 msg=$("$tree/build/experiments/hion-sim" "$tree/examples/experiments/scenarios/fig05-double-integrator.json" \
   -o "$tmp/out-plot" --quiet --plot 2>&1) || status=$?
 [ "$status" -eq 1 ] || fail "hion-sim --plot without plot.sh exited $status, not 1"
-echo "$msg" | grep -q "no examples/experiments/plot.sh above this executable" || fail "hion-sim --plot: $msg"
+echo "$msg" | grep -q "no examples/experiments/plot.sh or share/hion/plot.sh above this" || fail "hion-sim --plot: $msg"
 [ -f "$tmp/out-plot/metrics.json" ] || fail "hion-sim --plot without plot.sh did not write its outputs"
 
 # 3. Without the data: a clear error, no guessing from where the tools were built.
