@@ -96,9 +96,9 @@ int main(int argc, char** argv) {
 #endif
   const double x0[2] = {1.0, 0.0};
   firmware::SimulatedBoard<HardwareTick> board(x0, kSchedule, 4);
-  const hion::ControllerOptions<float, 2, 1> options(1e-3f);  // the actuator holds each command
-                                                              // for one tick (1 ms)
-  hion::RecedingController<vdp_compare::Model> controller(vdp_compare::Model{}, options);
+  using Controller = hion::RecedingController<vdp_compare::Model>;
+  const Controller::Options options(1e-3f);  // the actuator holds each command for one tick (1 ms)
+  Controller controller(vdp_compare::Model{}, options);
   firmware::LoopConfig config;
   config.sample_ticks = HION_SAMPLE_TICKS;
   std::printf("# t x0 x1 xh0 xh1 u x_r   (a sample every %d ticks of 1 ms)\n", HION_SAMPLE_TICKS);
