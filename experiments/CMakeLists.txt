@@ -14,4 +14,5 @@ target_compile_options(hion-sim PRIVATE -Wall -Wextra)
 install(TARGETS hion-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # hion-sim --plot finds it as share/hion/plot.sh above the installed executable.
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/examples/experiments/plot.sh
+                 ${PROJECT_SOURCE_DIR}/examples/experiments/labels.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/hion)

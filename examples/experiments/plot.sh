@@ -51,6 +51,28 @@ pretty() {
   esac
 }
 
+# The labels of a trajectory's variables ("column<TAB>name [unit]" lines) from metrics.json next to
+# it, by labels.py; empty without python3 or without "variables".
+variable_labels() {
+  local csv=$1 metrics
+  metrics="$(dirname "$csv")/metrics.json"
+  command -v python3 > /dev/null 2>&1 && [ -f "$metrics" ] || return 0
+  python3 "$(dirname "$0")/labels.py" "$metrics" "$(basename "$csv")" 2> /dev/null || true
+}
+
+# An axis label for columns of `csv`: the system's names and units where metrics.json has them
+# ("θ [rad], θ' [rad/s]"), else the column names ("x_{0}, x_{1}").
+axis_label() {
+  local csv=$1 out="" c label labels
+  shift
+  labels=$(variable_labels "$csv")
+  for c in "$@"; do
+    label=$(printf '%s\n' "$labels" | awk -F'\t' -v c="$c" '$1 == c { print $2; exit }')
+    out+="${out:+, }${label:-$(pretty "$c")}"
+  done
+  echo "$out"
+}
+
 # Column names as one enhanced-text list: "x_{0}, x_{1}".
 pretty_list() {
   local out="" c
@@ -145,14 +167,14 @@ plot_closed_loop() {
     for r in $(columns_like "$file" 'x_r_[0-9]+'); do
       plot+=", '$file' using 1:(column(\"$r\")) with steps lc rgb \"black\" dt 3 title \"$(pretty "$r") (reference)\""
     done
-    echo "set ylabel \"state $(pretty_list $states)\""
+    echo "set ylabel \"$(axis_label "$file" $states)\""
     echo "plot $plot"
     plot="" i=0
     for u in $(columns_like "$file" 'u_[0-9]+'); do
       plot+="${plot:+, }'$file' using 1:(column(\"$u\")) with steps lc rgb \"${palette[$i]}\" title \"$(pretty "$u")\""
       i=$((i + 1))
     done
-    echo "set ylabel \"control $(pretty_list $(columns_like "$file" 'u_[0-9]+'))\""
+    echo "set ylabel \"$(axis_label "$file" $(columns_like "$file" 'u_[0-9]+'))\""
     control_range "$file"
     [ "$has_costate" -eq 1 ] || echo "set xlabel \"t [s]\""
     echo "plot $plot"

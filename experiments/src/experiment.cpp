@@ -93,6 +93,21 @@ Json CostJson(const Cost& cost) {
 // ---------------------------------------------------------------------------------------------
 // Closed loop.
 
+/// metrics.json's "variables": per CSV column of the state and the control, the name and unit
+/// the system declares (hion/system.h), else the column's own name and no unit.
+template <class System>
+Json VariablesJson() {
+  Json v = Json::object();
+  const auto add = [&](const std::string& column, const char* name, const char* unit) {
+    v[column] = {{"name", name != nullptr ? name : column}, {"unit", unit != nullptr ? unit : ""}};
+  };
+  for (int i = 0; i < System::kStates; ++i)
+    add("x_" + std::to_string(i), StateName<System>(i), StateUnit<System>(i));
+  for (int j = 0; j < System::kControls; ++j)
+    add("u_" + std::to_string(j), ControlName<System>(j), ControlUnit<System>(j));
+  return v;
+}
+
 /// metrics.json's "faults": the settings (as read, after defaults) and what they did; null
 /// without a "faults" block.
 Json FaultsJson(const std::optional<sim::FaultSpec>& spec, const sim::FaultCounts& counts) {
@@ -185,6 +200,7 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
         {"label", run.label},
         {"mode", "closed-loop"},
         {"trajectory", csv_name},
+        {"variables", VariablesJson<System>()},
         {"controller", description},
         {"plant", PlantJson(run)},
         {"cost", CostJson(cost)},
@@ -295,6 +311,7 @@ std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSp
         {"label", run.label},
         {"mode", "open-loop"},
         {"trajectory", csv_name},
+        {"variables", VariablesJson<System>()},
         {"controller", {{"kind", "hion"}, {"weights", loaded->path}, {"horizon", horizon}}},
         {"plant", PlantJson(run)},
         {"cost", CostJson(cost)},

@@ -249,6 +249,11 @@ TEST(HionSimToolTest, ClosedLoopCostAgreesWithTheTrajectory) {
                                              "lambda_0", "lambda_1", "observed", "replanned", "status"};
   EXPECT_EQ(csv.names, expected);
   ASSERT_EQ(csv.rows.size(), 4001u);
+  // The state and control columns with the names and units the plant's system declares.
+  for (const char* column : {"x_0", "x_1", "u_0"}) ASSERT_TRUE(m["variables"].contains(column)) << column;
+  EXPECT_EQ(m["variables"]["x_1"]["name"], "q'");
+  EXPECT_EQ(m["variables"]["x_1"]["unit"], "");
+  EXPECT_EQ(m["variables"]["u_0"]["name"], "u");
 
   const Json& cost = m["cost"];
   const double w0 = cost["state_weight"][0], w1 = cost["state_weight"][1], we = cost["error_weight"][0],

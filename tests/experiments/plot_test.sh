@@ -26,6 +26,9 @@ for run in hion slmpc pinc ideal-nmpc; do
   grep -q "title \"$name: $run" "$png.gp" || fail "the title of $run does not name the scenario $name"
 done
 [ -s "$out/overview.png" ] || fail "no overview.png"
+# The axes name the system's variables (Van der Pol: q, q' and u, from metrics.json).
+grep -q "set ylabel \"q, q'\"" "$out/trajectory-hion.png.gp" || fail "the state axis does not name q, q'"
+grep -q "set ylabel \"u\"" "$out/trajectory-hion.png.gp" || fail "the control axis does not name u"
 grep -q "set yrange" "$out/trajectory-hion.png.gp" || fail "Hion's control axis is not clipped"
 grep -q "clipped: |u| up to" "$out/trajectory-hion.png.gp" || fail "the clipped peak is not labelled"
 if grep -q "set yrange" "$out/trajectory-slmpc.png.gp"; then fail "SLMPC's control axis was clipped"; fi

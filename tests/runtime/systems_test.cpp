@@ -112,5 +112,28 @@ TEST(SystemDefaultsTest, AreTheDocumentedConstants) {
   EXPECT_EQ(pendulum.gravity, 9.81);
 }
 
+// Names and units are optional members (hion/system.h): what a system declares is what the
+// accessors give, and a system without them gets nullptr (the tools then use "x_i", no unit).
+struct Unnamed {
+  static constexpr int kStates = 2;
+  static constexpr int kControls = 1;
+};
+TEST(SystemVariablesTest, NamesAndUnitsAreTheDeclaredOnesOrNone) {
+  EXPECT_STREQ(StateName<DampedPendulum>(0), "θ");
+  EXPECT_STREQ(StateName<DampedPendulum>(1), "θ'");
+  EXPECT_STREQ(StateUnit<DampedPendulum>(0), "rad");
+  EXPECT_STREQ(StateUnit<DampedPendulum>(1), "rad/s");
+  EXPECT_STREQ(ControlName<DampedPendulum>(0), "torque");
+  EXPECT_STREQ(ControlUnit<DampedPendulum>(0), "N m");
+  EXPECT_STREQ(StateName<VanDerPol>(1), "q'");
+  EXPECT_EQ(StateUnit<VanDerPol>(0), nullptr);  // the paper's variables are dimensionless
+  EXPECT_STREQ(ControlName<DoubleIntegrator>(0), "u");
+  EXPECT_EQ(StateName<Unnamed>(0), nullptr);
+  EXPECT_EQ(StateUnit<Unnamed>(1), nullptr);
+  EXPECT_EQ(ControlName<Unnamed>(0), nullptr);
+  EXPECT_EQ(ControlUnit<Unnamed>(0), nullptr);
+  static_assert(StateName<Unnamed>(0) == nullptr, "usable in constant expressions");
+}
+
 }  // namespace
 }  // namespace hion

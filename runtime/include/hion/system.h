@@ -18,6 +18,12 @@
 //                                                  // F_u: the ODE solved for u
 //   template <class Visitor> void VisitConstants(Visitor&& v);   // v(name, double&) per constant
 //
+// and optionally, for plots and reports (each may be left out; the tools then say "x_i", "u_j"
+// and give no unit):
+//
+//   static constexpr std::array<const char*, n> kStateNames, kStateUnits;    // "θ", "rad"
+//   static constexpr std::array<const char*, m> kControlNames, kControlUnits;  // "u", "N m"
+//
 // State layout is derivative-major: x[d * p + i] is the d-th time derivative of primitive q_i,
 // d < k. DerivativeVector extends it with the k-th derivatives (d <= k), the paper's x̄.
 //
@@ -28,6 +34,7 @@
 #define HION_SYSTEM_H_
 
 #include <array>
+#include <type_traits>
 
 #include "hion/scalar.h"
 
@@ -52,6 +59,42 @@ using ReferenceVector = std::array<T, R>;
 /// Which first-order states the reference x_r refers to: x_r[j] is the target of x[indices[j]].
 template <int R>
 using ReferencedStates = std::array<int, R>;
+
+namespace internal {
+template <class S, class = void> struct HasStateNames : std::false_type {};
+template <class S> struct HasStateNames<S, std::void_t<decltype(S::kStateNames)>> : std::true_type {};
+template <class S, class = void> struct HasStateUnits : std::false_type {};
+template <class S> struct HasStateUnits<S, std::void_t<decltype(S::kStateUnits)>> : std::true_type {};
+template <class S, class = void> struct HasControlNames : std::false_type {};
+template <class S> struct HasControlNames<S, std::void_t<decltype(S::kControlNames)>> : std::true_type {};
+template <class S, class = void> struct HasControlUnits : std::false_type {};
+template <class S> struct HasControlUnits<S, std::void_t<decltype(S::kControlUnits)>> : std::true_type {};
+}  // namespace internal
+
+/// The name a system gives its state x[i] (kStateNames), or nullptr where it gives none.
+template <class System>
+constexpr const char* StateName(int i) {
+  if constexpr (internal::HasStateNames<System>::value) return System::kStateNames[i];
+  else return nullptr;
+}
+/// The unit of x[i] (kStateUnits), or nullptr.
+template <class System>
+constexpr const char* StateUnit(int i) {
+  if constexpr (internal::HasStateUnits<System>::value) return System::kStateUnits[i];
+  else return nullptr;
+}
+/// The name of the control u[j] (kControlNames), or nullptr.
+template <class System>
+constexpr const char* ControlName(int j) {
+  if constexpr (internal::HasControlNames<System>::value) return System::kControlNames[j];
+  else return nullptr;
+}
+/// The unit of u[j] (kControlUnits), or nullptr.
+template <class System>
+constexpr const char* ControlUnit(int j) {
+  if constexpr (internal::HasControlUnits<System>::value) return System::kControlUnits[j];
+  else return nullptr;
+}
 
 }  // namespace hion
 

@@ -18,6 +18,10 @@ struct DampedPendulum {
   static constexpr int kStates = 2;
   static constexpr int kControls = 1;
   static constexpr std::array<bool, kPrimitives> kInvariant{{false}};
+  static constexpr std::array<const char*, kStates> kStateNames{{"θ", "θ'"}};
+  static constexpr std::array<const char*, kStates> kStateUnits{{"rad", "rad/s"}};
+  static constexpr std::array<const char*, kControls> kControlNames{{"torque"}};
+  static constexpr std::array<const char*, kControls> kControlUnits{{"N m"}};
 
   double mass = 1.0;     ///< m, kg
   double length = 1.0;   ///< l, m

@@ -15,6 +15,9 @@ struct DoubleIntegrator {
   static constexpr int kStates = 2;
   static constexpr int kControls = 1;
   static constexpr std::array<bool, kPrimitives> kInvariant{{true}};
+  // The paper's variables, dimensionless.
+  static constexpr std::array<const char*, kStates> kStateNames{{"q", "q'"}};
+  static constexpr std::array<const char*, kControls> kControlNames{{"u"}};
 
   template <class T>
   StateVector<T, kStates> Dynamics(const T& /*t*/, const StateVector<T, kStates>& x,

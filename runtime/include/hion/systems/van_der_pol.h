@@ -14,6 +14,9 @@ struct VanDerPol {
   static constexpr int kStates = 2;
   static constexpr int kControls = 1;
   static constexpr std::array<bool, kPrimitives> kInvariant{{false}};
+  // The paper's variables, dimensionless.
+  static constexpr std::array<const char*, kStates> kStateNames{{"q", "q'"}};
+  static constexpr std::array<const char*, kControls> kControlNames{{"u"}};
 
   /// Strength of the non-linear damping.
   double mu = 1.0;
