@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The degradation table of issue #6 from hion-sim's metrics of the faults-*.json scenarios.
+"""The degradation table under faults from hion-sim's metrics of the faults-*.json scenarios.
 
     examples/experiments/faults_table.py OUTDIR [> FAULTS.md]
 
@@ -71,7 +71,7 @@ def main():
     if not found:
         sys.exit(f"faults_table.py: no faults-*/metrics.json in {out}")
     lines = [
-        "# Degradation under faults (issue #6)",
+        "# Degradation under faults",
         "",
         "The comparison scenario of Table 1 — Van der Pol μ = 1 from (1, 0), 20 s, x_r 0 → −0.5 (5 s) → "
         "0.75 (10 s) → 1.0 (15 s), L = (x₀ − x_r)² + x₁²/10, observations every Δ = 0.5 s, 1 kHz tick, "
@@ -106,8 +106,8 @@ def main():
         "clamped command the controller integrates its model of the plant over the tick under the clamped "
         "command and re-plans from there, so while the actuator saturates Hion re-plans every tick from its "
         "own prediction, and plays the plan once it fits the limits. With both remedies (rows "
-        "`*-remedied` of the combined table) Hion stays within ×2 of its fault-free J at the issue's "
-        "fault levels.",
+        "`*-remedied` of the combined table) Hion stays within ×2 of its fault-free J at the fault "
+        "levels of the combined scenario.",
         "",
     ]
     for name, title in FAMILIES:

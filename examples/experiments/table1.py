@@ -92,7 +92,7 @@ def main():
           "ran the table (2 cores, shared with other work when this file was made); J does not depend "
           "on them.\n")
     if hion:
-        print("Bars (issue #5), measured on the plant trajectory:\n")
+        print("Bars, measured on the plant trajectory:\n")
         checks = []
         nmpc = runs.get("ideal-nmpc-0.5")
         if nmpc:
