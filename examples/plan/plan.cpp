@@ -10,7 +10,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -24,19 +23,9 @@ namespace {
 
 constexpr char kDefaultWeights[] = "weights/double-integrator.json";
 
-// The default weights file, found from where the executable is, or "" if there is none.
-std::string FindDefaultWeights() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  for (const std::string& dir : hion::model::ThisAndEnclosingDirectories(hion::model::ExecutableDirectory())) {
-    const fs::path candidate = fs::path(dir) / kDefaultWeights;
-    if (fs::is_regular_file(candidate, ec)) return candidate.string();
-  }
-  return "";
-}
-
 struct Options {
-  std::string weights = FindDefaultWeights();
+  // Found from where the executable is; "" if there is none.
+  std::string weights = hion::model::FindFileAbove(hion::model::ExecutableDirectory(), {kDefaultWeights});
   double x0 = 1.0, v0 = 0.0, ref = -0.5;
   int steps = 10;
 };

@@ -109,15 +109,8 @@ docs/experiments.md.)";
 // examples/experiments/plot.sh (the source tree, for a build inside it) or share/hion/plot.sh
 // (an install), or "".
 std::string FindPlotScript() {
-  std::error_code ec;
-  for (const std::string& dir :
-       hion::model::ThisAndEnclosingDirectories(hion::model::ExecutableDirectory())) {
-    for (const char* relative : {"examples/experiments/plot.sh", "share/hion/plot.sh"}) {
-      const std::filesystem::path candidate = std::filesystem::path(dir) / relative;
-      if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
-    }
-  }
-  return "";
+  return hion::model::FindFileAbove(hion::model::ExecutableDirectory(),
+                                    {"examples/experiments/plot.sh", "share/hion/plot.sh"});
 }
 
 // Runs `bash SCRIPT DIR` (no shell between: the paths are passed as they are) and returns its

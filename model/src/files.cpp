@@ -355,6 +355,16 @@ std::vector<std::string> ThisAndEnclosingDirectories(const std::string& start) {
   return out;
 }
 
+std::string FindFileAbove(const std::string& start, const std::vector<std::string>& relatives) {
+  std::error_code ec;
+  for (const std::string& dir : ThisAndEnclosingDirectories(start))
+    for (const std::string& relative : relatives) {
+      const std::filesystem::path candidate = std::filesystem::path(dir) / relative;
+      if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
+    }
+  return "";
+}
+
 std::string ExecutableDirectory() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);

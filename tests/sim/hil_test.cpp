@@ -153,7 +153,8 @@ TEST(GeneratedControllerHilTest, MatchesTheTemplateModelInClosedLoop) {
     for (int j = 0; j < 2; ++j) worst = std::max(worst, std::abs(a.trace[i].x[j] - b.trace[i].x[j]));
   // Float rounding (eps 6e-8) enters the plant through the command, so the bound scales with
   // the largest command (the impulse-like move at each step): measured 4e-7 · max|u| with the
-  // previous vdp-compare (3.2e-5 at |u| ≤ 81) and 5.4e-7 · max|u| with the shipped one.
+  // previous vdp-compare (3.2e-5 at |u| ≤ 81), 5.4e-7 · max|u| with its Dec-14 fine-tune and
+  // 5.5e-7 · max|u| with the lm_blas one shipped since Dec 22 (1.86e-4 at |u| ≤ 338).
   EXPECT_LT(worst, 1e-6 * a.max_abs_u);
   EXPECT_NEAR(b.cost, a.cost, 1e-4 * a.cost);
   for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3})

@@ -67,6 +67,11 @@ std::vector<std::string> ThisAndEnclosingDirectories(const std::string& start);
 /// The directory of the running executable (from /proc/self/exe), or "" where it is unknown.
 std::string ExecutableDirectory();
 
+/// The first regular file `dir/relative` over ThisAndEnclosingDirectories(start), nearest
+/// directory first and, within one, `relatives` in their order; "" if there is none. How a tool
+/// finds its default files from where it is (ExecutableDirectory()), with no path built in.
+std::string FindFileAbove(const std::string& start, const std::vector<std::string>& relatives);
+
 }  // namespace hion::model
 
 #endif  // HION_MODEL_FILES_H_
