@@ -1,13 +1,13 @@
 // hion-evaluate: measures a trained controller on held-out samples of its own distribution.
 //
 //   hion-evaluate WEIGHTS.json [--samples N] [--seed S] [--oracle-intervals N] [--json OUT]
-//                 [--no-oracle] [--quiet]
+//                 [--no-oracle] [--quiet] [--require-bars]
 //
 // Prints terminal error, open-loop cost against the direct-transcription optimum (and the
 // closed-form limit where one exists), the same two for the plant's own dynamics integrated
 // under the plan's control, and the PMP residual RMS, then a verdict against the bars of the
 // weights' config. Progress (samples done, ETA) goes to stderr unless --quiet. Exit 0 on
-// success, 1 on a bad file, 2 on usage. `hion-evaluate --help` lists the flags.
+// success, 1 on a bad file, 2 on usage, 3 with --require-bars when a bar is not met. `hion-evaluate --help` lists the flags.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -28,7 +28,10 @@ struct Arguments {
   EvaluationOptions options;
   bool no_oracle = false;
   bool quiet = false;
+  bool require_bars = false;
 };
+
+constexpr int kBarNotMet = 3;  // with --require-bars
 
 // One stderr line every few seconds while the samples are evaluated (the oracle's solves take
 // most of a minute for 200 samples), and one when they are done.
@@ -69,6 +72,8 @@ hion::cli::Tool MakeTool(Arguments* a) {
                    "hion-evaluate my-controller.json --samples 200 --json evaluation.json"};
   info.success = "the report was printed (and --json written)";
   info.failure = "a bad weights file, or the evaluation or the --json output failed";
+  info.other_statuses = {{kBarNotMet, "--require-bars and a bar of the weights' config is not met, "
+                                      "or none applies (the report is still printed)"}};
   info.reads = {{"hion-weights", hion::model::kFormatVersion, ""}};
   // The two checks of the old parser were one message: keep it for both.
   info.unknown_flag_message = "unknown option or missing value: '{flag}'";
@@ -96,6 +101,10 @@ hion::cli::Tool MakeTool(Arguments* a) {
                              "n/a; J_h / J_lim and the terminal errors stay (seconds, not minutes)",
                              &a->no_oracle));
   tool.Add(hion::cli::Switch("--quiet", "no progress lines on stderr", &a->quiet));
+  tool.Add(hion::cli::Switch("--require-bars",
+                             "exit with status 3 unless every bar of the weights' config that "
+                             "applies is met (a gate for scripts and CI)",
+                             &a->require_bars));
   return tool;
 }
 
@@ -103,7 +112,8 @@ nlohmann::json QuantilesJson(const Quantiles& q) {
   return {{"median", q.median}, {"p95", q.p95}, {"max", q.max}, {"count", q.count}};
 }
 
-void PrintReport(const Arguments& a, const hion::model::WeightsFile& weights, const Evaluation& e) {
+/// Prints the report; true when bars applied and every one was met.
+bool PrintReport(const Arguments& a, const hion::model::WeightsFile& weights, const Evaluation& e) {
   const EvaluationOptions& options = a.options;
   const std::string& weights_path = a.weights_path;
   auto line = [](const char* name, const Quantiles& q) {
@@ -131,7 +141,7 @@ void PrintReport(const Arguments& a, const hion::model::WeightsFile& weights, co
                 weights.provenance.config.bars.empty()
                     ? "no bars in the weights' config"
                     : "no bar applies to what was evaluated");
-    return;
+    return false;
   }
   bool all = true;
   for (const BarVerdict& v : verdicts) {
@@ -140,6 +150,7 @@ void PrintReport(const Arguments& a, const hion::model::WeightsFile& weights, co
     all = all && v.met;
   }
   std::printf("%-26s %s\n", "verdict", all ? "every bar met" : "a bar is not met");
+  return all;
 }
 
 std::string ReportJson(const Arguments& a, const hion::model::WeightsFile& weights,
@@ -188,10 +199,10 @@ int Main(int argc, char** argv) {
   a.options.oracle = !a.no_oracle;
   if (!a.quiet) a.options.on_sample = ProgressLines();
   if (!EvaluateWeights(weights, a.options, &e, &error)) return tool.Fail(error);
-  PrintReport(a, weights, e);
+  const bool bars_met = PrintReport(a, weights, e);
   if (!a.json_path.empty() && !hion::model::WriteFileAtomically(a.json_path, ReportJson(a, weights, e), &error))
     return tool.Fail(error);
-  return 0;
+  return a.require_bars && !bars_met ? kBarNotMet : 0;
 }
 
 }  // namespace
