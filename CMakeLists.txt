@@ -23,6 +23,9 @@ option(HION_BUILD_FIRMWARE_TESTS "With the tests: cross-build firmware for Corte
 option(HION_SANITIZE "Build every host target with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test-sanitizers.sh); the cross-compiled firmware sub-builds are not affected" OFF)
 option(HION_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
+# The packages Hion finds (Eigen, nlohmann-json, Ceres, OpenBLAS) are visible to the project
+# that includes it: hion_add_system() builds Hion's libraries again in that project's folders.
+set(CMAKE_FIND_PACKAGE_TARGETS_GLOBAL ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 
@@ -68,9 +71,12 @@ endif()
 if(HION_WITH_CERES AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(ocp)
   add_subdirectory(trainer)
+  add_subdirectory(checks)  # the checks every system gets (GoogleTest suite, header-only)
   add_subdirectory(baselines)
   add_subdirectory(experiments)
 endif()
+# hion_add_system(): Hion's tools for a project's own system (docs/own-plant.md).
+include(cmake/HionSystem.cmake)
 if(HION_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

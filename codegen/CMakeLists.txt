@@ -26,12 +26,15 @@ add_custom_command(
 add_library(hion_codegen STATIC
   src/generator.cpp src/header_writer.cpp src/network_emitter.cpp src/system_emitter.cpp
   src/evaluate_emitter.cpp src/text.cpp src/sha256.cpp src/expression.cpp
-  src/namespace_name.cpp
-  ${_codegen_templates_cpp})
+  src/namespace_name.cpp)
 add_library(hion::codegen_library ALIAS hion_codegen)
 target_include_directories(hion_codegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(hion_codegen PUBLIC hion::model)
+# The embedded templates are a library of their own: they do not depend on the systems, so the
+# copies of the generator that hion_add_system() builds link them as they are.
+add_library(hion_codegen_templates STATIC ${_codegen_templates_cpp})
+target_include_directories(hion_codegen_templates PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(hion_codegen PUBLIC hion::model PRIVATE hion_codegen_templates)
 target_compile_options(hion_codegen PRIVATE -Wall -Wextra)
 
 add_executable(hion-codegen tools/hion_codegen.cpp)

@@ -2,7 +2,7 @@
 #
 #   hion_add_controller(<target> WEIGHTS <file.json>
 #                       [SCALAR float|double] [NAMESPACE <ns>] [DERIVATIVES <K>] [COSTATE]
-#                       [TARGET_FORM host|cortex-m] [HEADER <name.hpp>])
+#                       [TARGET_FORM host|cortex-m] [HEADER <name.hpp>] [SYSTEM <name>])
 #
 # Runs hion-codegen when the build needs the header and again whenever the weights file (or
 # the generator) changes, and defines <target>, an INTERFACE library: link it and
@@ -19,10 +19,12 @@
 #                the project compiles for ARM's M profile (hion_codegen_default_target_form()),
 #                else host. Set it when the header is compiled by another build than this one
 #                (e.g. a host build that generates the header a cross build includes).
+#   SYSTEM       the weights are for a project's own system: generate with <name>-codegen, the
+#                generator hion_add_system(<name> ...) built (cmake/HionSystem.cmake).
 #
 # The generator is, in this order: the HION_CODEGEN_EXECUTABLE variable (a path; set it when
 # cross-compiling firmware, where a generator built by the cross toolchain could not run on
-# the build machine), else the hion::codegen target (built in the same tree, or imported by
+# the build machine), else <name>-codegen for SYSTEM <name>, else the hion::codegen target (built in the same tree, or imported by
 # find_package(hion)). See docs/codegen.md.
 include_guard(GLOBAL)
 
@@ -41,7 +43,7 @@ function(hion_codegen_default_target_form var)
 endfunction()
 
 function(hion_add_controller target)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "COSTATE" "WEIGHTS;SCALAR;NAMESPACE;DERIVATIVES;HEADER;TARGET_FORM" "")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "COSTATE" "WEIGHTS;SCALAR;NAMESPACE;DERIVATIVES;HEADER;TARGET_FORM;SYSTEM" "")
   if(arg_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "hion_add_controller(${target}): unknown arguments: ${arg_UNPARSED_ARGUMENTS}")
   endif()
@@ -66,6 +68,16 @@ function(hion_add_controller target)
   if(DEFINED HION_CODEGEN_EXECUTABLE AND NOT HION_CODEGEN_EXECUTABLE STREQUAL "")
     set(generator "${HION_CODEGEN_EXECUTABLE}")
     set(generator_depends "${HION_CODEGEN_EXECUTABLE}")
+  elseif(arg_SYSTEM)
+    if(CMAKE_CROSSCOMPILING)
+      message(FATAL_ERROR "hion_add_controller(${target}): SYSTEM ${arg_SYSTEM} in a cross build: set "
+                          "HION_CODEGEN_EXECUTABLE to the host build's ${arg_SYSTEM}-codegen")
+    elseif(NOT TARGET ${arg_SYSTEM}-codegen)
+      message(FATAL_ERROR "hion_add_controller(${target}): SYSTEM ${arg_SYSTEM}: no target "
+                          "${arg_SYSTEM}-codegen; call hion_add_system(${arg_SYSTEM} ...) first")
+    endif()
+    set(generator "$<TARGET_FILE:${arg_SYSTEM}-codegen>")
+    set(generator_depends ${arg_SYSTEM}-codegen)
   elseif(TARGET hion::codegen)
     set(generator "$<TARGET_FILE:hion::codegen>")
     set(generator_depends hion::codegen)

@@ -24,6 +24,7 @@ add_subdirectory(runtime)
 add_subdirectory(model)
 add_subdirectory(ocp)
 add_subdirectory(trainer)
+add_subdirectory(checks)
 
 # Firmware: cross sub-builds for Cortex-M4F/M7 run under QEMU (toolchains/README.md).
 if(HION_BUILD_FIRMWARE_TESTS)

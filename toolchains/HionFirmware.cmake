@@ -9,7 +9,8 @@
 #                                       # Release by default, C++17 without extensions, CTest
 #   hion_firmware_import_runtime()      # defines hion::runtime (header-only runtime + Eigen):
 #                                       # from the source tree, or (installed under
-#                                       # <prefix>/share/hion/toolchains) find_package(hion)
+#                                       # <prefix>/share/hion/toolchains) find_package(hion); and
+#                                       # hion_add_controller() (codegen/HionCodegen.cmake)
 #   hion_add_firmware(<name> SOURCES <src>...
 #       [TARGETS m4f m7]                # build only for these cores (default: any)
 #       [LINK_LIBRARIES <lib>...] [INCLUDE_DIRECTORIES <dir>...]
@@ -89,6 +90,9 @@ macro(hion_firmware_import_runtime)
     if(EXISTS "${HION_SOURCE_ROOT}/runtime/CMakeLists.txt")  # the source tree
       include(GNUInstallDirs)
       add_subdirectory("${HION_SOURCE_ROOT}/runtime" "${CMAKE_BINARY_DIR}/hion-runtime")
+      # hion_add_controller(), as the installed package gives it (the generator: the host's
+      # hion-codegen or <system>-codegen, named by HION_CODEGEN_EXECUTABLE).
+      include("${HION_SOURCE_ROOT}/codegen/HionCodegen.cmake")
     else()
       # An installed Hion (<prefix>/share/hion/toolchains/): its package, which also gives
       # hion_add_controller() with the installed host generator.

@@ -22,6 +22,8 @@ LAYERS = {
     "sim":         ({"runtime", "sim"}, set()),
     "ocp":         ({"runtime", "ocp"}, {"Eigen/", "ceres/"}),
     "trainer":     ({"runtime", "model", "ocp", "train", "cli"}, {"Eigen/", "ceres/", "nlohmann/"}),
+    "checks":      ({"runtime", "model", "ocp", "train", "checks"},
+                    {"Eigen/", "ceres/", "nlohmann/", "gtest/"}),
     "baselines":   ({"runtime", "model", "ocp", "train", "baselines", "cli"},
                     {"Eigen/", "unsupported/Eigen/", "ceres/", "nlohmann/"}),
     "experiments": ({"runtime", "model", "ocp", "train", "baselines", "sim", "experiments", "cli"},
@@ -29,7 +31,7 @@ LAYERS = {
     "tools":       ({"cli"}, set()),
 }
 # the folder under include/hion/ that each library's headers live in
-SUBDIR = {"model": "model", "codegen": "codegen", "sim": "sim", "ocp": "ocp", "trainer": "train",
+SUBDIR = {"model": "model", "codegen": "codegen", "sim": "sim", "ocp": "ocp", "trainer": "train", "checks": "checks",
           "baselines": "baselines", "experiments": "experiments", "tools": "cli"}
 THIRD_PARTY = ("Eigen/", "unsupported/Eigen/", "ceres/", "nlohmann/", "gtest/", "gmock/",
                "benchmark/")

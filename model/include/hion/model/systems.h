@@ -1,10 +1,12 @@
 // Hion model — the systems a config or weights file may name, and dispatch on that name.
 //
 // Adding a system to the runtime (one header in runtime/include/hion/systems/) and listing it
-// here is all the trainer, the file readers and the tools need.
+// in KnownSystems here is all the trainer, the file readers and the tools need; a project's own
+// system needs no change here (HION_EXTRA_SYSTEMS below).
 #ifndef HION_MODEL_SYSTEMS_H_
 #define HION_MODEL_SYSTEMS_H_
 
+#include <cstddef>
 #include <map>
 #include <string>
 #include <utility>
@@ -14,14 +16,55 @@
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
 
+// A project's own systems (hion_add_system() in cmake/HionSystem.cmake, docs/own-plant.md):
+// the header named by HION_EXTRA_SYSTEMS_HEADER includes the project's system headers and
+// defines HION_EXTRA_SYSTEMS as their types, each after a comma (", ::Duffing"). The libraries
+// and tools built with it know those systems besides the shipped ones.
+#ifdef HION_EXTRA_SYSTEMS_HEADER
+#include HION_EXTRA_SYSTEMS_HEADER
+#endif
+#ifndef HION_EXTRA_SYSTEMS
+#define HION_EXTRA_SYSTEMS
+#endif
+
 namespace hion::model {
+
+/// A list of system types.
+template <class... Systems>
+struct SystemList {
+  static constexpr int kSize = sizeof...(Systems);
+};
+
+/// The systems this build knows: the shipped ones, then the project's own (HION_EXTRA_SYSTEMS).
+using KnownSystems =
+    SystemList<DoubleIntegrator, VanDerPol, DampedPendulum HION_EXTRA_SYSTEMS>;
+
+namespace internal {
+constexpr bool SameName(const char* a, const char* b) {
+  while (*a != '\0' && *a == *b) ++a, ++b;
+  return *a == *b;
+}
+template <class... Systems>
+constexpr bool NamesAreUnique(SystemList<Systems...>) {
+  const char* names[] = {Systems::kName...};
+  for (std::size_t i = 0; i < sizeof...(Systems); ++i)
+    for (std::size_t j = i + 1; j < sizeof...(Systems); ++j)
+      if (SameName(names[i], names[j])) return false;
+  return true;
+}
+template <class... Systems, class Visitor>
+void VisitEach(SystemList<Systems...>, Visitor&& visit) {
+  (visit(Systems{}), ...);
+}
+}  // namespace internal
+
+static_assert(internal::NamesAreUnique(KnownSystems{}),
+              "two systems have the same kName: a file could not say which it means");
 
 /// Calls visit(System{}) for every known system type.
 template <class Visitor>
 void ForEachSystem(Visitor&& visit) {
-  visit(DoubleIntegrator{});
-  visit(VanDerPol{});
-  visit(DampedPendulum{});
+  internal::VisitEach(KnownSystems{}, visit);
 }
 
 /// Calls visit(system) with a default-constructed system of the named type; false if unknown.
