@@ -6,9 +6,9 @@ find_package(benchmark REQUIRED)
 
 add_library(hion_bench_support INTERFACE)
 target_include_directories(hion_bench_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hion_bench_support INTERFACE hion::trainer)
-target_compile_definitions(hion_bench_support INTERFACE
-  HION_BENCH_VDP_COMPARE_WEIGHTS="${PROJECT_SOURCE_DIR}/weights/vdp-compare.json")
+# The tools find weights/vdp-compare.json above their executable (no path built in) and parse
+# their command lines with hion::cli (--help, --version).
+target_link_libraries(hion_bench_support INTERFACE hion::trainer hion::cli)
 
 # ---- generated headers of vdp-compare: every variant of bench/include/hion/bench/variants.h ----
 # and a counting copy of each (bench/cmake/counting_header.cmake) for hion-flop-count.
@@ -90,7 +90,7 @@ target_link_libraries(hion-lm-iteration PRIVATE hion_bench_support)
 
 # The largest input each reader accepts, its peak memory and time (docs/rejected-inputs.md).
 add_executable(hion-reader-limits EXCLUDE_FROM_ALL reader_limits.cpp)
-target_link_libraries(hion-reader-limits PRIVATE hion::experiments hion::trainer)
+target_link_libraries(hion-reader-limits PRIVATE hion::experiments hion::trainer hion::cli)
 
 add_custom_target(hion_bench)
 add_dependencies(hion_bench jacobian_bench hion-flop-count hion-flop-count-cortex-m inference_bench hion-eval-loop

@@ -21,7 +21,7 @@ trap 'rm -rf "$tmp"' EXIT
   first=1
   for name in $("$build/bench/hion-eval-loop" --list); do
     valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.out" --toggle-collect='*Loop*' \
-      "$build/bench/hion-eval-loop" "$name" "$n" > /dev/null 2> "$tmp/log"
+      "$build/bench/hion-eval-loop" "$name" "$n" --weights "$repo/weights/vdp-compare.json" > /dev/null 2> "$tmp/log"
     ir=$(sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$tmp/log")
     [ "$first" = 1 ] || echo ","
     first=0

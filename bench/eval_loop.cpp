@@ -3,6 +3,7 @@
 //
 //   hion-eval-loop --list
 //   hion-eval-loop NAME N [--weights FILE]      NAME as in inference_bench, e.g. generated/float/k2
+//   hion-eval-loop --help
 //
 // Instructions per evaluation = (Ir at N = 1100 − Ir at N = 100) / 1000, which cancels start-up
 // (bench/callgrind.sh does this for every variant). Prints a checksum of the outputs, so the
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "hion/bench/arguments.h"
 #include "hion/bench/variants.h"
 
 #include <bench_vdp_k2_costate_d.hpp>
@@ -110,34 +112,54 @@ const Entry kEntries[] = {
 
 int main(int argc, char** argv) {
   std::string weights = hion::bench::DefaultVdpCompareWeights();
-  std::vector<std::string> args;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--weights") == 0 && i + 1 < argc) weights = argv[++i];
-    else args.emplace_back(argv[i]);
-  }
-  if (args.size() == 1 && args[0] == "--list") {
+  std::string name, count_text;
+  bool list = false;
+  long n = 0;
+  hion::cli::ToolInfo info("hion-eval-loop",
+      "Runs one evaluation variant of vdp-compare N times, for instruction counts under callgrind.", R"(
+NAME is a variant as inference_bench names it (--list prints them all), e.g. generated/float/k2.
+Instructions per evaluation = (Ir at N = 1100 - Ir at N = 100) / 1000, which cancels start-up
+(bench/callgrind.sh does this for every variant). Prints a checksum of the outputs so that the
+evaluations cannot be optimised away.)");
+  info.synopsis = {"NAME N [--weights FILE]", "--list"};
+  info.examples = {"valgrind --tool=callgrind hion-eval-loop generated/float/k2 1100", "hion-eval-loop --list"};
+  info.success = "the evaluations ran (or the list was printed)";
+  info.failure = "the weights could not be read";
+  info.reads = {{"hion-weights", hion::model::kFormatVersion, ""}};
+  hion::cli::Tool tool(info);
+  tool.Add(hion::cli::Positional("NAME", "the variant to run (--list)", &name));
+  tool.Add(hion::cli::Positional("N", "evaluations, in [1, 10^12]", &count_text)
+               .OnValue([&](const std::string& flag, const std::string& value, std::string* error) {
+                 long long v = 0;
+                 if (!hion::cli::ParseInteger(value, 1, 1000000000000LL, &v)) {
+                   *error = flag + ": expected an integer in [1, 10^12]; found '" + value + "'";
+                   return false;
+                 }
+                 n = static_cast<long>(v);
+                 count_text = value;
+                 return true;
+               }));
+  tool.Add(hion::cli::Switch("--list", "print the variants' names and exit", &list));
+  tool.Add(hion::cli::Value("--weights", "FILE", "the vdp-compare weights", &weights)
+               .Default(hion::bench::WeightsDefaultText(weights)));
+  int status = 0;
+  if (!tool.ParseOrExit(argc, argv, &status)) return status;
+  if (list) {
     for (const Entry& e : kEntries) std::printf("%s\n", e.name);
     return 0;
   }
-  if (args.size() != 2) {
-    std::fprintf(stderr, "usage: hion-eval-loop --list | NAME N [--weights FILE]\n");
-    return 2;
-  }
-  const long n = std::atol(args[1].c_str());
+  if (name.empty() || count_text.empty()) return tool.UsageError("give NAME and N (or --list)");
+  if (weights.empty()) return tool.UsageError("no weights/vdp-compare.json above this executable: give --weights FILE");
   for (const Entry& e : kEntries) {
-    if (args[0] != e.name) continue;
+    if (name != e.name) continue;
     static Shared s;
     std::string error;
-    if (!s.vdp.Load(weights, &error)) {
-      std::fprintf(stderr, "hion-eval-loop: %s\n", error.c_str());
-      return 1;
-    }
+    if (!s.vdp.Load(weights, &error)) return tool.Fail(error);
     s.inputs = s.vdp.Inputs(static_cast<int>(kInputs));
     s.params_d = s.vdp.Params<double>();
     s.params_f = s.vdp.Params<float>();
     std::printf("%s %ld checksum %.17g\n", e.name, n, e.loop(s, n));
     return 0;
   }
-  std::fprintf(stderr, "hion-eval-loop: unknown variant '%s' (--list)\n", args[0].c_str());
-  return 2;
+  return tool.UsageError("unknown variant '" + name + "' (--list prints them)");
 }

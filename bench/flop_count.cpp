@@ -2,7 +2,7 @@
 // every variant (bench/include/hion/bench/variants.h) and implementation, by running it on
 // hion::bench::CountingScalar (flop_counter.h; the convention is in bench/README.md).
 //
-//   hion-flop-count [--weights FILE] [--json] [--inputs N]
+//   hion-flop-count [--weights FILE] [--json] [--inputs N]     (--help: the flags, defaults)
 //
 // Prints `<implementation>.<variant>.<field> <value>` lines (or one JSON object with --json):
 //   template.<v>          hion::TMano<VanDerPol, 1, 20>::Evaluate<K, WithCostate> (Eigen inside)
@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "hion/bench/arguments.h"
 #include "hion/bench/variant_counts.h"
 
 namespace {
@@ -27,41 +28,37 @@ namespace {
 using hion::bench::VariantCount;
 using hion::bench::VdpInput;
 
-int Usage(const char* message) {
-  if (message) std::fprintf(stderr, "hion-flop-count: %s\n", message);
-  std::fprintf(stderr, "usage: hion-flop-count [--weights FILE] [--json] [--inputs N]\n");
-  return 2;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string weights = hion::bench::DefaultVdpCompareWeights();
   bool json = false;
   int count = 64;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--weights" && i + 1 < argc) {
-      weights = argv[++i];
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--inputs" && i + 1 < argc) {
-      count = std::atoi(argv[++i]);
-      if (count < 1) return Usage("--inputs: expected a positive integer");
-    } else if (a == "-h" || a == "--help") {
-      Usage(nullptr);
-      return 0;
-    } else {
-      return Usage(("unknown argument '" + a + "'").c_str());
-    }
-  }
+  hion::cli::ToolInfo info("hion-flop-count",
+      "Counts the floating-point operations of one evaluation of vdp-compare, per variant.", R"(
+Runs every evaluation variant (bench/include/hion/bench/variants.h) of the template model, the
+generated double and float headers (counting copies) and the plain networks on a counting
+scalar, and prints `<implementation>.<variant>.<field> <value>` lines: flops (add + sub + mul
++ div), each operation, the special functions, `data_dependent` (1 if a count differed over the
+inputs) and flops_min/flops_max over them. The convention: bench/README.md.)");
+  info.examples = {"hion-flop-count", "hion-flop-count --json --inputs 16"};
+  info.success = "the counts were printed";
+  info.failure = "the weights could not be read";
+  info.reads = {{"hion-weights", hion::model::kFormatVersion, ""}};
+  hion::cli::Tool tool(info);
+  tool.Add(hion::cli::Value("--weights", "FILE", "the vdp-compare weights to count", &weights)
+               .Default(hion::bench::WeightsDefaultText(weights)));
+  tool.Add(hion::cli::Switch("--json", "one JSON object instead of lines", &json));
+  tool.Add(hion::cli::Value("--inputs", "N", "inputs to count over, in [1, 100000]",
+                            hion::cli::IntegerIn(1, 100000, &count, "{flag}: expected an integer in [1, 100000]; found '{value}'"))
+               .Default("64"));
+  int status = 0;
+  if (!tool.ParseOrExit(argc, argv, &status)) return status;
+  if (weights.empty()) return tool.UsageError("no weights/vdp-compare.json above this executable: give --weights FILE");
 
   hion::bench::VdpCompare vdp;
   std::string error;
-  if (!vdp.Load(weights, &error)) {
-    std::fprintf(stderr, "hion-flop-count: %s\n", error.c_str());
-    return 1;
-  }
+  if (!vdp.Load(weights, &error)) return tool.Fail(error);
   const std::vector<VdpInput> inputs = vdp.Inputs(count);
   const std::vector<VariantCount> results = hion::bench::CountVariants(vdp, inputs);
 

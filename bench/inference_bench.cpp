@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "hion/bench/arguments.h"
 #include "hion/bench/variant_counts.h"
 
 #include <bench_vdp_k2_costate_d.hpp>
@@ -94,6 +95,19 @@ int main(int argc, char** argv) {
     } else {
       args.push_back(argv[i]);
     }
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      // Google Benchmark's own flags follow (it prints them for --help).
+      std::printf("usage: inference_bench [--weights FILE] [Google Benchmark flags]\n\n"
+                  "One evaluation of vdp-compare per variant (template, generated, plain; double,\n"
+                  "float; K = 2, 3; with and without the co-state), with FLOPs per evaluation as\n"
+                  "counters (bench/README.md).\n\n"
+                  "  --weights FILE  the vdp-compare weights (default: %s)\n\n",
+                  hion::bench::WeightsDefaultText(weights).c_str());
+    }
+  }
+  if (weights.empty()) {
+    std::fprintf(stderr, "inference_bench: no weights/vdp-compare.json above this executable: give --weights FILE\n");
+    return 2;
   }
   static Shared s;
   shared = &s;

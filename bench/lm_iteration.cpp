@@ -4,11 +4,11 @@
 //
 //   hion-lm-iteration [--config FILE] [--widths 16,20,32,48] [--points 250,500,1000,2000]
 //                     [--width-points 1000] [--points-width 20] [--iterations 3] [--threads N]
-//                     [--solvers lm,lm_blas,lm_blas:mixed]
+//                     [--solvers lm,lm_blas,lm_blas:mixed]     (--help: the flags, defaults)
 //
 // Runs one LM stage (one round, --iterations iterations, uniform t̂) with each of --solvers
 // (Ceres' "lm"; the trainer's own "lm_blas", ":mixed" for its mixed precision) of FILE's problem (default
-// weights/vdp-compare.config.json) from fresh initial weights, for every width in --widths at
+// weights/vdp-compare.config.json above the executable) from fresh initial weights, for every width in --widths at
 // --width-points points, and for every point count in --points at width --points-width (both
 // generators get the width; depth and blocks stay the config's). Prints one JSON object per
 // line: solver, width, points, params, iterations, seconds per iteration (wall, whole Train()
@@ -26,20 +26,15 @@
 #include <vector>
 
 #include "hion/bench/arguments.h"
+#include "hion/model/files.h"
 #include "hion/model/formats.h"
 #include "hion/train/trainer.h"
 
-#ifndef HION_BENCH_VDP_COMPARE_WEIGHTS
-#error "define HION_BENCH_VDP_COMPARE_WEIGHTS"
-#endif
-
 namespace {
 
-using hion::bench::ParseList;
-
 std::string DefaultConfig() {
-  std::string w = HION_BENCH_VDP_COMPARE_WEIGHTS;  // .../weights/vdp-compare.json
-  return w.substr(0, w.size() - 5) + ".config.json";
+  return hion::model::FindFileAbove(hion::model::ExecutableDirectory(),
+                                    {"weights/vdp-compare.config.json"});
 }
 
 }  // namespace
@@ -49,42 +44,61 @@ int main(int argc, char** argv) {
   std::vector<int> widths = {16, 20, 32, 48}, point_counts = {250, 500, 1000, 2000};
   int width_points = 1000, points_width = 20, iterations = 3, threads = 0;
   std::vector<std::string> solvers = {"lm", "lm_blas", "lm_blas:mixed"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has = i + 1 < argc;
-    if (a == "--config" && has) config_path = argv[++i];
-    else if (a == "--widths" && has) widths = ParseList(argv[++i]);
-    else if (a == "--points" && has) point_counts = ParseList(argv[++i]);
-    else if (a == "--width-points" && has) width_points = std::atoi(argv[++i]);
-    else if (a == "--points-width" && has) points_width = std::atoi(argv[++i]);
-    else if (a == "--iterations" && has) iterations = std::atoi(argv[++i]);
-    else if (a == "--threads" && has) threads = std::atoi(argv[++i]);
-    else if (a == "--solvers" && has) {
-      solvers.clear();
-      std::stringstream in(argv[++i]);
-      std::string item;
-      while (std::getline(in, item, ',')) {
-        if (item != "lm" && item != "lm_blas" && item != "lm_blas:mixed") {
-          std::fprintf(stderr, "hion-lm-iteration: unknown solver '%s' (known: lm, lm_blas, "
-                               "lm_blas:mixed)\n", item.c_str());
-          return 2;
+  hion::cli::ToolInfo info("hion-lm-iteration",
+      "Seconds per Levenberg-Marquardt iteration of the trainer, as width and points grow.", R"(
+Runs one LM stage (one round, --iterations iterations, uniform t̂) of the config's problem from
+fresh initial weights with each of --solvers (Ceres' "lm"; the trainer's own "lm_blas",
+"lm_blas:mixed" in mixed precision), for every width in --widths at --width-points points and
+every point count in --points at width --points-width (both generators get the width). Prints
+one JSON object per line: solver, width, points, params, iterations, seconds per iteration and
+the solver's own split (Jacobian, linear solver, total), accepted steps. HION_DENSE_LIBRARY=
+lapack is honoured as by hion-train. Tables: bench/README.md.)");
+  info.examples = {"hion-lm-iteration --widths 20 --points 1000 --solvers lm_blas"};
+  info.success = "every measurement was printed";
+  info.failure = "the config could not be read, or a training run failed";
+  info.reads = {{"hion-config", hion::model::kFormatVersion, ""}};
+  hion::cli::Tool tool(info);
+  const char* const bad = "{flag}: expected an integer in the range given in --help; found '{value}'";
+  tool.Add(hion::cli::Value("--config", "FILE", "the training config whose problem is solved", &config_path)
+               .Default(config_path.empty() ? "weights/vdp-compare.config.json above this executable: not found, give it" : config_path));
+  tool.Add(hion::cli::Value("--widths", "LIST", "network widths, each in [2, 512]",
+                            hion::bench::IntegerList(2, 512, &widths)).Default("16,20,32,48"));
+  tool.Add(hion::cli::Value("--points", "LIST", "collocation point counts, each in [1, 1000000]",
+                            hion::bench::IntegerList(1, 1000000, &point_counts)).Default("250,500,1000,2000"));
+  tool.Add(hion::cli::Value("--width-points", "N", "points of the width sweep, in [1, 1000000]",
+                            hion::cli::IntegerIn(1, 1000000, &width_points, bad)).Default("1000"));
+  tool.Add(hion::cli::Value("--points-width", "N", "width of the points sweep, in [2, 512]",
+                            hion::cli::IntegerIn(2, 512, &points_width, bad)).Default("20"));
+  tool.Add(hion::cli::Value("--iterations", "N", "iterations per measurement, in [1, 10000]",
+                            hion::cli::IntegerIn(1, 10000, &iterations, bad)).Default("3"));
+  tool.Add(hion::cli::Value("--threads", "N", "threads, in [1, 64] (default: the config's)",
+                            hion::cli::IntegerIn(1, 64, &threads, bad)));
+  tool.Add(hion::cli::Value("--solvers", "LIST", "solvers: lm, lm_blas, lm_blas:mixed, comma-separated",
+      [&solvers](const std::string& flag, const std::string& value, std::string* error) {
+        std::vector<std::string> list;
+        std::stringstream in(value);
+        std::string item;
+        while (std::getline(in, item, ',')) {
+          if (item != "lm" && item != "lm_blas" && item != "lm_blas:mixed") {
+            *error = flag + ": unknown solver '" + item + "' (known: lm, lm_blas, lm_blas:mixed)";
+            return false;
+          }
+          list.push_back(item);
         }
-        solvers.push_back(item);
-      }
-    } else {
-      std::fprintf(stderr, "hion-lm-iteration: unknown argument '%s' (see the file comment)\n", a.c_str());
-      return 2;
-    }
-  }
-  if (iterations < 1 || width_points < 1 || points_width < 2) {
-    std::fprintf(stderr, "hion-lm-iteration: --iterations, --width-points, --points-width must be positive\n");
-    return 2;
-  }
+        if (list.empty()) {
+          *error = flag + ": expected at least one solver";
+          return false;
+        }
+        solvers = list;
+        return true;
+      }).Default("lm,lm_blas,lm_blas:mixed"));
+  int status = 0;
+  if (!tool.ParseOrExit(argc, argv, &status)) return status;
+  if (config_path.empty()) return tool.UsageError("no weights/vdp-compare.config.json above this executable: give --config FILE");
   hion::model::TrainingConfig base;
   std::string error;
   if (!hion::model::LoadTrainingConfig(config_path, &base, &error)) {
-    std::fprintf(stderr, "hion-lm-iteration: %s\n", error.c_str());
-    return 1;
+    return tool.Fail(error);
   }
   if (threads > 0) base.threads = threads;
 
@@ -108,8 +122,7 @@ int main(int argc, char** argv) {
     config.schedule = {stage};
     hion::train::TrainingState state;
     if (!hion::train::InitialParams(config, &state.params, &error)) {
-      std::fprintf(stderr, "hion-lm-iteration: %s\n", error.c_str());
-      return 1;
+      return tool.Fail(error);
     }
     const int params = static_cast<int>(state.params.size());
     hion::train::SolveReport report;
@@ -118,8 +131,7 @@ int main(int argc, char** argv) {
     hion::model::WeightsFile out;
     const auto start = std::chrono::steady_clock::now();
     if (!hion::train::Train(config, state, "", observer, &out, &error)) {
-      std::fprintf(stderr, "hion-lm-iteration: width %d, %d points: %s\n", width, points, error.c_str());
-      return 1;
+      return tool.Fail("width " + std::to_string(width) + ", " + std::to_string(points) + " points: " + error);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double done = out.provenance.iterations > 0 ? out.provenance.iterations : iterations;

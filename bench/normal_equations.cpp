@@ -2,6 +2,7 @@
 // the normal matrix JᵀJ of a dense Jacobian and factoring it (Cholesky), by each candidate.
 //
 //   hion-normal-equations [--params 1611,2413,5779] [--residuals 5000,15000] [--repeats 3]
+//                                                                  (--help: the flags, defaults)
 //
 // J is row-major, residuals × params, as the trainer's cost functions write it. Candidates:
 //
@@ -30,6 +31,7 @@
 #include <Eigen/Core>
 
 #include "hion/bench/arguments.h"
+#include "hion/model/resources.h"
 #include "hion/train/dense_blas.h"
 
 namespace {
@@ -37,7 +39,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-using hion::bench::ParseList;
 
 template <class F>
 double MedianSeconds(int repeats, F&& f) {
@@ -67,18 +68,35 @@ void Print(const char* candidate, int threads, int m, int n, double product, dou
 int main(int argc, char** argv) {
   std::vector<int> params = {1611, 2413, 5779}, residuals = {5000, 15000};
   int repeats = 3;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has = i + 1 < argc;
-    if (a == "--params" && has) params = ParseList(argv[++i]);
-    else if (a == "--residuals" && has) residuals = ParseList(argv[++i]);
-    else if (a == "--repeats" && has) repeats = std::max(1, std::atoi(argv[++i]));
-    else {
-      std::fprintf(stderr, "usage: hion-normal-equations [--params LIST] [--residuals LIST] "
-                           "[--repeats N]\n");
-      return 2;
+  hion::cli::ToolInfo info("hion-normal-equations",
+      "Times forming and factoring the normal matrix of a dense Jacobian, per candidate.", R"(
+For every size (--residuals x --params, a random row-major J as the trainer writes it), forms
+JᵀJ and factors it with each candidate: "eigen" (what Ceres' DENSE_NORMAL_CHOLESKY runs),
+"blas64" on 1 and 2 threads (OpenBLAS over column panels and a blocked Cholesky, dense_blas.h),
+"blas32" (the same in single precision, mixed precision's path). Prints one JSON object per
+line: candidate, threads, sizes, median seconds of the product and of the factorisation,
+GFLOP/s of the product, and for blas32 the largest relative difference from the double normal
+matrix. Tables: bench/README.md.)");
+  info.examples = {"hion-normal-equations --params 2413 --residuals 15000 --repeats 5"};
+  info.success = "every measurement was printed";
+  hion::cli::Tool tool(info);
+  tool.Add(hion::cli::Value("--params", "LIST", "columns of J (weights), each in [1, 20000]",
+                            hion::bench::IntegerList(1, 20000, &params)).Default("1611,2413,5779"));
+  tool.Add(hion::cli::Value("--residuals", "LIST", "rows of J, each in [1, 1000000]",
+                            hion::bench::IntegerList(1, 1000000, &residuals)).Default("5000,15000"));
+  tool.Add(hion::cli::Value("--repeats", "N", "repetitions, the median is printed, in [1, 1000]",
+                            hion::cli::IntegerIn(1, 1000, &repeats, "{flag}: expected an integer in [1, 1000]; found '{value}'"))
+               .Default("3"));
+  int status = 0;
+  if (!tool.ParseOrExit(argc, argv, &status)) return status;
+  for (int n : params)
+    for (int m : residuals) {
+      // J in double and float, the normal matrices in double (two) and float.
+      const double bytes = 12.0 * m * n + 20.0 * n * n;
+      std::string error;
+      if (!hion::model::CheckMemory(bytes, "a " + std::to_string(m) + " x " + std::to_string(n) + " Jacobian", &error))
+        return tool.Fail(error);
     }
-  }
   for (int n : params) {
     for (int m : residuals) {
       RowMajor jacobian = RowMajor::Random(m, n);

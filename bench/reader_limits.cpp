@@ -6,7 +6,7 @@
 // (/proc/self/clear_refs), loads, and reports the growth of VmHWM over its RSS before the load
 // and the wall time. Prints a Markdown table (docs/rejected-inputs.md, "Resource limits").
 //
-//   hion-reader-limits REPO_DIR WORK_DIR
+//   hion-reader-limits REPO_DIR WORK_DIR        (--help: what it does, exit statuses)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hion/baselines/pinc.h"
+#include "hion/cli/cli.h"
 #include "hion/experiments/scenario.h"
 #include "hion/model/formats.h"
 #include "hion/model/json_text.h"
@@ -114,8 +115,24 @@ void Write(const std::string& path, const std::string& text) {
 
 int main(int argc, char** argv) {
   using namespace hion;
-  if (argc != 3) Die("usage: hion-reader-limits REPO_DIR WORK_DIR");
-  const std::string repo = argv[1], work = argv[2];
+  std::string repo, work;
+  cli::ToolInfo info("hion-reader-limits",
+      "The largest input each Hion reader accepts, its peak memory and its time.", R"(
+For each format, grows a shipped file (REPO_DIR's weights/, examples/) to just under the reader's
+size cap the way a real file grows (more schedule stages, a wider network, a longer reference
+schedule), writes it to WORK_DIR with the format's own writer and loads it in a forked child that
+reports its peak memory (VmHWM) and time. Prints the Markdown table of docs/rejected-inputs.md,
+"Resource limits".)");
+  info.examples = {"hion-reader-limits . /tmp/limits"};
+  info.success = "the table was printed";
+  info.failure = "a shipped file could not be read, a grown one not written, or a load failed";
+  cli::Tool tool(info);
+  tool.Add(cli::Positional("REPO_DIR", "Hion's source tree (its weights/ and examples/)", &repo)
+               .Required("no REPO_DIR given"));
+  tool.Add(cli::Positional("WORK_DIR", "an existing directory for the grown files", &work)
+               .Required("no WORK_DIR given"));
+  int status = 0;
+  if (!tool.ParseOrExit(argc, argv, &status)) return status;
   std::string error;
   std::printf("| format | reader | cap | largest accepted (grown as) | peak memory | time | peak / size |\n");
   std::printf("|---|---|---|---|---|---|---|\n");

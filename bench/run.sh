@@ -98,10 +98,10 @@ gbench() {  # gbench NAME BINARY [flags]: JSON to OUTDIR/NAME.json, console to s
 }
 
 # ---- FLOP counts (always: cheap, and the inference table needs them) ------------------------
-"$build/bench/hion-flop-count" --json > "$out/flops.json"
+"$build/bench/hion-flop-count" --json --weights "$repo/weights/vdp-compare.json" > "$out/flops.json"
 
 if has inference; then
-  gbench inference "$build/bench/inference_bench"
+  gbench inference "$build/bench/inference_bench" --weights "$repo/weights/vdp-compare.json"
 fi
 if has callgrind; then
   echo "run.sh: instructions per evaluation (callgrind)" >&2
@@ -120,7 +120,8 @@ if has jacobian; then
 fi
 if has lm; then
   echo "run.sh: LM iterations (widths $widths at 1000 points; points $points at width 20)" >&2
-  "$build/bench/hion-lm-iteration" --widths "$widths" --points "$points" \
+  "$build/bench/hion-lm-iteration" --config "$repo/weights/vdp-compare.config.json" \
+    --widths "$widths" --points "$points" \
     --iterations "$lm_iterations" | tee "$out/lm.jsonl" >&2
   echo "run.sh: the normal equations alone (2413 weights)" >&2
   "$build/bench/hion-normal-equations" --params 2413 --residuals 5000,15000 \

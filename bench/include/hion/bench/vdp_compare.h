@@ -14,13 +14,10 @@
 #include "hion/systems/van_der_pol.h"
 #include "hion/tmano.h"
 #include "hion/train/collocation.h"
+#include "hion/model/files.h"
 #include "hion/model/formats.h"
 #include "hion/model/spec.h"
 #include "hion/model/systems.h"
-
-#ifndef HION_BENCH_VDP_COMPARE_WEIGHTS
-#error "define HION_BENCH_VDP_COMPARE_WEIGHTS (the path of weights/vdp-compare.json)"
-#endif
 
 namespace hion::bench {
 
@@ -70,7 +67,11 @@ struct VdpCompare {
   }
 };
 
-inline const char* DefaultVdpCompareWeights() { return HION_BENCH_VDP_COMPARE_WEIGHTS; }
+/// weights/vdp-compare.json above the running executable (the source tree of a build inside
+/// it), or "" when there is none: no path is built into the bench tools.
+inline std::string DefaultVdpCompareWeights() {
+  return model::FindFileAbove(model::ExecutableDirectory(), {"weights/vdp-compare.json"});
+}
 
 }  // namespace hion::bench
 
