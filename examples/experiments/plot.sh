@@ -73,6 +73,15 @@ axis_label() {
   echo "$out"
 }
 
+# A legend entry for column `c` of `csv`: the system's name of it (no unit) where metrics.json
+# has one ("θ'"), else the column name ("x_{1}").
+legend_name() {
+  local csv=$1 c=$2 label
+  label=$(variable_labels "$csv" | awk -F'\t' -v c="$c" '$1 == c { print $2; exit }')
+  label=${label% \[*\]}
+  echo "${label:-$(pretty "$c")}"
+}
+
 # Column names as one enhanced-text list: "x_{0}, x_{1}".
 pretty_list() {
   local out="" c
@@ -136,11 +145,14 @@ observation_lines() {
 }
 
 observation_note() {
-  local file=$1 col count
+  local file=$1 col count rows
   col=$(column_of "$file" observed)
   [ "$col" -gt 0 ] || return 0
   count=$(awk -F, -v c="$col" 'NR > 1 && $c == 1' "$file" | wc -l)
-  if [ "$count" -le 200 ]; then echo "vertical lines: observations"; else echo "observed every tick"; fi
+  rows=$(awk 'NR > 1' "$file" | wc -l)
+  if [ "$count" -le 200 ]; then echo "vertical lines: observations"
+  elif [ "$count" -ge "$rows" ]; then echo "observed every tick"
+  else echo "$count observations"; fi
 }
 
 plot_closed_loop() {
@@ -160,8 +172,10 @@ plot_closed_loop() {
     echo "set multiplot layout $panels,1 title \"$title ($(observation_note "$file"))\" font \",13\" noenhanced"
     local plot="" i=0
     for s in $states; do
-      plot+="${plot:+, }'$file' using 1:(column(\"$s\")) with lines lc rgb \"${palette[$i]}\" title \"$(pretty "$s")\""
-      plot+=", '$file' using 1:(column(\"${s/x_/x_h_}\")) with lines dt 2 lc rgb \"${palette[$i]}\" title \"$(pretty "${s/x_/x_h_}") (prediction)\""
+      local name
+      name=$(legend_name "$file" "$s")
+      plot+="${plot:+, }'$file' using 1:(column(\"$s\")) with lines lc rgb \"${palette[$i]}\" title \"$name\""
+      plot+=", '$file' using 1:(column(\"${s/x_/x_h_}\")) with lines dt 2 lc rgb \"${palette[$i]}\" title \"$name (prediction)\""
       i=$((i + 1))
     done
     for r in $(columns_like "$file" 'x_r_[0-9]+'); do
@@ -171,7 +185,7 @@ plot_closed_loop() {
     echo "plot $plot"
     plot="" i=0
     for u in $(columns_like "$file" 'u_[0-9]+'); do
-      plot+="${plot:+, }'$file' using 1:(column(\"$u\")) with steps lc rgb \"${palette[$i]}\" title \"$(pretty "$u")\""
+      plot+="${plot:+, }'$file' using 1:(column(\"$u\")) with steps lc rgb \"${palette[$i]}\" title \"$(legend_name "$file" "$u")\""
       i=$((i + 1))
     done
     echo "set ylabel \"$(axis_label "$file" $(columns_like "$file" 'u_[0-9]+'))\""
