@@ -1,5 +1,5 @@
 # Hion firmware example: the comparison scenario as a firmware loop (main.cpp), with the
-# generated float controller for weights/vdp-compare.json.
+# generated float controller for weights/vdp-compare.json (or HION_FIRMWARE_WEIGHTS).
 #
 # Two roles, like examples/firmware-smoke:
 #  - cross build (a project of its own), given the generated header's folder:
@@ -30,12 +30,16 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   endforeach()
 else()
   include(${PROJECT_SOURCE_DIR}/toolchains/HionFirmware.cmake)
-  hion_add_controller(vdp_compare_controller WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json
+  # Any Van der Pol controller with one reference runs in this loop (the README's quick start
+  # puts its own here); the tests' expectations are those of the default.
+  set(HION_FIRMWARE_WEIGHTS "${PROJECT_SOURCE_DIR}/weights/vdp-compare.json" CACHE FILEPATH
+      "weights of the firmware example's controller (van_der_pol, one reference)")
+  hion_add_controller(vdp_compare_controller WEIGHTS ${HION_FIRMWARE_WEIGHTS}
                       SCALAR float NAMESPACE vdp_compare)
   # The same controller for the Cortex-M images, which the cross build includes: generated here
   # (the cross build has no generator), built with everything else.
   hion_add_controller(vdp_compare_controller_cortex_m
-                      WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json SCALAR float
+                      WEIGHTS ${HION_FIRMWARE_WEIGHTS} SCALAR float
                       NAMESPACE vdp_compare HEADER vdp_compare_controller.hpp TARGET_FORM cortex-m)
   add_custom_target(vdp_compare_controller_cortex_m_header ALL)
   add_dependencies(vdp_compare_controller_cortex_m_header vdp_compare_controller_cortex_m_generate)

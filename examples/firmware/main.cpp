@@ -2,11 +2,11 @@
 //
 // Van der Pol from x = (1, 0), 20 s at a 1 kHz tick, a sensor sample every Δ (HION_SAMPLE_TICKS,
 // default 500 = 0.5 s), references 0 -> -0.5 (5 s) -> 0.75 (10 s) -> 1.0 (15 s), with the
-// generated float controller for vdp-compare. The same source builds for the host and for
-// Cortex-M4F/M7 (under QEMU the plant is simulated on the target in the same loop). It prints
-// the trajectory and exits 0 when every step was tracked to 0.02, 3 when the plant diverged,
-// 4 when a step was not reached. The host program also answers --help and --version (2 on any
-// other argument); the firmware image takes none.
+// generated float controller for vdp-compare (or the weights HION_FIRMWARE_WEIGHTS names).
+// The same source builds for the host and for Cortex-M4F/M7 (under QEMU the plant is simulated
+// on the target in the same loop). It prints the trajectory and exits 0 when every step was
+// tracked to 0.02, 3 when the plant diverged, 4 when a step was not reached. The host program
+// also answers --help and --version (2 on any other argument); the firmware image takes none.
 #include <cmath>
 #include <cstdio>
 
@@ -67,8 +67,9 @@ int HostCommandLine(int argc, char** argv) {
       "Runs the firmware loop of the comparison scenario on the host, sampling every " + period +
           " ms.", R"(
 Van der Pol from x = (1, 0), 20 s at a 1 kHz tick, references 0 -> -0.5 (5 s) -> 0.75 (10 s)
--> 1.0 (15 s), the generated float controller of weights/vdp-compare.json (built in; rebuild to
-change it). The same source is the Cortex-M firmware (examples/firmware/). Prints the trajectory
+-> 1.0 (15 s), the generated float controller of the weights named below (built in: configure
+with -DHION_FIRMWARE_WEIGHTS=FILE and rebuild to change them; default weights/vdp-compare.json).
+The same source is the Cortex-M firmware (examples/firmware/). Prints the trajectory
 (t, x, the plan's x_h, u, x_r per tick), then J, the tracking integral and the worst error at
 the end of each step.)");
   info.synopsis = {"[--help | --version]"};
