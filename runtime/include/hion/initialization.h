@@ -28,6 +28,15 @@ void InitializeUniform(const Net& net, std::uint64_t seed, T* params) {
   });
 }
 
+/// Fills a T-mano model's `params` (model.num_params() values): the state generator from `seed`,
+/// the co-state generator from seed + 1000, each as InitializeUniform. Random models for tests
+/// and checks; the trainer seeds its generators from the config instead.
+template <class Model, class T>
+void InitializeModelUniform(const Model& model, std::uint64_t seed, T* params) {
+  InitializeUniform(model.state_generator(), seed, params);
+  InitializeUniform(model.costate_generator(), seed + 1000, params + model.costate_offset());
+}
+
 }  // namespace hion
 
 #endif  // HION_INITIALIZATION_H_

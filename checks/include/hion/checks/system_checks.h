@@ -107,8 +107,7 @@ CheckModel<System> MakeCheckModel() {
 template <class Model>
 std::vector<double> RandomWeights(const Model& model, std::uint64_t seed) {
   std::vector<double> p(static_cast<std::size_t>(model.num_params()));
-  InitializeUniform(model.state_generator(), seed, p.data());
-  InitializeUniform(model.costate_generator(), seed + 1000, p.data() + model.costate_offset());
+  InitializeModelUniform(model, seed, p.data());
   return p;
 }
 
