@@ -211,6 +211,41 @@ CostSpec ReadCost(const Json& j, const std::string& path, const std::string& sys
   return cost;
 }
 
+// One side of "control_bounds": m numbers, null where that side is unbounded (±infinity).
+std::vector<double> ReadBoundSide(const ObjectReader& fields, const char* side, int m,
+                                  double unbounded, const std::string& system) {
+  const std::string path = fields.PathOf(side);
+  const Json& array = RequireArray(fields.Required(side, "one bound per control of " + system +
+                                                             " (null for none)"), path);
+  RequireSize(array, path, m, Count(m, "number or null") + " (one per control of " + system + ")");
+  std::vector<double> out;
+  for (int c = 0; c < m; ++c) {
+    const Json& element = array[c];
+    out.push_back(element.is_null() ? unbounded : ReadNumber(element, ElementPath(path, c)));
+  }
+  return out;
+}
+
+void ReadControlBounds(const Json& j, const std::string& path, int m, const std::string& system,
+                       ProblemSpec* spec) {
+  const ObjectReader fields(j, path, {"min", "max"});
+  fields.RejectUnknownFields();
+  const double inf = std::numeric_limits<double>::infinity();
+  spec->control_min = ReadBoundSide(fields, "min", m, -inf, system);
+  spec->control_max = ReadBoundSide(fields, "max", m, inf, system);
+  bool any = false;
+  for (int c = 0; c < m; ++c) {
+    const double lo = spec->control_min[c], hi = spec->control_max[c];
+    if (!(lo < hi)) {
+      Fail(ElementPath(fields.PathOf("max"), c),
+           "the upper bound " + NumberText(hi) + " of control " + std::to_string(c) +
+               " must be above its lower bound " + NumberText(lo));
+    }
+    any = any || lo != -inf || hi != inf;
+  }
+  if (!any) Fail(path, "every bound is null; leave control_bounds out for an unbounded problem");
+}
+
 template <class System>
 void ReadProblemFor(System system, const ObjectReader& fields, ProblemSpec* spec) {
   constexpr int n = System::kStates, p = System::kPrimitives, m = System::kControls;
@@ -237,6 +272,9 @@ void ReadProblemFor(System system, const ObjectReader& fields, ProblemSpec* spec
 
   if (const Json* horizon = fields.Find("horizon")) {
     spec->horizon = ReadHorizon(*horizon, fields.PathOf("horizon"));
+  }
+  if (const Json* bounds = fields.Find("control_bounds")) {
+    ReadControlBounds(*bounds, fields.PathOf("control_bounds"), m, name, spec);
   }
 
   // The mask is valid only where the dynamics (System::kInvariant, Theorem 2) and the cost
@@ -292,7 +330,8 @@ void ReadProblemFor(System system, const ObjectReader& fields, ProblemSpec* spec
 
 ProblemSpec ReadProblem(const Json& j, const std::string& path) {
   const ObjectReader fields(j, path,
-                            {"system", "constants", "cost", "horizon", "invariant", "sampling"});
+                            {"system", "constants", "cost", "horizon", "invariant", "sampling",
+                             "control_bounds"});
   fields.RejectUnknownFields();
   const std::string known = " (known: " + Join(SystemNames()) + ")";
   ProblemSpec spec;
@@ -527,6 +566,15 @@ Json ProblemToJson(const ProblemSpec& problem) {
   j["invariant"] = std::move(invariant);
   j["sampling"] = {{"observed", DistributionsToJson(problem.sampling.observed)},
                    {"reference_noise", DistributionsToJson(problem.sampling.reference_noise)}};
+  // Only when bounded, so that an unbounded problem's file is what it was before bounds existed.
+  if (problem.HasControlBounds()) {
+    auto side = [](const std::vector<double>& values) {
+      Json a = Json::array();
+      for (double v : values) a.push_back(std::isfinite(v) ? Json(v) : Json(nullptr));
+      return a;
+    };
+    j["control_bounds"] = {{"min", side(problem.control_min)}, {"max", side(problem.control_max)}};
+  }
   return j;
 }
 

@@ -543,5 +543,52 @@ TEST(JsonIoRejectsConfig, FailedParseLeavesOutputUnchanged) {
                ParseTrainingConfig(Json(), &config, nullptr));  // a null error is allowed
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// Control bounds (problem.control_bounds)
+
+TEST(JsonIoControlBounds, AreReadWithNullForAnOpenSideAndWrittenBack) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const Json j = With(ConfigJson(), "/problem/control_bounds",
+                      Json{{"min", {-20}}, {"max", {nullptr}}});
+  const TrainingConfig config = Config(j);
+  EXPECT_TRUE(config.problem.HasControlBounds());
+  EXPECT_EQ(config.problem.control_min, std::vector<double>{-20});
+  EXPECT_EQ(config.problem.control_max, std::vector<double>{inf});
+  // Written as read (null for infinity), and read again to the same values.
+  const Json written = TrainingConfigToJson(config);
+  EXPECT_EQ(written.at("problem").at("control_bounds"), (Json{{"min", {-20}}, {"max", {nullptr}}}));
+  ExpectSameConfig(config, Config(Reparse(Format(written))));
+}
+
+TEST(JsonIoControlBounds, AnUnboundedProblemIsWrittenWithoutThem) {
+  const TrainingConfig config = Config(ConfigJson());
+  EXPECT_FALSE(config.problem.HasControlBounds());
+  EXPECT_FALSE(TrainingConfigToJson(config).at("problem").contains("control_bounds"));
+}
+
+TEST(JsonIoRejectsConfig, ControlBounds) {
+  auto error = [](Json bounds) {
+    return ConfigError(With(ConfigJson(), "/problem/control_bounds", std::move(bounds)));
+  };
+  EXPECT_EQ(error(Json{{"min", {-1, -2}}, {"max", {1, 2}}}),
+            "problem.control_bounds.min: expected 1 number or null (one per control of "
+            "double_integrator); found 2");
+  EXPECT_EQ(error(Json{{"min", {2}}, {"max", {1}}}),
+            "problem.control_bounds.max[0]: the upper bound 1.0 of control 0 must be above its "
+            "lower bound 2.0");
+  EXPECT_EQ(error(Json{{"min", {1}}, {"max", {1}}}),
+            "problem.control_bounds.max[0]: the upper bound 1.0 of control 0 must be above its "
+            "lower bound 1.0");
+  EXPECT_EQ(error(Json{{"min", {nullptr}}, {"max", {nullptr}}}),
+            "problem.control_bounds: every bound is null; leave control_bounds out for an "
+            "unbounded problem");
+  EXPECT_THAT(error(Json{{"min", {"-1"}}, {"max", {1}}}),
+              StartsWith("problem.control_bounds.min[0]: expected a number"));
+  EXPECT_THAT(error(Json{{"max", {1}}}), StartsWith("problem.control_bounds.min: "));
+  EXPECT_THAT(error(Json{{"min", {-1}}, {"max", {1}}, {"rate", {1}}}),
+              HasSubstr("rate"));
+}
+
 }  // namespace
 }  // namespace hion::model::format_test

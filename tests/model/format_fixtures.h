@@ -199,6 +199,8 @@ inline void ExpectSameProblem(const ProblemSpec& a, const ProblemSpec& b) {
   };
   same(a.sampling.observed, b.sampling.observed);
   same(a.sampling.reference_noise, b.sampling.reference_noise);
+  EXPECT_EQ(Bits(a.control_min), Bits(b.control_min));
+  EXPECT_EQ(Bits(a.control_max), Bits(b.control_max));
 }
 
 inline void ExpectSameNetwork(const NetworkSpec& a, const NetworkSpec& b) {

@@ -16,10 +16,12 @@
 
 #include <gtest/gtest.h>
 
+#include "hion/control_box.h"
 #include "hion/cost.h"
 #include "hion/systems/damped_pendulum.h"
 #include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
+#include "saturated_optimum.h"
 
 namespace hion::ocp {
 namespace {
@@ -305,6 +307,56 @@ TEST(LagrangianResiduals, SumOfSquaresIsTheCost) {
 
 // ---------------------------------------------------------------------------------------------
 // Errors are reported, not thrown or crashed on.
+
+// ---------------------------------------------------------------------------------------------
+// Bounded controls: the double integrator with L = u^2/2 and |u| <= 1 from rest to 1.6 in 2 s,
+// whose optimum saturates and then ramps to 0 (tests/support/saturated_optimum.h, derived by
+// Pontryagin there). The unbounded optimum would open with u = 1.2.
+
+TEST(DirectTranscription, BoundedControlsMatchTheSaturatedClosedForm) {
+  const testing::SaturatedOptimum opt(0.0, 0.0, 1.6, 2.0, 1.0);
+  SecondOrderCost cost;
+  cost.referenced = {0};
+  cost.control_weight = {0.5};
+  ControlBox<1> box;
+  box.min = {-1.0};
+  box.max = {1.0};
+  std::printf("bounded double integrator, J* = %.12f (switch at %.6f s)\n", opt.Cost(),
+              opt.SwitchTime(opt.c));
+  double previous_gap = 0.0;
+  for (int n : {50, 100, 200}) {
+    TranscriptionOptions options;
+    options.intervals = n;
+    const Result r = DirectTranscription<DoubleIntegrator, SecondOrderCost>({}, cost, options, box)
+                         .Solve({0.0, 0.0}, {1.6}, 2.0);
+    ASSERT_TRUE(r.converged) << r.message;
+    double max_u = 0.0, control_error = 0.0;
+    for (int k = 0; k < n; ++k) {
+      max_u = std::max(max_u, std::abs(r.controls[k][0]));
+      const double mid = (k + 0.5) * 2.0 / n;
+      control_error = std::max(control_error, std::abs(r.controls[k][0] - opt.Q(2, mid)));
+    }
+    const double gap = r.cost - opt.Cost();
+    std::printf("%4d   gap %.3e   max|u| %.15f   max|u - u*(mid)| %.3e\n", n, gap, max_u,
+                control_error);
+    EXPECT_LE(max_u, 1.0) << "the bound holds on every interval";
+    EXPECT_GT(gap, -1e-9) << "no discretisation beats the continuous optimum";
+    // Measured: gap N² = 0.108 at every N here (second order, as unbounded), and the control
+    // within 0.005 / N of u* at the interval midpoints (the worst at the switch).
+    EXPECT_LT(gap, 0.15 / (n * n));
+    EXPECT_LT(control_error, 0.01 / n);
+    if (previous_gap > 0.0) EXPECT_NEAR(previous_gap / gap, 4.0, 0.2);
+    previous_gap = gap;
+  }
+  // Without the box the same problem opens above the bound and costs less.
+  TranscriptionOptions options;
+  options.intervals = 100;
+  const Result free = DirectTranscription<DoubleIntegrator, SecondOrderCost>({}, cost, options)
+                          .Solve({0.0, 0.0}, {1.6}, 2.0);
+  ASSERT_TRUE(free.converged) << free.message;
+  EXPECT_GT(std::abs(free.controls[0][0]), 1.1);
+  EXPECT_LT(free.cost, opt.Cost());
+}
 
 TEST(DirectTranscription, RejectsBadInput) {
   const double inf = std::numeric_limits<double>::infinity();

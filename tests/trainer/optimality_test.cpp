@@ -84,5 +84,58 @@ TEST(OptimalityTest, SmallConfigTrainsToTheTranscriptionOptimum) {
   EXPECT_LE(e.plant_cost_ratio.p95, 1.05);
 }
 
+// A bounded problem (|u| <= 1, tests/data/small-double-integrator-bounded.config.json: about a
+// third of the references need the bound at the start): trained with the bounded stationarity
+// residual, the plan stays in the box and reaches the bounded optimum of the direct
+// transcription; the same config trained without the bound leaves the box as often as the
+// unbounded optimum does (and is cheaper than the bounded optimum by doing so).
+TEST(OptimalityTest, BoundedConfigTrainsToTheBoundedOptimumInsideTheBox) {
+  model::TrainingConfig config;
+  std::string error;
+  ASSERT_TRUE(model::LoadTrainingConfig(
+      std::string(HION_TEST_DATA_DIR) + "/small-double-integrator-bounded.config.json", &config,
+      &error))
+      << error;
+  ASSERT_TRUE(config.problem.HasControlBounds());
+  auto train = [&](const model::TrainingConfig& c) {
+    TrainingState start;
+    EXPECT_TRUE(InitialParams(c, &start.params, &error)) << error;
+    model::WeightsFile weights;
+    EXPECT_TRUE(Train(c, start, "", TrainingObserver{}, &weights, &error)) << error;
+    return weights;
+  };
+  EvaluationOptions options;
+  options.samples = 50;
+  options.seed = 777;
+  options.oracle_intervals = 200;
+  options.quadrature_intervals = 2000;
+  options.residual_points = 0;
+
+  const model::WeightsFile bounded = train(config);
+  Evaluation e;
+  ASSERT_TRUE(EvaluateWeights(bounded, options, &e, &error)) << error;
+  EXPECT_EQ(e.oracle_failures, 0);
+  EXPECT_EQ(e.limit_ratio.count, 0) << "no closed-form limit of a bounded problem";
+  // Measured when written: J_h / J* median 1.00014, p95 1.00076; terminal error median 1.0e-4;
+  // 0.09 % of plan points beyond 1.01 x the bound.
+  EXPECT_LE(e.cost_ratio.median, 1.01);
+  EXPECT_LE(e.cost_ratio.p95, 1.05);
+  EXPECT_GE(e.cost_ratio.median, 0.99);
+  EXPECT_LE(e.terminal_error.median, 1e-3);
+  EXPECT_LE(e.fraction_beyond_bound, 0.01);
+
+  model::TrainingConfig free = config;
+  free.problem.control_min.clear();
+  free.problem.control_max.clear();
+  model::WeightsFile unbounded = train(free);
+  unbounded.problem = config.problem;  // judged by the bounded problem
+  unbounded.provenance.config.problem = config.problem;
+  Evaluation f;
+  ASSERT_TRUE(EvaluateWeights(unbounded, options, &f, &error)) << error;
+  // Measured: 4.7 % beyond the bound, J_h / J*_bounded median 0.99999 (max below 1).
+  EXPECT_GE(f.fraction_beyond_bound, 0.02);
+  EXPECT_GT(f.fraction_beyond_bound, 10 * e.fraction_beyond_bound);
+}
+
 }  // namespace
 }  // namespace hion::train

@@ -3,10 +3,13 @@
 // and points from the training distribution.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
+#include "hion/control_box.h"
 #include "hion/cost.h"
+#include "hion/ocp/hamiltonian.h"
 #include "hion/train/collocation.h"
 #include "hion/train/pmp_cost.h"
 #include "hion/model/systems.h"
@@ -30,6 +33,42 @@ model::ProblemSpec PaperProblem(const std::string& system, double horizon) {
   return p;
 }
 
+// The fast Jacobian against the Jet oracle on one model, cost and set of points, for controls
+// bounded by `box`; the worst relative entry error.
+template <class Model, class Cost, class Points>
+double CompareJacobians(const Model& model, const Cost& cost, const std::vector<double>& params,
+                        const PmpScales& scales, double horizon, const Points& points,
+                        const ControlBox<Model::kControls>& box) {
+  PmpCostFunction<Model, Cost> fast(&model, &cost, scales, horizon, points, box);
+  const int num_params = model.num_params();
+  constexpr int S = PmpLayout<Model>::kResiduals;
+  double worst = 0.0;
+  for (const auto& point : points) {
+    std::unique_ptr<ceres::CostFunction> oracle(
+        MakeJetCostFunction(&model, &cost, scales, horizon, point, box));
+    std::vector<double> r_fast(S), r_jet(S), j_fast(S * num_params), j_jet(S * num_params);
+    const double* parameter_blocks[] = {params.data()};
+    double* jac_jet[] = {j_jet.data()};
+    EXPECT_TRUE(fast.EvaluatePoint(point, params.data(), r_fast.data(), j_fast.data()));
+    EXPECT_TRUE(oracle->Evaluate(parameter_blocks, r_jet.data(), jac_jet));
+    for (int s = 0; s < S; ++s) EXPECT_NEAR(r_fast[s], r_jet[s], 1e-13 * (1 + std::abs(r_jet[s])));
+    // Relative to the largest entry of each residual's gradient.
+    for (int s = 0; s < S; ++s) {
+      double scale = 0.0;
+      for (int p = 0; p < num_params; ++p) scale = std::max(scale, std::abs(j_jet[s * num_params + p]));
+      for (int p = 0; p < num_params; ++p) {
+        const double e = std::abs(j_fast[s * num_params + p] - j_jet[s * num_params + p]) /
+                         std::max(scale, 1e-300);
+        worst = std::max(worst, e);
+        EXPECT_LT(e, 1e-10) << "residual " << s << " parameter " << p << ": fast "
+                            << j_fast[s * num_params + p] << " vs jet " << j_jet[s * num_params + p];
+        if (e >= 1e-10) return worst;
+      }
+    }
+  }
+  return worst;
+}
+
 TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracle) {
   // Width 8 and a second block keep the oracle quick while exercising every tape operation.
   using Model = TMano<TypeParam, 1, Eigen::Dynamic>;
@@ -42,35 +81,42 @@ TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracle) {
   model::ResidualWeights weights;
   weights.stationarity = 0.5;
   const PmpScales scales = PmpScales::For<Model>(weights, 8);
-  PmpCostFunction<Model, SecondOrderCost> fast(&model, &cost, scales, problem.horizon, points);
+  const double worst = CompareJacobians(model, cost, params, scales, problem.horizon, points, {});
+  this->RecordProperty("worst_relative_jacobian_error", std::to_string(worst));
+}
 
-  const int num_params = model.num_params();
-  constexpr int S = PmpLayout<Model>::kResiduals;
-  double worst = 0.0;
-  for (const auto& point : points) {
-    std::unique_ptr<ceres::CostFunction> oracle(
-        MakeJetCostFunction(&model, &cost, scales, problem.horizon, point));
-    std::vector<double> r_fast(S), r_jet(S), j_fast(S * num_params), j_jet(S * num_params);
-    const double* parameter_blocks[] = {params.data()};
-    double* jac_fast[] = {j_fast.data()};
-    double* jac_jet[] = {j_jet.data()};
-    ASSERT_TRUE(fast.EvaluatePoint(point, params.data(), r_fast.data(), j_fast.data()));
-    ASSERT_TRUE(oracle->Evaluate(parameter_blocks, r_jet.data(), jac_jet));
-    (void)jac_fast;
-    for (int s = 0; s < S; ++s) EXPECT_NEAR(r_fast[s], r_jet[s], 1e-13 * (1 + std::abs(r_jet[s])));
-    // Relative to the largest entry of each residual's gradient.
-    for (int s = 0; s < S; ++s) {
-      double scale = 0.0;
-      for (int p = 0; p < num_params; ++p) scale = std::max(scale, std::abs(j_jet[s * num_params + p]));
-      for (int p = 0; p < num_params; ++p) {
-        const double e = std::abs(j_fast[s * num_params + p] - j_jet[s * num_params + p]) /
-                         std::max(scale, 1e-300);
-        worst = std::max(worst, e);
-        ASSERT_LT(e, 1e-10) << "residual " << s << " parameter " << p << ": fast "
-                            << j_fast[s * num_params + p] << " vs jet " << j_jet[s * num_params + p];
-      }
-    }
+// With a bounded control the stationarity residual is u − Π(u − ∂H/∂u): bounds at the median
+// of |u − ∂H/∂u| over the points, so that about half are projected (derivative that of u) and
+// half inside (that of ∂H/∂u); both paths must agree on both.
+TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracleWithABoundedControl) {
+  using Model = TMano<TypeParam, 1, Eigen::Dynamic>;
+  const Model model(TypeParam{}, {0}, typename Model::StateGenerator(8, 2, 2),
+                    typename Model::CostateGenerator(6, 1, 1));
+  const auto params = testing::RandomParams(model, 22);
+  SecondOrderCost cost = TrackingAndSpeedCost();
+  cost.control_weight = {0.05};
+  const model::ProblemSpec problem = PaperProblem(TypeParam::kName, 2.5);
+  const auto points = DrawCollocationPoints<2, 1>(problem, 12, 6);
+  std::vector<double> unprojected;
+  for (const auto& p : points) {
+    const auto plan = model.template Evaluate<3>(params.data(), p.t_hat, p.x_o, p.x_r);
+    const auto g = ocp::HamiltonianGradients(model.system(), cost, p.t_hat, plan.State(), p.x_r,
+                                             plan.Control(), plan.Costate());
+    unprojected.push_back(std::abs(plan.Control()[0] - g.du[0]));
   }
+  std::vector<double> sorted = unprojected;
+  std::sort(sorted.begin(), sorted.end());
+  const double bound = 0.5 * (sorted[5] + sorted[6]);
+  ControlBox<1> box;
+  box.min = {-bound};
+  box.max = {bound};
+  const int projected = static_cast<int>(
+      std::count_if(unprojected.begin(), unprojected.end(), [&](double v) { return v > bound; }));
+  ASSERT_GE(projected, 3);
+  ASSERT_LE(projected, 9);
+  model::ResidualWeights weights;
+  const PmpScales scales = PmpScales::For<Model>(weights, 12);
+  const double worst = CompareJacobians(model, cost, params, scales, problem.horizon, points, box);
   this->RecordProperty("worst_relative_jacobian_error", std::to_string(worst));
 }
 

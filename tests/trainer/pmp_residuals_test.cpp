@@ -5,12 +5,15 @@
 // it non-zero by the amount the necessary conditions give.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
+#include "hion/control_box.h"
 #include "hion/cost.h"
 #include "hion/systems/double_integrator.h"
 #include "hion/train/pmp_residuals.h"
+#include "saturated_optimum.h"
 
 namespace hion::train {
 namespace {
@@ -168,6 +171,89 @@ TEST_F(PmpResidualsAtTheOptimumTest, TheOptimumOfOneReferenceIsNotThatOfAnother)
   const Residuals r = Evaluate(PredictionAt<3>(optimum_, 1.0),
                                PredictionAt<2>(optimum_, optimum_.horizon), 1.0, optimum_.r + 0.5);
   EXPECT_NEAR(r[kTerminalState], -0.5, 1e-12);
+}
+
+
+template <int K>
+Prediction<double, 1, 2, 1, K> SaturatedPredictionAt(const testing::SaturatedOptimum& o, double t) {
+  static_assert(K <= 3, "the closed form's table goes to the third derivative of q");
+  Prediction<double, 1, 2, 1, K> p;
+  const double factorial[4] = {1, 1, 2, 6};
+  for (int n = 0; n <= K; ++n) p.primitive[0].c[n] = o.Q(n, t) / factorial[n];
+  for (int n = 0; n <= K - 2; ++n) {
+    p.control[0].c[n] = o.Q(n + 2, t) / factorial[n];
+    p.costate[0].c[n] = n == 0 ? o.c : 0.0;
+    p.costate[1].c[n] = n == 0 ? o.c * (o.horizon - t) : (n == 1 ? -o.c : 0.0);
+  }
+  return p;
+}
+
+Residuals EvaluateBounded(const Prediction<double, 1, 2, 1, 3>& at_t,
+                          const Prediction<double, 1, 2, 1, 2>& at_final, double t, double r,
+                          const ControlBox<1>& box) {
+  const PmpScales unit{1.0, 1.0, 1.0, 1.0};
+  SecondOrderCost cost;  // L = u^2 / 2
+  cost.referenced = {0};
+  cost.control_weight = {0.5};
+  Residuals residuals;
+  PmpResiduals<DoubleIntegratorModel, SecondOrderCost, double, 3, 2>(
+      DoubleIntegratorModel{}, cost, unit, t, at_t, at_final, {r}, residuals.data(), box);
+  return residuals;
+}
+
+class PmpResidualsAtABoundedOptimumTest : public ::testing::Test {
+ protected:
+  // From rest to 1.6 in 2 s with |u| <= 1: the unbounded optimum would open with u = 1.2.
+  const testing::SaturatedOptimum optimum_{0.0, 0.0, 1.6, 2.0, 1.0};
+  ControlBox<1> box_ = [] {
+    ControlBox<1> b;
+    b.min = {-1.0};
+    b.max = {1.0};
+    return b;
+  }();
+};
+
+TEST_F(PmpResidualsAtABoundedOptimumTest, TheClosedFormSaturatesAndReachesTheReference) {
+  const double ts = optimum_.SwitchTime(optimum_.c);
+  ASSERT_GT(ts, 0.1) << "the case must have a saturated arc";
+  EXPECT_NEAR(optimum_.Q(0, optimum_.horizon), optimum_.r, 1e-12);
+  EXPECT_EQ(optimum_.Q(2, 0.5 * ts), 1.0);                   // u = U on the arc
+  EXPECT_NEAR(optimum_.Q(2, optimum_.horizon), 0.0, 1e-12);  // u(t_f) = -l2(t_f) = 0
+  EXPECT_NEAR(optimum_.Q(2, ts + 1e-9), 1.0, 1e-8);          // the ramp starts at the bound
+}
+
+TEST_F(PmpResidualsAtABoundedOptimumTest, VanishOnBothArcsWithTheBoxAndNotWithoutIt) {
+  const double ts = optimum_.SwitchTime(optimum_.c);
+  const auto at_final = SaturatedPredictionAt<2>(optimum_, optimum_.horizon);
+  for (double t : {0.0, 0.5 * ts, ts + 0.1, 1.7, 2.0}) {
+    const auto at_t = SaturatedPredictionAt<3>(optimum_, t);
+    const Residuals r = EvaluateBounded(at_t, at_final, t, optimum_.r, box_);
+    for (std::size_t i = 0; i < r.size(); ++i)
+      EXPECT_NEAR(r[i], 0.0, 1e-12) << "residual " << i << " at t = " << t;
+    // Without the box the stationarity residual is dH/du = u + l2, which is not 0 on the
+    // saturated arc: there the bounded optimum is not a stationary point of H.
+    const Residuals unbounded = EvaluateBounded(at_t, at_final, t, optimum_.r, ControlBox<1>{});
+    if (t < ts)
+      EXPECT_GT(std::abs(unbounded[kStationarity]), 0.05) << "t = " << t;
+    else
+      EXPECT_NEAR(unbounded[kStationarity], 0.0, 1e-12) << "t = " << t;
+  }
+}
+
+TEST_F(PmpResidualsAtABoundedOptimumTest, SeeAControlOffTheOptimum) {
+  const double ts = optimum_.SwitchTime(optimum_.c), d = 1e-3;
+  const auto at_final = SaturatedPredictionAt<2>(optimum_, optimum_.horizon);
+  // On the saturated arc: u moved inside the box by d is off by d; moved outside it, too.
+  auto p = SaturatedPredictionAt<3>(optimum_, 0.5 * ts);
+  p.control[0].c[0] -= d;
+  EXPECT_NEAR(EvaluateBounded(p, at_final, 0.5 * ts, optimum_.r, box_)[kStationarity], -d, 1e-12);
+  p.control[0].c[0] += 2 * d;
+  EXPECT_NEAR(EvaluateBounded(p, at_final, 0.5 * ts, optimum_.r, box_)[kStationarity], d, 1e-12);
+  // On the ramp (inside the box) it is dH/du: u + d moves it by d.
+  const double t = ts + 0.2;
+  p = SaturatedPredictionAt<3>(optimum_, t);
+  p.control[0].c[0] += d;
+  EXPECT_NEAR(EvaluateBounded(p, at_final, t, optimum_.r, box_)[kStationarity], d, 1e-12);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <array>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "hion/ocp/direct_transcription.h"
@@ -78,7 +79,7 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
         ocp::TranscriptionOptions dt_options;
         dt_options.intervals = options.oracle_intervals;
         const ocp::DirectTranscription<System, typename S::Cost> oracle(model.system(), setup.cost,
-                                                                    dt_options);
+                                                                    dt_options, setup.box);
         const auto points = DrawCollocationPoints<S::N, 1>(weights.problem, options.samples,
                                                            options.seed);
         const int n = options.quadrature_intervals + options.quadrature_intervals % 2;
@@ -95,6 +96,14 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
             const auto plan =
                 model.template Evaluate<System::kOrder, false>(params.data(), t, p.x_o, p.x_r);
             u[i] = plan.Control();
+            for (int c = 0; c < S::M; ++c) {
+              if (!setup.box.Bounded(c)) continue;
+              const double lo = setup.box.min[c], hi = setup.box.max[c];
+              ++s.bounded_points;
+              // "Above 1.01 × the bound": beyond each finite bound by 1 % of its magnitude.
+              if (u[i][c] > hi + 0.01 * std::abs(hi) || u[i][c] < lo - 0.01 * std::abs(lo))
+                ++s.points_beyond_bound;
+            }
             const double l = setup.cost(t, plan.State(), p.x_r, u[i]);
             sum += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * l;
             if (i == n) s.terminal_error = TerminalError(model, plan.State(), p.x_r);
@@ -129,9 +138,12 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
             if (solution.converged) s.oracle_cost = solution.cost;
             else ++result.oracle_failures;
           }
+          // The closed form is of the unbounded problem: no limit of a bounded one.
           const auto limit =
-              CalculusOfVariationsLimit(weights.problem.cost, System::kPrimitives,
-                                        System::kOrder, p.x_o[0], p.x_r[0], horizon);
+              weights.problem.HasControlBounds()
+                  ? std::nullopt
+                  : CalculusOfVariationsLimit(weights.problem.cost, System::kPrimitives,
+                                              System::kOrder, p.x_o[0], p.x_r[0], horizon);
           s.limit_cost = limit ? *limit : std::numeric_limits<double>::quiet_NaN();
           result.samples.push_back(std::move(s));
           if (options.on_sample)
@@ -141,7 +153,10 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
       });
   if (!ok) return false;
   std::vector<double> terminal, ratio, limit_ratio, oracle_limit, plant_terminal, plant_ratio;
+  long bounded_points = 0, beyond = 0;
   for (const auto& s : result.samples) {
+    bounded_points += s.bounded_points;
+    beyond += s.points_beyond_bound;
     terminal.push_back(s.terminal_error);
     plant_terminal.push_back(s.plant_terminal_error);
     plant_ratio.push_back(s.oracle_cost > 0 ? s.plant_cost / s.oracle_cost
@@ -153,6 +168,9 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
     oracle_limit.push_back(has_limit ? s.oracle_cost / s.limit_cost
                                      : std::numeric_limits<double>::quiet_NaN());
   }
+  result.fraction_beyond_bound =
+      bounded_points > 0 ? static_cast<double>(beyond) / static_cast<double>(bounded_points)
+                         : std::numeric_limits<double>::quiet_NaN();
   result.terminal_error = ComputeQuantiles(terminal);
   result.cost_ratio = ComputeQuantiles(ratio);
   result.limit_ratio = ComputeQuantiles(limit_ratio);

@@ -44,7 +44,8 @@ model::ResidualReport GroupReport(const S& setup, double horizon,
   using Model = typename S::Model;
   using L = PmpLayout<Model>;
   const PmpScales unit{1.0, 1.0, 1.0, 1.0};
-  PmpCostFunction<Model, typename S::Cost> f(&*setup.model, &setup.cost, unit, horizon, {});
+  PmpCostFunction<Model, typename S::Cost> f(&*setup.model, &setup.cost, unit, horizon, {},
+                                             setup.box);
   std::array<double, L::kResiduals> r;
   double sums[4] = {0, 0, 0, 0};
   for (const auto& p : points) {
@@ -86,7 +87,8 @@ bool RunTrainingSchedule(const S& setup, const model::TrainingConfig& config, Tr
                                                   shard == 0 ? points.begin() + half : points.end());
       if (part.empty()) continue;
       problem->AddResidualBlock(new PmpCostFunction<Model, typename S::Cost>(
-                                    &*setup.model, &setup.cost, scales, horizon, std::move(part)),
+                                    &*setup.model, &setup.cost, scales, horizon, std::move(part),
+                                    setup.box),
                                 nullptr, params);
     }
     last_groups = Clock::now() - std::chrono::hours(1);  // every round reports its groups first

@@ -9,6 +9,7 @@
 // weights' config. Progress (samples done, ETA) goes to stderr unless --quiet. Exit 0 on
 // success, 1 on a bad file, 2 on usage, 3 with --require-bars when a bar is not met. `hion-evaluate --help` lists the flags.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -131,6 +132,9 @@ bool PrintReport(const Arguments& a, const hion::model::WeightsFile& weights, co
   line("J* / J_lim", e.oracle_limit_ratio);
   line("plant terminal error", e.plant_terminal_error);
   line("J_plant / J*", e.plant_cost_ratio);
+  if (std::isfinite(e.fraction_beyond_bound))  // bounded controls
+    std::printf("%-26s %.3g %% of plan points\n", "u_h beyond 1.01 x bound",
+                100.0 * e.fraction_beyond_bound);
   std::printf("%-26s %d\n", "oracle failures", e.oracle_failures);
   std::printf("%-26s terminal %.3g  costate %.3g  terminal-costate %.3g  stationarity %.3g\n",
               "PMP residual RMS", e.residuals.terminal_state, e.residuals.costate,
@@ -172,6 +176,9 @@ std::string ReportJson(const Arguments& a, const hion::model::WeightsFile& weigh
       {"plant_terminal_error", QuantilesJson(e.plant_terminal_error)},
       {"plant_cost_ratio", QuantilesJson(e.plant_cost_ratio)},
       {"oracle_failures", e.oracle_failures},
+      {"fraction_beyond_bound", std::isfinite(e.fraction_beyond_bound)
+                                    ? nlohmann::json(e.fraction_beyond_bound)
+                                    : nlohmann::json()},
       {"residual_rms",
        {{"terminal_state", e.residuals.terminal_state},
         {"costate", e.residuals.costate},

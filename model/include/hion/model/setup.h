@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "hion/control_box.h"
 #include "hion/cost.h"
 #include "hion/tmano.h"
 #include "hion/model/spec.h"
@@ -24,13 +25,16 @@ struct Setup {
   using Cost = QuadraticCost<N, M, 1>;
   std::optional<Model> model;
   Cost cost;
+  ControlBox<M> box;  ///< unbounded unless the problem has control_bounds
 
   bool Build(const ProblemSpec& problem, const NetworkSpec& state_net,
              const NetworkSpec& costate_net, std::string* error) {
     if (problem.cost.referenced.size() != 1 || problem.cost.state_weight.size() != N ||
         problem.cost.error_weight.size() != 1 || problem.cost.control_weight.size() != M ||
         problem.invariant.size() != P || problem.sampling.observed.size() != N ||
-        problem.sampling.reference_noise.size() != 1) {
+        problem.sampling.reference_noise.size() != 1 ||
+        (problem.HasControlBounds() && (problem.control_min.size() != M ||
+                                        problem.control_max.size() != M))) {
       *error = "problem: sizes do not match system '" + problem.system + "'";
       return false;
     }
@@ -42,6 +46,10 @@ struct Setup {
     cost.error_weight[0] = problem.cost.error_weight[0];
     std::copy(problem.cost.control_weight.begin(), problem.cost.control_weight.end(),
               cost.control_weight.begin());
+    if (problem.HasControlBounds()) {
+      std::copy(problem.control_min.begin(), problem.control_min.end(), box.min.begin());
+      std::copy(problem.control_max.begin(), problem.control_max.end(), box.max.begin());
+    }
     std::array<bool, P> invariant;
     for (int i = 0; i < P; ++i) invariant[i] = problem.invariant[i];
     model.emplace(system, ReferencedStates<1>{cost.referenced[0]},

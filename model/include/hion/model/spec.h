@@ -48,6 +48,12 @@ struct ProblemSpec {
   double horizon = 1.0;                     ///< t_f
   std::vector<bool> invariant;              ///< invariant mask, per primitive
   SamplingSpec sampling;
+  /// Bounds on the controls (u_min <= u <= u_max, runtime/include/hion/control_box.h), one per
+  /// control, ±infinity where a side is unbounded; both empty: an unbounded problem (the file
+  /// has no "control_bounds").
+  std::vector<double> control_min, control_max;
+
+  bool HasControlBounds() const { return !control_min.empty(); }
 };
 
 /// Architecture of one generator network (runtime/include/hion/mlp.h).

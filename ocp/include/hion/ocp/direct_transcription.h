@@ -69,6 +69,7 @@
 
 #include <ceres/ceres.h>
 
+#include "hion/control_box.h"
 #include "hion/cost.h"
 #include "hion/finite.h"
 #include "hion/ocp/lagrangian_residuals.h"
@@ -190,9 +191,12 @@ class DirectTranscription {
   using Result = TranscriptionResult<kStates, kControls>;
   using Guess = TranscriptionGuess<kStates, kControls>;
 
-  DirectTranscription(System system, Cost cost, TranscriptionOptions options = {})
+  /// `box` bounds the controls (solved by an active set: held at a bound where they would leave
+  /// the box, released where the gradient points back inside); unbounded by default.
+  DirectTranscription(System system, Cost cost, TranscriptionOptions options = {},
+                      const ControlBox<kControls>& box = {})
       : system_(std::move(system)), cost_(std::move(cost)), terms_(cost_),
-        options_(std::move(options)) {}
+        options_(std::move(options)), box_(box) {}
 
   const TranscriptionOptions& options() const { return options_; }
 
@@ -229,6 +233,8 @@ class DirectTranscription {
                            Result* result) const;
   void Summarize(const State& x_o, const Reference& x_r, double h, const MultiplierRounds& rounds,
                  Result* result) const;
+  bool SolveWithActiveSet(const Reference& x_r, double h, ceres::Solver::Options* options,
+                          MultiplierRounds* rounds, Result* result) const;
 
   std::vector<State> MeasureDefects(const Result& result, double h, const Reference& x_r,
                                     double* absolute, double* relative) const;
@@ -240,6 +246,7 @@ class DirectTranscription {
   Cost cost_;
   LagrangianResiduals<Cost> terms_;
   TranscriptionOptions options_;
+  ControlBox<kControls> box_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -410,16 +417,22 @@ typename DirectTranscription<System, Cost>::Result DirectTranscription<System, C
   const double h = horizon / options_.intervals;
   MultiplierRounds rounds;
   InitialIterate(x_o, x_r, horizon, guess, &result, &rounds);
-  Transcription transcription;
-  BuildProblem(x_r, h, &result, &transcription);
+  for (Control& u : result.controls)
+    for (int c = 0; c < kControls; ++c) u[c] = box_.Project(c, u[c]);  // identity if unbounded
   if (!InitialGuessFinite(result, h, x_r, &rounds)) {
     result.message = "the dynamics or the cost are not finite along the initial guess";
     result.solve_seconds = seconds_so_far();
     return result;
   }
-  if (RunMultiplierRounds(x_r, h, &solver_options, &transcription, &rounds, &result)) {
-    Summarize(x_o, x_r, h, rounds, &result);
+  bool solved = false;
+  if (box_.AnyBounded()) {
+    solved = SolveWithActiveSet(x_r, h, &solver_options, &rounds, &result);
+  } else {
+    Transcription transcription;
+    BuildProblem(x_r, h, &result, &transcription);
+    solved = RunMultiplierRounds(x_r, h, &solver_options, &transcription, &rounds, &result);
   }
+  if (solved) Summarize(x_o, x_r, h, rounds, &result);
   result.solve_seconds = seconds_so_far();
   return result;
 }
@@ -582,6 +595,74 @@ typename DirectTranscription<System, Cost>::State DirectTranscription<System, Co
     costate_0[i] = g;
   }
   return costate_0;
+}
+
+/// Bounded controls, by a primal-dual active set around the method of multipliers: a control
+/// that the last solve put beyond a bound is held at that bound; a held one whose gradient
+/// ∂J/∂u (of its interval's block, multipliers included) points back into the box is released;
+/// until no control changes. (Ceres' own bounds project the trust-region step onto the box,
+/// which stalls the method of multipliers here: the defects stop shrinking.) False when Ceres
+/// fails; converged = false with a message when the set does not settle.
+template <class System, class Cost>
+bool DirectTranscription<System, Cost>::SolveWithActiveSet(const Reference& x_r, double h,
+                                                           ceres::Solver::Options* options,
+                                                           MultiplierRounds* rounds,
+                                                           Result* result) const {
+  constexpr int kMaxActiveSetRounds = 50;
+  const int n_int = options_.intervals;
+  std::vector<std::array<int, kControls>> held(n_int);  // -1 at min, +1 at max, 0 free
+  for (auto& h_k : held) h_k.fill(0);
+  for (int round = 0; round < kMaxActiveSetRounds; ++round) {
+    Transcription transcription;
+    BuildProblem(x_r, h, result, &transcription);
+    for (int k = 0; k < n_int; ++k) {
+      std::vector<int> fixed;
+      for (int c = 0; c < kControls; ++c) {
+        if (held[k][c] == 0) continue;
+        result->controls[k][c] = held[k][c] < 0 ? box_.min[c] : box_.max[c];
+        fixed.push_back(c);
+      }
+      if (static_cast<int>(fixed.size()) == kControls) {
+        transcription.problem.SetParameterBlockConstant(result->controls[k].data());
+      } else if (!fixed.empty()) {
+        transcription.problem.SetManifold(result->controls[k].data(),
+                                          new ceres::SubsetManifold(kControls, fixed));
+      }
+    }
+    result->converged = false;
+    if (!RunMultiplierRounds(x_r, h, options, &transcription, rounds, result)) return false;
+    bool changed = false;
+    for (int k = 0; k < n_int; ++k) {
+      const ceres::CostFunction& block = *transcription.cost_functions[k];
+      std::vector<double> r(block.num_residuals()), jac(block.num_residuals() * kControls);
+      const double* params[] = {result->states[k].data(), result->controls[k].data(),
+                                result->states[k + 1].data()};
+      double* jacobians[] = {nullptr, jac.data(), nullptr};
+      block.Evaluate(params, r.data(), jacobians);
+      for (int c = 0; c < kControls; ++c) {
+        double& u = result->controls[k][c];
+        if (held[k][c] == 0) {
+          if (u > box_.max[c] || u < box_.min[c]) {
+            held[k][c] = u > box_.max[c] ? 1 : -1;
+            changed = true;
+          }
+          continue;
+        }
+        double gradient = 0.0;
+        for (std::size_t row = 0; row < r.size(); ++row) gradient += jac[row * kControls + c] * r[row];
+        // At u_min the optimum has ∂J/∂u >= 0 (raising u costs), at u_max <= 0.
+        if (held[k][c] * gradient > 0.0) {
+          held[k][c] = 0;
+          changed = true;
+        }
+      }
+    }
+    if (!changed) return true;
+  }
+  result->converged = false;
+  result->message = "the bounded controls' active set did not settle in " +
+                    std::to_string(kMaxActiveSetRounds) + " rounds";
+  return true;
 }
 
 /// The method of multipliers around Levenberg–Marquardt, until the defects meet the tolerance

@@ -49,6 +49,9 @@ struct SampleEvaluation {
   /// max_j |x[referenced j](t_f) - x_r[j]| of the plant integrated (RK4) under u_h(t) from x_o
   double plant_terminal_error = 0.0;
   double plant_cost = 0.0;      ///< ∫ L(x, u_h) dt along that plant trajectory
+  /// Bounded controls only: plan points (quadrature nodes × bounded controls) and how many of
+  /// them have u_h beyond a bound by more than 1 % of its magnitude.
+  long bounded_points = 0, points_beyond_bound = 0;
 };
 
 /// Median and 95th percentile of a quantity over the samples (NaNs excluded; count says how
@@ -69,6 +72,9 @@ struct Evaluation {
   Quantiles plant_cost_ratio;      ///< J_plant / J*
   int oracle_failures = 0;
   model::ResidualReport residuals;
+  /// Of the plan points of bounded controls, the fraction beyond a bound by more than 1 % of
+  /// it (the runtime clamp then acts); NaN for an unbounded problem.
+  double fraction_beyond_bound = 0.0;
 };
 
 /// One bar of a config's QualityBars against an evaluation.

@@ -38,6 +38,7 @@ struct PmpJetResidual {
   PmpScales scales;
   double horizon;
   Point point;
+  ControlBox<Model::kControls> box;
 
   template <class T>
   bool operator()(T const* const* params, T* residuals) const {
@@ -50,7 +51,7 @@ struct PmpJetResidual {
     const auto at_final =
         model->template Evaluate<Layout::kTerminalDegree>(params[0], T(horizon), x_o, x_r);
     PmpResiduals<Model, Cost, T, Layout::kTransientDegree, Layout::kTerminalDegree>(
-        *model, *cost, scales, t, at_t, at_final, x_r, residuals);
+        *model, *cost, scales, t, at_t, at_final, x_r, residuals, box);
     return true;
   }
 };
@@ -63,9 +64,9 @@ class PmpCostFunction final : public ceres::CostFunction {
   using Point = CollocationPoint<Model::kStates, Model::kReferenced>;
 
   PmpCostFunction(const Model* model, const Cost* cost, const PmpScales& scales, double horizon,
-                  std::vector<Point> points)
+                  std::vector<Point> points, const ControlBox<Model::kControls>& box = {})
       : model_(model), cost_(cost), scales_(scales), horizon_(horizon),
-        points_(std::move(points)) {
+        points_(std::move(points)), box_(box) {
     set_num_residuals(Layout::kResiduals * static_cast<int>(points_.size()));
     mutable_parameter_block_sizes()->push_back(model_->num_params());
   }
@@ -105,6 +106,7 @@ class PmpCostFunction final : public ceres::CostFunction {
   PmpScales scales_;
   double horizon_;
   std::vector<Point> points_;
+  ControlBox<Model::kControls> box_;
   // Scratch, reused across points. Ceres never evaluates one residual block on two threads.
   mutable MlpTape<KT> state_tape_t_;
   mutable MlpTape<KF> state_tape_f_;
@@ -168,7 +170,7 @@ bool PmpCostFunction<Model, Cost>::EvaluatePoint(const Point& point, const doubl
 
   std::array<J, S> r;
   PmpResiduals<Model, Cost, J, KT, KF>(model, *cost_, scales_, J(point.t_hat), at_t, at_final,
-                                       internal::CastArray<J>(point.x_r), r.data());
+                                       internal::CastArray<J>(point.x_r), r.data(), box_);
   for (int s = 0; s < S; ++s) {
     residuals[s] = r[s].a;
     if (!std::isfinite(residuals[s])) return false;
@@ -215,10 +217,11 @@ template <class Model, class Cost, int Stride = 32>
 ceres::CostFunction* MakeJetCostFunction(const Model* model, const Cost* cost,
                                          const PmpScales& scales, double horizon,
                                          const CollocationPoint<Model::kStates,
-                                                                Model::kReferenced>& point) {
+                                                                Model::kReferenced>& point,
+                                         const ControlBox<Model::kControls>& box = {}) {
   using Functor = PmpJetResidual<Model, Cost>;
   auto* f = new ceres::DynamicAutoDiffCostFunction<Functor, Stride>(
-      new Functor{model, cost, scales, horizon, point});
+      new Functor{model, cost, scales, horizon, point, box});
   f->AddParameterBlock(model->num_params());
   f->SetNumResiduals(PmpLayout<Model>::kResiduals);
   return f;

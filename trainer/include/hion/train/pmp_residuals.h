@@ -6,6 +6,8 @@
 //
 //   costate            lambda_h'(t̂) + dH/dx(t̂, x_h, u_h, lambda_h)       n values
 //   stationarity       dH/du(t̂, x_h, u_h, lambda_h)                      m values
+//                      (for a bounded control the natural residual u_h − Π(u_h − dH/du),
+//                      zero exactly where u_h minimises H over [u_min, u_max])
 //   terminal_state     x_h[referenced[j]](t_f) - x_r[j]                   R values
 //   terminal_costate   lambda_h[i](t_f) for the states i not referenced    n - R values
 //
@@ -22,6 +24,7 @@
 #include <array>
 #include <cmath>
 
+#include "hion/control_box.h"
 #include "hion/ocp/hamiltonian.h"
 #include "hion/tmano.h"
 #include "hion/model/spec.h"
@@ -65,12 +68,14 @@ struct PmpScales {
 };
 
 /// Writes the PmpLayout<Model>::kResiduals scaled residuals of one point, from the model's
-/// predictions at t̂ (degree k + 1, with co-state) and at t_f (degree k, with co-state).
+/// predictions at t̂ (degree k + 1, with co-state) and at t_f (degree k, with co-state), for
+/// controls bounded by `box` (unbounded: the paper's ∂H/∂u, bit for bit).
 template <class Model, class Cost, class T, int KT, int KF>
 void PmpResiduals(const Model& model, const Cost& cost, const PmpScales& scales, const T& t_hat,
                   const typename Model::template PredictionType<T, KT>& at_t,
                   const typename Model::template PredictionType<T, KF>& at_final,
-                  const ReferenceVector<T, Model::kReferenced>& x_r, T* residuals) {
+                  const ReferenceVector<T, Model::kReferenced>& x_r, T* residuals,
+                  const ControlBox<Model::kControls>& box = {}) {
   using L = PmpLayout<Model>;
   static_assert(KT >= Model::kOrder + 1, "the co-state equation needs u', so q to degree k+1");
   const auto x = at_t.State();
@@ -80,7 +85,13 @@ void PmpResiduals(const Model& model, const Cost& cost, const PmpScales& scales,
   T* r = residuals;
   for (int i = 0; i < L::kCostate; ++i)
     *r++ = Constant<T>(scales.costate) * (at_t.costate[i].c[1] + dh.dx[i]);
-  for (int c = 0; c < L::kStationarity; ++c) *r++ = Constant<T>(scales.stationarity) * dh.du[c];
+  for (int c = 0; c < L::kStationarity; ++c) {
+    // Minimum of H over the box: u = Π(u − ∂H/∂u). Inside the box this is ∂H/∂u = 0; at a
+    // bound, ∂H/∂u may be anything that points out of the box. Its derivative is that of ∂H/∂u
+    // inside and that of u outside (Π's kinks are a set of measure zero).
+    const T stationarity = box.Bounded(c) ? u[c] - box.Project(c, u[c] - dh.du[c]) : dh.du[c];
+    *r++ = Constant<T>(scales.stationarity) * stationarity;
+  }
 
   const auto x_final = at_final.State();
   const auto lambda_final = at_final.Costate();
