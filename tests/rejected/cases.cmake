@@ -345,6 +345,15 @@ rejected_case(hion-train.empty-interval MAKE c.json FROM good.config.json
 rejected_case(hion-train.invariant-not-allowed MAKE c.json FROM good.config.json
   SET [[problem.system="van_der_pol"]] problem.invariant=[true] RUN "${tr}"
   EXPECT "${trerr}problem\\.invariant\\[0\\]: the dynamics of van_der_pol depend on primitive 0, so it cannot be invariant")
+rejected_case(hion-train.control-bounds-disordered MAKE c.json FROM good.config.json
+  SET [[problem.control_bounds={"min": [2], "max": [1]}]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.control_bounds\\.max\\[0\\]: the upper bound 1\\.0 of control 0 must be above its lower bound 2\\.0")
+rejected_case(hion-train.control-bounds-all-null MAKE c.json FROM good.config.json
+  SET [[problem.control_bounds={"min": [null], "max": [null]}]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.control_bounds: every bound is null; leave control_bounds out for an unbounded problem")
+rejected_case(hion-train.control-bounds-length MAKE c.json FROM good.config.json
+  SET [[problem.control_bounds={"min": [-1, -1], "max": [1, 1]}]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.control_bounds\\.min: expected 1 number or null \\(one per control of")
 rejected_case(hion-train.absurd-width MAKE c.json FROM good.config.json
   SET state_network.width=1000000000 RUN "${tr}"
   EXPECT "${trerr}state_network\\.width: expected an integer in \\[2, 4096\\]; found 1000000000")
