@@ -293,6 +293,18 @@ void HeaderWriter::TrainingBoxSection() {
   out_ += "inline constexpr std::array<Scalar, kStates> kTrainingMax{{" + list(ranges.observed, true) + "}};\n";
   out_ += "inline constexpr std::array<Scalar, kReferenced> kReferenceMin{{" + list(ranges.reference, false) + "}};\n";
   out_ += "inline constexpr std::array<Scalar, kReferenced> kReferenceMax{{" + list(ranges.reference, true) + "}};\n\n";
+  // Only for a bounded problem, so that an unbounded one's header is what it was before bounds.
+  if (w_.problem.HasControlBounds()) {
+    const auto controls = [&](const std::vector<double>& values) {
+      std::string text;
+      for (std::size_t c = 0; c < values.size(); ++c) text += (c ? ", " : "") + bound(values[c]);
+      return text;
+    };
+    out_ += "/// The control bounds the plan was trained within (problem.control_bounds; +/-HUGE_VAL\n"
+            "/// where open): hion::RecedingController's default actuator limits (hion::HasControlBox).\n";
+    out_ += "inline constexpr std::array<Scalar, kControls> kControlMin{{" + controls(w_.problem.control_min) + "}};\n";
+    out_ += "inline constexpr std::array<Scalar, kControls> kControlMax{{" + controls(w_.problem.control_max) + "}};\n\n";
+  }
 }
 
 void HeaderWriter::OutputStruct() {
@@ -352,7 +364,14 @@ struct Model {
   const Box& TrainingMax() const noexcept { return )" + q + R"(::kTrainingMax; }
   const ReferenceBox& ReferenceMin() const noexcept { return )" + q + R"(::kReferenceMin; }
   const ReferenceBox& ReferenceMax() const noexcept { return )" + q + R"(::kReferenceMax; }
-  /// x_h(t_hat) and u_h(t_hat) only.
+)";
+  if (w_.problem.HasControlBounds())
+    out_ += R"(  /// The trained control bounds: RecedingController's default u_min/u_max (hion::HasControlBox).
+  using ControlLimits = std::array<Scalar, kControls>;
+  const ControlLimits& ControlMin() const noexcept { return )" + q + R"(::kControlMin; }
+  const ControlLimits& ControlMax() const noexcept { return )" + q + R"(::kControlMax; }
+)";
+  out_ += R"(  /// x_h(t_hat) and u_h(t_hat) only.
   void Plan(Scalar t_hat, const std::array<Scalar, kStates>& x_o,
             const std::array<Scalar, kReferenced>& x_r, std::array<Scalar, kStates>* x_h,
             std::array<Scalar, kControls>* u_h) const noexcept {

@@ -145,13 +145,6 @@ int Main(int argc, char** argv) {
   if (!hion::codegen::GenerateHeader(weights, a.options, &header, &error))
     return tool.Fail(a.weights_path + ": " + error);
   if (!hion::model::WriteFileAtomically(a.output_path, header, &error)) return tool.Fail(error);
-  if (weights.problem.HasControlBounds()) {
-    // The plan of a bounded controller stays in its box (training saw to that), but the header
-    // does not carry the bounds yet: the actuator limits are the firmware's to set.
-    std::fprintf(stderr, "hion-codegen: warning: %s was trained with control bounds, which this "
-                         "header does not carry: set RecedingController's Options u_min/u_max to "
-                         "them\n", a.weights_path.c_str());
-  }
   return 0;
 }
 

@@ -15,7 +15,8 @@ set(_fixtures
   "di double_integrator 11 20 2 1 20 2 1"
   "di_b double_integrator 12 20 2 1 20 2 1"
   "vdp van_der_pol 21 7 1 2 5 3 0"
-  "pend damped_pendulum 31 20 2 1 6 2 1")
+  "pend damped_pendulum 31 20 2 1 6 2 1"
+  "di_box double_integrator 13 8 1 1 8 1 1 --bounded")
 foreach(spec IN LISTS _fixtures)
   separate_arguments(args UNIX_COMMAND "${spec}")
   list(POP_FRONT args name)
@@ -59,6 +60,7 @@ cg_controller(cg_di_k3_costate_f WEIGHTS ${CODEGEN_FIXTURES}/di.json SCALAR floa
               DERIVATIVES 3 COSTATE)
 cg_controller(cg_vdp_k2_costate_f WEIGHTS ${CODEGEN_FIXTURES}/vdp.json SCALAR float COSTATE)
 cg_controller(cg_pend_k2_f WEIGHTS ${CODEGEN_FIXTURES}/pend.json SCALAR float)
+cg_controller(cg_di_box_f WEIGHTS ${CODEGEN_FIXTURES}/di_box.json SCALAR float)
 # A trained controller too, when it is in the tree: the firmware's configuration (float, u and
 # x_h only) and a double one with everything.
 set(_shipped ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json)
@@ -281,6 +283,11 @@ endif()
 # --namespace (issue #14 class 7): the messages of the refused names; every accepted class of
 # name compiled into a header next to the standard headers and the runtime.
 hion_add_test(codegen_namespace_test hion::codegen_library GTest::gmock)
+# A bounded problem's header carries its control bounds; RecedingController takes them as its
+# default actuator limits; an unbounded header has none.
+hion_add_test(codegen_control_box_test hion::model cg_di_box_f cg_di_k2)
+target_compile_definitions(codegen_control_box_test PRIVATE
+  HION_DI_BOX_WEIGHTS="${CODEGEN_FIXTURES}/di_box.json")
 add_test(NAME codegen_namespace_compile
          COMMAND ${CMAKE_COMMAND} -DCODEGEN=$<TARGET_FILE:hion-codegen> -DCXX=${CMAKE_CXX_COMPILER}
                  -DWEIGHTS=${PROJECT_SOURCE_DIR}/tests/rejected/inputs/good.weights.json

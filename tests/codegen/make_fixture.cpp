@@ -1,10 +1,13 @@
 // codegen_make_fixture OUT.json SYSTEM SEED STATE_W STATE_D STATE_B COSTATE_W COSTATE_D COSTATE_B
+//                      [--bounded]
 //
 // Writes a weights file with random weights (hion::InitializeUniform, PyTorch's default scale)
 // for one of the shipped systems, through the trainer's own writer (SaveWeightsFile), so the
 // code generator's tests read exactly what hion-train would write. The problems are the
 // paper's kind (double integrator with the mask on; Van der Pol and the pendulum with
-// constants that differ from the defaults, so that baking them in is tested).
+// constants that differ from the defaults, so that baking them in is tested). --bounded adds
+// asymmetric control bounds, u in [-0.6, 3] (a bounded problem's header carries them; the
+// random plan of the test fixture reaches below -0.6).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -17,8 +20,9 @@
 using namespace hion;
 
 int main(int argc, char** argv) {
-  if (argc != 10) {
-    std::fprintf(stderr, "usage: codegen_make_fixture OUT.json SYSTEM SEED SW SD SB CW CD CB\n");
+  const bool bounded = argc == 11 && std::string(argv[10]) == "--bounded";
+  if (argc != 10 && !bounded) {
+    std::fprintf(stderr, "usage: codegen_make_fixture OUT.json SYSTEM SEED SW SD SB CW CD CB [--bounded]\n");
     return 2;
   }
   const std::string out = argv[1], system = argv[2];
@@ -53,6 +57,10 @@ int main(int argc, char** argv) {
   } else {
     std::fprintf(stderr, "codegen_make_fixture: unknown system %s\n", system.c_str());
     return 2;
+  }
+  if (bounded) {
+    p.control_min = {-0.6};
+    p.control_max = {3.0};
   }
   w.state_network = {arg(4), arg(5), arg(6)};
   w.costate_network = {arg(7), arg(8), arg(9)};

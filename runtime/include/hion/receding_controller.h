@@ -91,6 +91,9 @@ struct ControllerOptions {
   /// Bounds of x_min/x_max/r_min/r_max left infinite are taken from the planner's training box
   /// when it has one (HasTrainingBox: a generated header does; a TManoPlanner given a box).
   bool training_box_from_planner = true;
+  /// Actuator limits u_min/u_max left infinite are taken from the control bounds the planner was
+  /// trained within when it has them (HasControlBox: a generated header of a bounded problem).
+  bool control_limits_from_planner = true;
   /// How long the actuator holds each command (the firmware tick), or 0. With a hold h, the
   /// command at t is the plan at t + h/2: the midpoint rule, so that the held command moves the
   /// plant as the plan's own varying u_h would to O(h^3) per tick instead of O(h^2) — which
@@ -156,6 +159,16 @@ struct HasTrainingBox<
                    decltype(std::declval<const P&>().TrainingMax()[0]),
                    decltype(std::declval<const P&>().ReferenceMin()[0]),
                    decltype(std::declval<const P&>().ReferenceMax()[0])>> : std::true_type {};
+
+/// Whether a Planner knows the control bounds it was trained within: `ControlMin()`,
+/// `ControlMax()` (std::array of kControls), as a generated header's Model of a bounded problem
+/// has.
+template <class P, class = void>
+struct HasControlBox : std::false_type {};
+template <class P>
+struct HasControlBox<P, std::void_t<decltype(std::declval<const P&>().ControlMin()[0]),
+                                    decltype(std::declval<const P&>().ControlMax()[0])>>
+    : std::true_type {};
 
 /// The default plant model of a RecedingController: none (clamped commands are only clamped).
 struct NoPlantModel {};
@@ -316,8 +329,18 @@ class RecedingController
   const Reference& reference() const { return x_r_; }
 
  private:
-  /// Merges the planner's training box into the options, checks them and clamps the fallback.
+  /// Merges the planner's training box and control bounds into the options, checks them and
+  /// clamps the fallback.
   void Configure() {
+    if constexpr (HasControlBox<Planner>::value) {
+      if (options_.control_limits_from_planner) {
+        const Scalar inf = std::numeric_limits<Scalar>::infinity();
+        for (int c = 0; c < kControls; ++c) {
+          if (options_.u_min[c] == -inf) options_.u_min[c] = planner_.ControlMin()[c];
+          if (options_.u_max[c] == inf) options_.u_max[c] = planner_.ControlMax()[c];
+        }
+      }
+    }
     if constexpr (HasTrainingBox<Planner>::value) {
       if (options_.training_box_from_planner) {
         const Scalar inf = std::numeric_limits<Scalar>::infinity();
