@@ -15,6 +15,7 @@
 
 #include "hion/experiments/experiment.h"
 #include "hion/experiments/scenario.h"
+#include "hion/model/formats.h"
 
 namespace hion::experiments {
 namespace {
@@ -338,6 +339,48 @@ TEST(HionSimToolTest, OpenLoopOptimumMatchesTheClosedForm) {
   EXPECT_DOUBLE_EQ(first[csv.Column("x_dt_1")], -0.3);
   EXPECT_TRUE(std::isfinite(first[csv.Column("lambda_h_1")]));
   EXPECT_TRUE(std::isfinite(first[csv.Column("lambda_dt_1")]));
+}
+
+// A controller trained with control bounds is limited to them by default, as the generated
+// header's RecedingController is: the shipped double-integrator weights with bounds written
+// into their problem (|u| <= 0.3, which their plan exceeds) run with every command inside, and
+// the run says where the limits came from; with actuator_limits in the scenario, those win.
+TEST(ScenarioRunTest, BoundedWeightsLimitTheHionKindsCommandsByDefault) {
+  model::WeightsFile weights;
+  std::string error;
+  ASSERT_TRUE(model::LoadWeightsFile(std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json",
+                                     &weights, &error))
+      << error;
+  weights.problem.control_min = {-0.3};
+  weights.problem.control_max = {0.3};
+  weights.provenance.config.problem = weights.problem;  // as if trained so
+  const fs::path dir = FreshDirectory("bounded-weights");
+  fs::create_directories(dir);
+  const std::string bounded = (dir / "bounded.json").string();
+  ASSERT_TRUE(model::SaveWeightsFile(bounded, weights, &error)) << error;
+  auto run = [&](const std::string& path, const Json* limits) {
+    Json j = GoodScenario();
+    j["controller"]["weights"] = path;
+    if (limits) j["controller"]["actuator_limits"] = *limits;
+    Scenario scenario;
+    std::string e;
+    EXPECT_TRUE(ParseScenario(j, "test", ".", &scenario, &e)) << e;
+    PreparedScenario prepared;
+    EXPECT_TRUE(PrepareScenario(scenario, {HION_SOURCE_DIR}, &prepared, &e)) << e;
+    std::vector<RunOutput> outputs;
+    EXPECT_TRUE(RunScenario(prepared, &outputs, &e)) << e;
+    return outputs.at(0).metrics;
+  };
+  const Json free = run(std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json", nullptr);
+  ASSERT_GT(free["max_abs_u"].get<double>(), 0.35) << "the case must exceed the bound";
+  const Json limited = run(bounded, nullptr);
+  EXPECT_LE(limited["max_abs_u"].get<double>(), 0.3);
+  EXPECT_EQ(limited["controller"]["actuator_limits"]["from"], "weights");
+  const Json wider = Json::parse(R"({"u_min": [-0.5], "u_max": [0.5]})");
+  const Json given = run(bounded, &wider);
+  EXPECT_GT(given["max_abs_u"].get<double>(), 0.3);
+  EXPECT_LE(given["max_abs_u"].get<double>(), 0.5);
+  EXPECT_FALSE(given["controller"].contains("actuator_limits"));
 }
 
 }  // namespace

@@ -264,6 +264,13 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
                            : beyond == "extrapolate" ? BeyondHorizon::kExtrapolate
                                                      : BeyondHorizon::kReplanFromPrediction;
   options.rebase_late_observations = late == "rebase";
+  // Without actuator_limits, a controller trained with control bounds is limited to them, as
+  // the generated header's RecedingController is by default (HasControlBox).
+  const bool limits_from_weights = !f.Find("actuator_limits") && loaded.setup.box.AnyBounded();
+  if (limits_from_weights) {
+    u_min = loaded.setup.box.min;
+    u_max = loaded.setup.box.max;
+  }
   options.u_min = u_min;
   options.u_max = u_max;
   options.replan_when_saturated = saturated == "replan-from-model";
@@ -283,6 +290,14 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
                      {"saturated_commands", saturated},
                      {"training_box", box},
                      {"training_box_deviations", sim::kTrainingBoxDeviations}};
+  if (limits_from_weights) {
+    nlohmann::json lo = nlohmann::json::array(), hi = nlohmann::json::array();
+    for (int c = 0; c < System::kControls; ++c) {
+      lo.push_back(std::isfinite(u_min[c]) ? nlohmann::json(u_min[c]) : nlohmann::json());
+      hi.push_back(std::isfinite(u_max[c]) ? nlohmann::json(u_max[c]) : nlohmann::json());
+    }
+    out.description["actuator_limits"] = {{"u_min", lo}, {"u_max", hi}, {"from", "weights"}};
+  }
   out.controller = std::make_unique<sim::ControllerAdapter<sim::HionController<Model>>>(
       *loaded.setup.model, std::move(loaded.params), loaded.horizon, options);
   return out;
