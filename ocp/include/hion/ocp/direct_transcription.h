@@ -601,14 +601,16 @@ typename DirectTranscription<System, Cost>::State DirectTranscription<System, Co
 /// that the last solve put beyond a bound is held at that bound; a held one whose gradient
 /// ∂J/∂u (of its interval's block, multipliers included) points back into the box is released;
 /// until no control changes. (Ceres' own bounds project the trust-region step onto the box,
-/// which stalls the method of multipliers here: the defects stop shrinking.) False when Ceres
-/// fails; converged = false with a message when the set does not settle.
+/// which stalls the method of multipliers here: the defects stop shrinking.) A held control
+/// whose gradient is zero to rounding (1e-6 of the largest) stays held. False, with converged =
+/// false and a message, when Ceres fails or the set does not settle in 50 rounds.
 template <class System, class Cost>
 bool DirectTranscription<System, Cost>::SolveWithActiveSet(const Reference& x_r, double h,
                                                            ceres::Solver::Options* options,
                                                            MultiplierRounds* rounds,
                                                            Result* result) const {
   constexpr int kMaxActiveSetRounds = 50;
+  constexpr double kReleaseTolerance = 1e-6;  // of the largest held gradient
   const int n_int = options_.intervals;
   std::vector<std::array<int, kControls>> held(n_int);  // -1 at min, +1 at max, 0 free
   for (auto& h_k : held) h_k.fill(0);
@@ -631,8 +633,14 @@ bool DirectTranscription<System, Cost>::SolveWithActiveSet(const Reference& x_r,
     }
     result->converged = false;
     if (!RunMultiplierRounds(x_r, h, options, &transcription, rounds, result)) return false;
-    bool changed = false;
+    // ∂J/∂u of every held control (interval k's block holds u_k alone).
+    std::vector<std::array<double, kControls>> gradient(n_int);
+    double largest = 0.0;
     for (int k = 0; k < n_int; ++k) {
+      gradient[k].fill(0.0);
+      bool any_held = false;
+      for (int c = 0; c < kControls; ++c) any_held = any_held || held[k][c] != 0;
+      if (!any_held) continue;
       const ceres::CostFunction& block = *transcription.cost_functions[k];
       std::vector<double> r(block.num_residuals()), jac(block.num_residuals() * kControls);
       const double* params[] = {result->states[k].data(), result->controls[k].data(),
@@ -640,18 +648,23 @@ bool DirectTranscription<System, Cost>::SolveWithActiveSet(const Reference& x_r,
       double* jacobians[] = {nullptr, jac.data(), nullptr};
       block.Evaluate(params, r.data(), jacobians);
       for (int c = 0; c < kControls; ++c) {
-        double& u = result->controls[k][c];
+        for (std::size_t row = 0; row < r.size(); ++row) gradient[k][c] += jac[row * kControls + c] * r[row];
+        if (held[k][c] != 0) largest = std::max(largest, std::abs(gradient[k][c]));
+      }
+    }
+    bool changed = false;
+    for (int k = 0; k < n_int; ++k) {
+      for (int c = 0; c < kControls; ++c) {
+        const double u = result->controls[k][c];
         if (held[k][c] == 0) {
           if (u > box_.max[c] || u < box_.min[c]) {
             held[k][c] = u > box_.max[c] ? 1 : -1;
             changed = true;
           }
-          continue;
-        }
-        double gradient = 0.0;
-        for (std::size_t row = 0; row < r.size(); ++row) gradient += jac[row * kControls + c] * r[row];
-        // At u_min the optimum has ∂J/∂u >= 0 (raising u costs), at u_max <= 0.
-        if (held[k][c] * gradient > 0.0) {
+        } else if (held[k][c] * gradient[k][c] > kReleaseTolerance * largest) {
+          // At u_min the optimum has ∂J/∂u >= 0 (raising u costs), at u_max <= 0; a gradient
+          // that is zero to rounding (a singular arc against the bound) keeps the control held,
+          // or the set would cycle.
           held[k][c] = 0;
           changed = true;
         }
@@ -659,10 +672,12 @@ bool DirectTranscription<System, Cost>::SolveWithActiveSet(const Reference& x_r,
     }
     if (!changed) return true;
   }
+  // Not settled (measured: 2 of 20 samples of the comparison problem with |u| <= 20 at N = 400,
+  // where a singular arc runs against the bound): no optimum to report.
   result->converged = false;
   result->message = "the bounded controls' active set did not settle in " +
                     std::to_string(kMaxActiveSetRounds) + " rounds";
-  return true;
+  return false;
 }
 
 /// The method of multipliers around Levenberg–Marquardt, until the defects meet the tolerance
