@@ -50,6 +50,19 @@ double Max(const std::vector<double>& v) {
   return v.empty() ? std::numeric_limits<double>::quiet_NaN() : *std::max_element(v.begin(), v.end());
 }
 
+// The command's jumps at observations that did not change the reference: count, 99th percentile
+// (nearest rank) and max, absolute and relative to the run's max |u| (issue #16's bar: smooth
+// commands across re-plans). Empty: null quantiles.
+Json ObservationJumpJson(std::vector<double> jumps, double max_abs_u) {
+  if (jumps.empty()) return {{"count", 0}, {"p99", nullptr}, {"max", nullptr}};
+  std::sort(jumps.begin(), jumps.end());
+  const std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * jumps.size()));
+  const double p99 = jumps[std::max<std::size_t>(rank, 1) - 1], max = jumps.back();
+  Json j = {{"count", jumps.size()}, {"p99", p99}, {"max", max}};
+  if (max_abs_u > 0) j["relative_to_max_abs_u"] = {{"p99", p99 / max_abs_u}, {"max", max / max_abs_u}};
+  return j;
+}
+
 std::string Columns(const std::string& prefix, int count) {
   std::string out;
   for (int i = 0; i < count; ++i) out += "," + prefix + std::to_string(i);
@@ -216,6 +229,7 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
         {"tracking", r.tracking},
         {"max_abs_u", r.max_abs_u},
         {"max_replan_jump", r.max_replan_jump},
+        {"observation_jump", ObservationJumpJson(r.observation_jumps, r.max_abs_u)},
         {"final_error", final_error},
         {"finite", r.finite},
         {"simulated_until", last.t},

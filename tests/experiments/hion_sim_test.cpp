@@ -3,6 +3,7 @@
 // open-loop optimum against the double integrator's closed form.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -286,6 +287,19 @@ TEST(HionSimToolTest, ClosedLoopCostAgreesWithTheTrajectory) {
   EXPECT_NEAR(m["tracking"].get<double>(), tracking, 1e-5 * tracking);
   EXPECT_NEAR(m["max_abs_u"].get<double>(), max_u, 1e-9 * max_u);  // the CSV has 10 digits
   EXPECT_EQ(observations, 5);  // t = 0, 1, 2, 3 and the last record, 4
+  // The command's jumps at observations that kept the reference, from the CSV: count and max
+  // (the p99 of 4 jumps is the largest).
+  std::vector<double> jumps;
+  for (std::size_t k = 1; k < csv.rows.size(); ++k)
+    if (csv.rows[k][observed] > 0.5 && csv.rows[k][r] == csv.rows[k - 1][r])
+      jumps.push_back(std::abs(csv.rows[k][u] - csv.rows[k - 1][u]));
+  ASSERT_EQ(m["observation_jump"]["count"].get<std::size_t>(), jumps.size());
+  ASSERT_FALSE(jumps.empty());
+  const double largest = *std::max_element(jumps.begin(), jumps.end());
+  EXPECT_NEAR(m["observation_jump"]["max"].get<double>(), largest, 1e-9 * (1 + largest));
+  EXPECT_NEAR(m["observation_jump"]["p99"].get<double>(), largest, 1e-9 * (1 + largest));
+  EXPECT_NEAR(m["observation_jump"]["relative_to_max_abs_u"]["max"].get<double>(), largest / max_u,
+              1e-8);
   EXPECT_EQ(m["observations"].get<int>(), observations);
   // The reference changes at 2.5 s, between observations: a re-plan there, none elsewhere.
   const auto& at_change = csv.rows[2500];

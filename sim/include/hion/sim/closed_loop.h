@@ -79,6 +79,9 @@ struct LoopResult {
   double tracking = 0.0;            ///< ∫ (x[referenced_0] - x_r)^2 dt
   double max_abs_u = 0.0;
   double max_replan_jump = 0.0;     ///< largest |Δu| between consecutive ticks at a re-plan
+  /// max_c |u_c(t) − u_c(t − tick)| at every observation delivered on a tick where the reference
+  /// did not change (the jump a new plan alone makes: smooth commands across re-plans).
+  std::vector<double> observation_jumps;
   bool finite = true;               ///< every command and state stayed finite
   double compute_seconds = 0.0;     ///< Σ of LoopSample::compute_seconds over the trace
 };
@@ -123,8 +126,10 @@ LoopResult<System::kStates, System::kControls, Cost::kReferenced> SimulateLoop(
     const bool sample_due = k % options.sample_ticks == 0;
     const bool deliver = sample_due && (!observe || observe(t, &measured));
     const auto started = std::chrono::steady_clock::now();
+    bool reference_changed = false;
     while (next_reference < options.references.size() &&
            options.references[next_reference].time <= t + 1e-12) {
+      reference_changed = true;
       x_r = options.references[next_reference++].value;
       s.status |= controller.SetReference(to_scalar(x_r), static_cast<Scalar>(t));
     }
@@ -149,12 +154,15 @@ LoopResult<System::kStates, System::kControls, Cost::kReferenced> SimulateLoop(
     }
     s.x_r = x_r;
     s.replanned = (s.status & kStatusReplanned) != 0;
+    double jump = 0.0;
     for (int c = 0; c < M; ++c) {
       if (!std::isfinite(s.u[c])) out.finite = false;
       out.max_abs_u = std::max(out.max_abs_u, std::abs(s.u[c]));
+      if (k > 0) jump = std::max(jump, std::abs(s.u[c] - previous_u[c]));
       if (k > 0 && (s.observed || s.replanned))
         out.max_replan_jump = std::max(out.max_replan_jump, std::abs(s.u[c] - previous_u[c]));
     }
+    if (k > 0 && s.observed && !reference_changed) out.observation_jumps.push_back(jump);
     previous_u = s.u;
     out.trace.push_back(s);
     if (k == ticks) break;
