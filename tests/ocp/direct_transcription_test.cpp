@@ -358,6 +358,39 @@ TEST(DirectTranscription, BoundedControlsMatchTheSaturatedClosedForm) {
   EXPECT_LT(free.cost, opt.Cost());
 }
 
+// The comparison problem (Van der Pol, L = (q - x_r)^2 + q'^2/10, no control cost) with
+// |u| <= 20: a singular arc runs against the bound, and from a cold start the active set of
+// this sample does not settle (measured); the solver then starts from the problem with a small
+// control cost. The result is feasible, no dearer than that problem's optimum (feasible for this
+// one, and its cost includes the control term) and no cheaper than the unbounded optimum.
+TEST(DirectTranscription, BoundedSingularProblemSettlesFromARegularisedStart) {
+  SecondOrderCost cost;
+  cost.referenced = {0};
+  cost.state_weight = {0.0, 0.1};
+  cost.error_weight = {1.0};
+  ControlBox<1> box;
+  box.min = {-20.0};
+  box.max = {20.0};
+  TranscriptionOptions options;
+  options.intervals = 400;
+  const State x_o{2.64, 0.67};
+  const double x_r = 3.80;
+  const Result r =
+      DirectTranscription<VanDerPol, SecondOrderCost>({}, cost, options, box).Solve(x_o, {x_r}, 2.5);
+  ASSERT_TRUE(r.converged) << r.message;
+  for (const auto& u : r.controls) EXPECT_LE(std::abs(u[0]), 20.0);
+  SecondOrderCost regularised = cost;
+  regularised.control_weight = {1e-3};
+  const Result start = DirectTranscription<VanDerPol, SecondOrderCost>({}, regularised, options, box)
+                           .Solve(x_o, {x_r}, 2.5);
+  const Result free = DirectTranscription<VanDerPol, SecondOrderCost>({}, cost, options)
+                          .Solve(x_o, {x_r}, 2.5);
+  ASSERT_TRUE(start.converged && free.converged);
+  EXPECT_LE(r.cost, start.cost);
+  EXPECT_GE(r.cost, free.cost);
+  std::printf("bounded %.6f, regularised %.6f, unbounded %.6f\n", r.cost, start.cost, free.cost);
+}
+
 TEST(DirectTranscription, RejectsBadInput) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -63,7 +63,9 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -157,6 +159,8 @@ struct TranscriptionResult {
   /// reference: the transcription's integration error plus its defects, accumulated.
   double simulation_error = std::numeric_limits<double>::quiet_NaN();
 
+  /// Bounded controls: false when the active set did not settle (the message says so).
+  bool active_set_settled = true;
   int iterations = 0;        ///< Levenberg–Marquardt iterations over all outer rounds
   int outer_iterations = 0;  ///< Ceres solves (multiplier updates)
   double penalty = 0.0;      ///< final ρ
@@ -235,6 +239,11 @@ class DirectTranscription {
                  Result* result) const;
   bool SolveWithActiveSet(const Reference& x_r, double h, ceres::Solver::Options* options,
                           MultiplierRounds* rounds, Result* result) const;
+  /// The solution of the problem with every control weight raised to
+  /// kRegularisingControlWeight, when that changes the problem and it converges.
+  std::optional<Result> RegularisedStart(const State& x_o, const Reference& x_r,
+                                         double horizon) const;
+  static constexpr double kRegularisingControlWeight = 1e-3;
 
   std::vector<State> MeasureDefects(const Result& result, double h, const Reference& x_r,
                                     double* absolute, double* relative) const;
@@ -253,6 +262,13 @@ class DirectTranscription {
 // Implementation.
 
 namespace internal {
+
+/// Whether a cost has per-control weights to raise (QuadraticCost::control_weight).
+template <class Cost, class = void>
+struct HasControlWeight : std::false_type {};
+template <class Cost>
+struct HasControlWeight<Cost, std::void_t<decltype(std::declval<Cost&>().control_weight[0])>>
+    : std::true_type {};
 
 template <std::size_t N>
 double MaxAbsDifference(const std::array<double, N>& a, const std::array<double, N>& b) {
@@ -433,8 +449,40 @@ typename DirectTranscription<System, Cost>::Result DirectTranscription<System, C
     solved = RunMultiplierRounds(x_r, h, &solver_options, &transcription, &rounds, &result);
   }
   if (solved) Summarize(x_o, x_r, h, rounds, &result);
+  if (!result.converged && box_.AnyBounded() && guess == nullptr && !result.active_set_settled) {
+    // A singular arc against a bound (no control cost) can keep the active set from settling
+    // from a cold start; the same problem with a small control cost settles, and its solution is
+    // a start from which this one does (measured on the comparison problem with |u| <= 20).
+    if (const auto start = RegularisedStart(x_o, x_r, horizon)) {
+      const Guess warm = start->AsGuess();
+      Result retried = Solve(x_o, x_r, horizon, &warm);
+      retried.solve_seconds += seconds_so_far();
+      return retried;
+    }
+  }
   result.solve_seconds = seconds_so_far();
   return result;
+}
+
+template <class System, class Cost>
+std::optional<typename DirectTranscription<System, Cost>::Result>
+DirectTranscription<System, Cost>::RegularisedStart(const State& x_o, const Reference& x_r,
+                                                    double horizon) const {
+  if constexpr (internal::HasControlWeight<Cost>::value) {
+    Cost regularised = cost_;
+    bool changed = false;
+    for (int c = 0; c < kControls; ++c) {
+      if (regularised.control_weight[c] < kRegularisingControlWeight) {
+        regularised.control_weight[c] = kRegularisingControlWeight;
+        changed = true;
+      }
+    }
+    if (!changed) return std::nullopt;
+    const Result start =
+        DirectTranscription(system_, regularised, options_, box_).Solve(x_o, x_r, horizon);
+    if (start.converged) return start;
+  }
+  return std::nullopt;
 }
 
 /// Levenberg–Marquardt with the configured linear solver; fails when Ceres rejects the options.
@@ -612,8 +660,13 @@ bool DirectTranscription<System, Cost>::SolveWithActiveSet(const Reference& x_r,
   constexpr int kMaxActiveSetRounds = 50;
   constexpr double kReleaseTolerance = 1e-6;  // of the largest held gradient
   const int n_int = options_.intervals;
-  std::vector<std::array<int, kControls>> held(n_int);  // -1 at min, +1 at max, 0 free
-  for (auto& h_k : held) h_k.fill(0);
+  // -1 at min, +1 at max, 0 free; a start (a guess) on a bound is held from the first round.
+  std::vector<std::array<int, kControls>> held(n_int);
+  for (int k = 0; k < n_int; ++k)
+    for (int c = 0; c < kControls; ++c)
+      held[k][c] = result->controls[k][c] == box_.min[c]   ? -1
+                   : result->controls[k][c] == box_.max[c] ? 1
+                                                           : 0;
   for (int round = 0; round < kMaxActiveSetRounds; ++round) {
     Transcription transcription;
     BuildProblem(x_r, h, result, &transcription);
@@ -675,6 +728,7 @@ bool DirectTranscription<System, Cost>::SolveWithActiveSet(const Reference& x_r,
   // Not settled (measured: 2 of 20 samples of the comparison problem with |u| <= 20 at N = 400,
   // where a singular arc runs against the bound): no optimum to report.
   result->converged = false;
+  result->active_set_settled = false;
   result->message = "the bounded controls' active set did not settle in " +
                     std::to_string(kMaxActiveSetRounds) + " rounds";
   return false;
