@@ -26,7 +26,8 @@ PROJECT = re.compile(r"<!--\s*tutorial\s+project=(\S+)\s*-->")
 
 
 def blocks(path):
-    """(line, language, attributes, text) of every fenced block, in order."""
+    """(line, language, words, attributes, text) of every fenced block, in order: the words of
+    its info string after the language, and those of them that are key=value."""
     with open(path, encoding="utf-8") as f:
         lines = f.read().split("\n")
     out, i = [], 0
@@ -38,7 +39,6 @@ def blocks(path):
         start, language = i + 1, m.group(1)
         words = m.group(2).split()
         attributes = dict(a.split("=", 1) for a in words if "=" in a)
-        attributes["words"] = words
         body = []
         i += 1
         while i < len(lines) and not lines[i].startswith("```"):
@@ -46,7 +46,7 @@ def blocks(path):
             i += 1
         if i == len(lines):
             sys.exit(f"{path}:{start}: a fenced block is not closed")
-        out.append((start, language, attributes, "\n".join(body) + "\n"))
+        out.append((start, language, words, attributes, "\n".join(body) + "\n"))
         i += 1
     return out
 
@@ -74,9 +74,8 @@ def main():
     os.makedirs(project, exist_ok=True)
     ran = 0
 
-    for line, language, attributes, text in blocks(args.tutorial):
+    for line, language, words, attributes, text in blocks(args.tutorial):
         where = f"{args.tutorial}:{line}"
-        words = attributes.pop("words")
         if args.only and args.only not in words:
             continue
         if "file" in attributes and in_hion:

@@ -63,6 +63,7 @@ double TerminalError(const Model& model, const State& x, const Reference& x_r) {
 bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions& options,
                      Evaluation* out, std::string* error) {
   Evaluation result;
+  long plan_nodes = 0, bounded_controls = 0;  // for the fraction of the plan beyond a bound
   const bool ok = model::WithSetup(
       weights.problem, weights.state_network, weights.costate_network, error,
       [&](const auto& setup) {
@@ -99,7 +100,6 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
             for (int c = 0; c < S::M; ++c) {
               if (!setup.box.Bounded(c)) continue;
               const double lo = setup.box.min[c], hi = setup.box.max[c];
-              ++s.bounded_points;
               // "Above 1.01 × the bound": beyond each finite bound by 1 % of its magnitude.
               if (u[i][c] > hi + 0.01 * std::abs(hi) || u[i][c] < lo - 0.01 * std::abs(lo))
                 ++s.points_beyond_bound;
@@ -149,13 +149,14 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
           if (options.on_sample)
             options.on_sample(static_cast<int>(result.samples.size()), static_cast<int>(points.size()));
         }
+        for (int c = 0; c < S::M; ++c) bounded_controls += setup.box.Bounded(c);
+        plan_nodes = n + 1;
         return true;
       });
   if (!ok) return false;
   std::vector<double> terminal, ratio, limit_ratio, oracle_limit, plant_terminal, plant_ratio;
-  long bounded_points = 0, beyond = 0;
+  long beyond = 0;
   for (const auto& s : result.samples) {
-    bounded_points += s.bounded_points;
     beyond += s.points_beyond_bound;
     terminal.push_back(s.terminal_error);
     plant_terminal.push_back(s.plant_terminal_error);
@@ -168,6 +169,8 @@ bool EvaluateWeights(const model::WeightsFile& weights, const EvaluationOptions&
     oracle_limit.push_back(has_limit ? s.oracle_cost / s.limit_cost
                                      : std::numeric_limits<double>::quiet_NaN());
   }
+  const long bounded_points =
+      static_cast<long>(result.samples.size()) * plan_nodes * bounded_controls;
   result.fraction_beyond_bound =
       bounded_points > 0 ? static_cast<double>(beyond) / static_cast<double>(bounded_points)
                          : std::numeric_limits<double>::quiet_NaN();

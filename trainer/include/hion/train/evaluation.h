@@ -49,9 +49,9 @@ struct SampleEvaluation {
   /// max_j |x[referenced j](t_f) - x_r[j]| of the plant integrated (RK4) under u_h(t) from x_o
   double plant_terminal_error = 0.0;
   double plant_cost = 0.0;      ///< ∫ L(x, u_h) dt along that plant trajectory
-  /// Bounded controls only: plan points (quadrature nodes × bounded controls) and how many of
-  /// them have u_h beyond a bound by more than 1 % of its magnitude.
-  long bounded_points = 0, points_beyond_bound = 0;
+  /// Of the plan's quadrature nodes × bounded controls, how many have u_h beyond a bound by
+  /// more than 1 % of its magnitude (0 for an unbounded problem).
+  long points_beyond_bound = 0;
 };
 
 /// Median and 95th percentile of a quantity over the samples (NaNs excluded; count says how
