@@ -773,6 +773,18 @@ double ReadHorizon(const nlohmann::json& j, const std::string& path) {
                      "from the firmware's 1 ms tick to 10^4 s");
 }
 
+void ReadControlBoundsBlock(const nlohmann::json& j, const std::string& path,
+                            const std::string& system, std::vector<double>* min,
+                            std::vector<double>* max) {
+  ProblemSpec spec;
+  const bool found = DispatchSystem(system, [&](auto s) {
+    ReadControlBounds(j, path, decltype(s)::kControls, system, &spec);
+  });
+  if (!found) Fail(path, "unknown system " + Describe(Json(system)));
+  *min = std::move(spec.control_min);
+  *max = std::move(spec.control_max);
+}
+
 CostSpec ReadCostBlock(const nlohmann::json& j, const std::string& path,
                        const std::string& system) {
   CostSpec cost;

@@ -23,6 +23,7 @@
 
 #include "hion/baselines/ideal_nmpc.h"
 #include "hion/baselines/slmpc.h"
+#include "hion/control_box.h"
 #include "hion/cost.h"
 #include "hion/sim/closed_loop.h"
 #include "hion/systems/double_integrator.h"
@@ -383,6 +384,53 @@ TEST(IdealNmpcClosedLoopTest, ComparisonScenarioShort) {
               nmpc.stats().max_seconds());
 }
 
+// With a control box the plan is the bounded transcription's optimum (a different problem from
+// the unbounded one: its first move is on the bound instead of ~ Δv/h), every move inside the box.
+TEST(IdealNmpcTest, BoundedPlanIsTheBoundedTranscriptionOptimum) {
+  const SecondOrderCost cost = TrackingAndSpeedCost();
+  const IdealNmpcOptions o = CoarseNmpc(100);
+  ControlBox<1> box;
+  box.min = {-4.0};
+  box.max = {4.0};
+  Nmpc nmpc(VanDerPol{}, cost, o, box);
+  nmpc.SetReference({0.0}, 0.0);
+  nmpc.Observe({1.0, 0.0}, 0.0);
+  Control u;
+  ASSERT_EQ(nmpc.Command(0.0, &u), kStatusOk) << nmpc.last_solution().message;
+  ocp::TranscriptionOptions t = o.transcription;
+  t.intervals = o.intervals;
+  t.substeps = o.substeps;
+  const auto oracle = ocp::DirectTranscription<VanDerPol, SecondOrderCost>(VanDerPol{}, cost, t, box)
+                          .Solve({1.0, 0.0}, {0.0}, o.horizon);
+  ASSERT_TRUE(oracle.converged) << oracle.message;
+  EXPECT_EQ(MaxAbsDifference(nmpc.plan().moves, oracle.controls), 0.0);
+  int on_bound = 0;
+  for (const Control& m : nmpc.plan().moves) {
+    EXPECT_LE(std::abs(m[0]), 4.0);
+    on_bound += std::abs(m[0]) == 4.0;
+  }
+  EXPECT_EQ(u[0], -4.0);  // the opening move pushes as hard as the box allows
+  EXPECT_GT(on_bound, 1);
+  // The box costs something: above the unbounded optimum of the same grid.
+  const auto unbounded = ColdSolve(VanDerPol{}, cost, o, {1.0, 0.0}, 0.0);
+  ASSERT_TRUE(unbounded.converged);
+  EXPECT_GT(oracle.cost, unbounded.cost * 1.01);
+
+  // Warm-started from the shifted bounded plan, off the prediction: the cold bounded optimum.
+  State x;
+  nmpc.Predict(0.5, &x, &u);
+  const State observed = {x[0] + 0.01, x[1] - 0.02};
+  nmpc.Observe(observed, 0.5);
+  ASSERT_EQ(nmpc.Command(0.5, &u), kStatusOk);
+  const auto cold = ocp::DirectTranscription<VanDerPol, SecondOrderCost>(VanDerPol{}, cost, t, box)
+                        .Solve(observed, {0.0}, o.horizon);
+  ASSERT_TRUE(cold.converged) << cold.message;
+  EXPECT_LT(MaxAbsDifference(nmpc.plan().moves, cold.controls), 1e-5);
+  std::printf("bounded ideal NMPC (|u| <= 4, 25 ms grid): J %.5f (unbounded %.5f), %d moves on "
+              "the bound, regularisation %.0e (J within %.1e)\n", oracle.cost, unbounded.cost,
+              on_bound, oracle.regularisation, oracle.suboptimality_bound);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Slmpc: the pieces.
 
@@ -543,6 +591,144 @@ TEST(SlmpcTest, DoubleIntegratorPlanIsTheZeroOrderHoldOptimum) {
       EXPECT_GT(j, j0 + 1e-8) << "k = " << k << ", eps = " << eps;
     }
   }
+}
+
+// SolveBoxedQp against enumeration: a strictly convex QP's minimum over the box and the
+// equality is the best of the equality-constrained minima over every assignment of entries to
+// {free, at lo, at hi} whose free entries land inside the box (3^n solves, n = 6).
+TEST(SolveBoxedQpTest, MatchesEnumerationOfActiveSets) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  const int n = 6;
+  int bounded_cases = 0, infeasible_cases = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int r = 1 + trial % 2;
+    Eigen::MatrixXd A(n, n), C(r, n);
+    Eigen::VectorXd q(n), d(r), lo(n), hi(n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) A(i, j) = normal(rng);
+      q(i) = 3.0 * normal(rng);
+      lo(i) = -0.5 - std::abs(normal(rng));
+      hi(i) = 0.5 + std::abs(normal(rng));
+    }
+    if (trial % 5 == 0) lo(0) = -std::numeric_limits<double>::infinity();
+    for (int j = 0; j < r; ++j) {
+      for (int i = 0; i < n; ++i) C(j, i) = normal(rng);
+      d(j) = normal(rng);
+    }
+    const Eigen::MatrixXd K = A.transpose() * A + 0.1 * Eigen::MatrixXd::Identity(n, n);
+    const auto objective = [&](const Eigen::VectorXd& u) { return 0.5 * u.dot(K * u) + q.dot(u); };
+
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd best_u;
+    int codes = 1;
+    for (int i = 0; i < n; ++i) codes *= 3;
+    for (int code = 0; code < codes; ++code) {
+      std::vector<int> state(n), free;
+      Eigen::VectorXd u = Eigen::VectorXd::Zero(n);
+      bool skip = false;
+      for (int i = 0, c = code; i < n; ++i, c /= 3) {
+        state[i] = c % 3;  // 0 free, 1 at lo, 2 at hi
+        if (state[i] == 0) free.push_back(i);
+        else u(i) = state[i] == 1 ? lo(i) : hi(i);
+        skip = skip || !std::isfinite(u(i));
+      }
+      const int f = static_cast<int>(free.size());
+      if (skip || f < r) continue;
+      // min over the free entries of ½uᵀKu + qᵀu with C u = d: its KKT system.
+      Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(f + r, f + r);
+      Eigen::VectorXd rhs(f + r);
+      const Eigen::VectorXd fixed_k = K * u, fixed_c = C * u;
+      for (int a = 0; a < f; ++a) {
+        for (int b = 0; b < f; ++b) kkt(a, b) = K(free[a], free[b]);
+        for (int j = 0; j < r; ++j) kkt(a, f + j) = kkt(f + j, a) = C(j, free[a]);
+        rhs(a) = -q(free[a]) - fixed_k(free[a]);
+      }
+      rhs.tail(r) = d - fixed_c;
+      const Eigen::FullPivLU<Eigen::MatrixXd> lu(kkt);
+      if (lu.rank() < f + r) continue;
+      const Eigen::VectorXd x = lu.solve(rhs);
+      bool inside = true;
+      for (int a = 0; a < f; ++a) {
+        u(free[a]) = x(a);
+        inside = inside && x(a) >= lo(free[a]) - 1e-12 && x(a) <= hi(free[a]) + 1e-12;
+      }
+      if (inside && objective(u) < best) {
+        best = objective(u);
+        best_u = u;
+      }
+    }
+    Eigen::VectorXd u;
+    const bool solved = SolveBoxedQp(K, q, C, d, lo, hi, &u);
+    if (!std::isfinite(best)) {
+      EXPECT_FALSE(solved) << "trial " << trial << ": no feasible point, yet solved";
+      ++infeasible_cases;
+      continue;
+    }
+    ASSERT_TRUE(solved) << "trial " << trial;
+    EXPECT_LT((u - best_u).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+    EXPECT_LT((C * u - d).cwiseAbs().maxCoeff(), 1e-10);
+    for (int i = 0; i < n; ++i) EXPECT_TRUE(u(i) >= lo(i) && u(i) <= hi(i)) << trial << " " << i;
+    bool any_on_bound = false;
+    for (int i = 0; i < n; ++i) any_on_bound = any_on_bound || u(i) == lo(i) || u(i) == hi(i);
+    bounded_cases += any_on_bound;
+  }
+  EXPECT_GE(bounded_cases, 20);  // the box binds in most trials: the test tests the active set
+  std::printf("SolveBoxedQp: 40 random QPs, %d with bounds active, %d infeasible\n", bounded_cases,
+              infeasible_cases);
+
+  // Unbounded: the plain KKT solution.
+  Eigen::MatrixXd K = Eigen::MatrixXd::Identity(2, 2), C(1, 2);
+  C << 1.0, 1.0;
+  Eigen::VectorXd q(2), d(1), u;
+  q << 1.0, -1.0;
+  d << 1.0;
+  const Eigen::VectorXd inf = Eigen::VectorXd::Constant(2, std::numeric_limits<double>::infinity());
+  ASSERT_TRUE(SolveBoxedQp(K, q, C, d, -inf, inf, &u));
+  EXPECT_NEAR(u(0), -0.5, 1e-15);  // min ½|u|² + u₀ − u₁ on u₀ + u₁ = 1: u₁ − u₀ = 2
+  EXPECT_NEAR(u(1), 1.5, 1e-15);
+  // A box that cannot meet the equality: no solution.
+  Eigen::VectorXd small(2);
+  small << 0.25, 0.25;
+  EXPECT_FALSE(SolveBoxedQp(K, q, C, d, -small, small, &u));
+}
+
+// SLMPC with a box: on the (linear) double integrator its plan is the bounded optimum over the
+// same five zero-order-hold moves, as the bounded direct transcription on that grid finds it.
+TEST(SlmpcTest, BoundedDoubleIntegratorPlanIsTheBoundedZeroOrderHoldOptimum) {
+  const DoubleIntegrator plant;
+  const SecondOrderCost cost = ControlAndSpeedCost();
+  ControlBox<1> box;
+  box.min = {-0.5};
+  box.max = {0.5};
+  Slmpc<DoubleIntegrator, SecondOrderCost> slmpc(plant, cost, SlmpcOptions{}, box);
+  const State x_o = {0.3, -0.2};
+  const double x_r = 1.0;
+  slmpc.SetReference({x_r}, 0.0);
+  slmpc.Observe(x_o, 0.0);
+  Control u;
+  ASSERT_EQ(slmpc.Command(0.0, &u), kStatusOk);
+  EXPECT_TRUE(slmpc.stats().records.at(0).converged);
+  ocp::TranscriptionOptions t;
+  t.intervals = 5;
+  t.substeps = 4;
+  const auto oracle = ocp::DirectTranscription<DoubleIntegrator, SecondOrderCost>(plant, cost, t, box)
+                          .Solve(x_o, {x_r}, 2.5);
+  ASSERT_TRUE(oracle.converged) << oracle.message;
+  const auto unbounded = ocp::DirectTranscription<DoubleIntegrator, SecondOrderCost>(plant, cost, t)
+                             .Solve(x_o, {x_r}, 2.5);
+  ASSERT_TRUE(unbounded.converged);
+  double unbounded_max = 0.0;
+  for (const Control& m : unbounded.controls) unbounded_max = std::max(unbounded_max, std::abs(m[0]));
+  ASSERT_GT(unbounded_max, 0.5);  // the box binds
+  int on_bound = 0;
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_NEAR(slmpc.plan().moves[k][0], oracle.controls[k][0], 1e-7) << k;
+    EXPECT_LE(std::abs(slmpc.plan().moves[k][0]), 0.5);
+    on_bound += std::abs(slmpc.plan().moves[k][0]) == 0.5;
+  }
+  EXPECT_GE(on_bound, 1);
+  EXPECT_LT(slmpc.stats().records.at(0).constraint_violation, 1e-12);
 }
 
 // Van der Pol from (1, 0) to 0: the successive linearisation contracts and converges; its

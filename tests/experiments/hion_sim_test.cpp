@@ -397,5 +397,54 @@ TEST(ScenarioRunTest, BoundedWeightsLimitTheHionKindsCommandsByDefault) {
   EXPECT_FALSE(given["controller"].contains("actuator_limits"));
 }
 
+// The baselines solve the bounded problem of a bounded controller: with "cost_from" bounded
+// weights (the double integrator's, bounds written in) ideal NMPC and SLMPC keep every move
+// inside the box that their unbounded runs leave, and say so in the run's description; an
+// explicit "control_bounds" replaces the weights' bounds.
+TEST(ScenarioRunTest, BaselinesTakeTheControlBoundsOfCostFromWeights) {
+  constexpr double kBound = 0.8;
+  model::WeightsFile weights;
+  std::string error;
+  ASSERT_TRUE(model::LoadWeightsFile(std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json",
+                                     &weights, &error))
+      << error;
+  weights.problem.control_min = {-kBound};
+  weights.problem.control_max = {kBound};
+  weights.provenance.config.problem = weights.problem;
+  const fs::path dir = FreshDirectory("bounded-baselines");
+  fs::create_directories(dir);
+  const std::string bounded = (dir / "bounded.json").string();
+  ASSERT_TRUE(model::SaveWeightsFile(bounded, weights, &error)) << error;
+  auto run = [&](Json controller) {
+    Json j = GoodScenario();
+    j["controller"] = controller;
+    Scenario scenario;
+    std::string e;
+    EXPECT_TRUE(ParseScenario(j, "test", ".", &scenario, &e)) << e;
+    PreparedScenario prepared;
+    EXPECT_TRUE(PrepareScenario(scenario, {HION_SOURCE_DIR}, &prepared, &e)) << e;
+    std::vector<RunOutput> outputs;
+    EXPECT_TRUE(RunScenario(prepared, &outputs, &e)) << e;
+    return outputs.at(0).metrics;
+  };
+  const std::string unbounded = std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json";
+  for (const char* kind : {"ideal-nmpc", "slmpc"}) {
+    Json controller = {{"kind", kind}, {"cost_from", unbounded}};
+    if (std::string(kind) == "ideal-nmpc") controller["intervals"] = 40;
+    const Json free = run(controller);
+    ASSERT_GT(free["max_abs_u"].get<double>(), kBound * 1.05) << kind << ": the case must exceed the bound";
+    EXPECT_FALSE(free["controller"].contains("control_bounds")) << kind;
+    controller["cost_from"] = bounded;
+    const Json limited = run(controller);
+    EXPECT_LE(limited["max_abs_u"].get<double>(), kBound) << kind;
+    EXPECT_GE(limited["max_abs_u"].get<double>(), kBound * (1 - 1e-12)) << kind << ": the box binds";
+    EXPECT_EQ(limited["controller"]["control_bounds"]["max"][0].get<double>(), kBound) << kind;
+    controller["control_bounds"] = Json::parse(R"({"min": [-1.2], "max": [null]})");
+    const Json replaced = run(controller);
+    EXPECT_TRUE(replaced["controller"]["control_bounds"]["max"][0].is_null()) << kind;
+    EXPECT_GT(replaced["max_abs_u"].get<double>(), kBound) << kind;
+  }
+}
+
 }  // namespace
 }  // namespace hion::experiments

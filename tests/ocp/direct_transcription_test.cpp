@@ -391,6 +391,42 @@ TEST(DirectTranscription, BoundedSingularProblemSettlesFromARegularisedStart) {
   std::printf("bounded %.6f, regularised %.6f, unbounded %.6f\n", r.cost, start.cost, free.cost);
 }
 
+// Van der Pol from (1, 0) to 0 with L = (q − x_r)² + q'², |u| <= 4, N = 100: the problem's own
+// active set does not settle even from the regularised start (measured), so the solver continues
+// the control weight down and returns the regularised solution whose stated bound
+// ε·t_f·max u² is below 1e-6 (1 + J). Checked: the bound as stated, the box, feasibility, and
+// J between the unbounded optimum and the first (ε = 1e-3) regularised problem's optimum.
+TEST(DirectTranscription, BoundedSingularProblemContinuesTheRegularisation) {
+  const SecondOrderCost cost = TrackingAndSpeedCost();
+  ControlBox<1> box;
+  box.min = {-4.0};
+  box.max = {4.0};
+  TranscriptionOptions options;
+  options.intervals = 100;
+  const State x_o{1.0, 0.0};
+  const Result r =
+      DirectTranscription<VanDerPol, SecondOrderCost>({}, cost, options, box).Solve(x_o, {0.0}, 2.5);
+  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_GT(r.regularisation, 0.0) << "the case must need the continuation";
+  EXPECT_LE(r.regularisation, 1e-7);
+  EXPECT_DOUBLE_EQ(r.suboptimality_bound, r.regularisation * 2.5 * 16.0);
+  EXPECT_LE(r.suboptimality_bound, 1e-6 * (1.0 + r.cost));
+  EXPECT_NE(r.message.find("regularised by a control weight"), std::string::npos) << r.message;
+  EXPECT_LE(r.constraint_violation, 1e-8);
+  for (const auto& u : r.controls) EXPECT_LE(std::abs(u[0]), 4.0);
+  SecondOrderCost regularised = cost;
+  regularised.control_weight = {1e-3};
+  const Result start = DirectTranscription<VanDerPol, SecondOrderCost>({}, regularised, options, box)
+                           .Solve(x_o, {0.0}, 2.5);
+  const Result free = DirectTranscription<VanDerPol, SecondOrderCost>({}, cost, options)
+                          .Solve(x_o, {0.0}, 2.5);
+  ASSERT_TRUE(start.converged && free.converged);
+  EXPECT_LT(r.cost, start.cost);
+  EXPECT_GT(r.cost, free.cost);
+  std::printf("continued to ε = %.0e: J %.6f (within %.1e), ε = 1e-3: %.6f, unbounded %.6f\n",
+              r.regularisation, r.cost, r.suboptimality_bound, start.cost, free.cost);
+}
+
 TEST(DirectTranscription, RejectsBadInput) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();

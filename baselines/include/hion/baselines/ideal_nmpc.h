@@ -6,6 +6,7 @@
 //
 //   minimise    J = ∫_0^T L(t̂, x(t̂), x_r, u(t̂)) dt̂
 //   subject to  x' = f(t̂, x, u),   x(0) = x_o,   x[referenced[j]](T) = x_r[j]   (others free)
+//               u_min <= u(t̂) <= u_max                         (if given a ControlBox)
 //
 // — the two-point boundary-value problem Hion's T-mano model is trained to solve (same L, same
 // terminal condition, same horizon), so the comparison differs only in how it is solved.
@@ -55,6 +56,7 @@
 #include <utility>
 
 #include "hion/baselines/receding_baseline.h"
+#include "hion/control_box.h"
 #include "hion/ocp/direct_transcription.h"
 
 namespace hion::baselines {
@@ -99,8 +101,11 @@ class IdealNmpc
   using Transcription = ocp::DirectTranscription<System, Cost>;
   using Solution = typename Transcription::Result;
 
-  IdealNmpc(const System& model, const Cost& cost, const IdealNmpcOptions& options)
-      : model_(model), options_(options), solver_(model, cost, TranscriptionFor(options)) {}
+  /// `box`: bounds on the controls (default none); the transcription then solves the bounded
+  /// problem (ocp::DirectTranscription's active set), so every move is inside the box.
+  IdealNmpc(const System& model, const Cost& cost, const IdealNmpcOptions& options,
+            const ControlBox<System::kControls>& box = {})
+      : model_(model), options_(options), solver_(model, cost, TranscriptionFor(options), box) {}
 
   const IdealNmpcOptions& options() const { return options_; }
   /// The plant model the plans are computed with.

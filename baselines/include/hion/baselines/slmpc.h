@@ -44,7 +44,10 @@
 //   [[2H, (D S_P)ᵀ], [D S_P, 0]] [U; ν] = [−2g; x_r − D s_P]
 //
 // is solved densely (Eigen::FullPivLU; (P m + R)² = 6² here). A rank-deficient KKT matrix or a
-// non-finite or inaccurate solution is a failed QP.
+// non-finite or inaccurate solution is a failed QP. With control bounds (a ControlBox) the QP
+// has u_min <= u_k <= u_max too and is solved by a dual active set (SolveBoxedQp, Goldfarb and
+// Idnani): from the unbounded minimum, bounds are added one at a time until every move is in the
+// box; a box that cannot meet the terminal condition is a failed QP.
 //
 // Successive linearisation. The first nominal trajectory is the previous plan's moves shifted by
 // the elapsed time (held past its end; zero at the first sample), simulated on the non-linear
@@ -80,6 +83,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "hion/baselines/receding_baseline.h"
+#include "hion/control_box.h"
 #include "hion/scalar.h"
 #include "hion/system.h"
 #include "hion/ocp/direct_transcription.h"  // train::LagrangianResiduals, RK4
@@ -208,6 +212,122 @@ ZeroOrderHoldModel<N, M> DiscretiseZeroOrderHold(const AffineModel<N, M>& m, dou
   return out;
 }
 
+/// Minimises ½ uᵀ K u + qᵀ u subject to C u = d and lo <= u <= hi (±infinity for no bound),
+/// for K positive definite, by Goldfarb and Idnani's dual active-set method (Math. Programming
+/// 27, 1983): from the equality-constrained minimum, the most violated bound is added, stepping
+/// along the primal–dual direction and dropping any held bound whose multiplier reaches zero on
+/// the way, until no bound is violated. Every iterate is dual feasible, so it needs no feasible
+/// start and ends, in finitely many steps, at the minimum or at a proof that there is no
+/// feasible point. Dense, each step one KKT solve (Eigen::FullPivLU): for the small QPs of Slmpc.
+/// On true `*u` is the minimum, entries on their bounds set exactly; false if the constraints
+/// cannot all hold or a KKT system is singular.
+inline bool SolveBoxedQp(const Eigen::MatrixXd& K, const Eigen::VectorXd& q, const Eigen::MatrixXd& C,
+                         const Eigen::VectorXd& d, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                         Eigen::VectorXd* u) {
+  using Eigen::MatrixXd;
+  using Eigen::VectorXd;
+  const int n = static_cast<int>(q.size()), r = static_cast<int>(d.size());
+  const auto accurate = [](const MatrixXd& m, const VectorXd& x, const VectorXd& b) {
+    return x.allFinite() && (m * x - b).norm() <= 1e-8 * (1.0 + b.norm() + m.norm() * x.norm());
+  };
+  // The equality-constrained minimum: K x + q + Cᵀ ν = 0, C x = d.
+  MatrixXd kkt = MatrixXd::Zero(n + r, n + r);
+  kkt.topLeftCorner(n, n) = K;
+  kkt.topRightCorner(n, r) = C.transpose();
+  kkt.bottomLeftCorner(r, n) = C;
+  VectorXd rhs(n + r);
+  rhs.head(n) = -q;
+  rhs.tail(r) = d;
+  const Eigen::FullPivLU<MatrixXd> lu(kkt);
+  if (lu.rank() < n + r) return false;
+  const VectorXd first = lu.solve(rhs);
+  if (!accurate(kkt, first, rhs)) return false;
+  VectorXd x = first.head(n);
+
+  // The working set as constraints aᵀ x >= b (a bound) or aᵀ x = b (an equality, never
+  // dropped), with multipliers λ: K x + q = Σ λ_i a_i, λ >= 0 on bounds.
+  struct Held {
+    int entry;   // -1 for an equality row; else the entry held at a bound
+    double sign;  // +1: x(entry) >= lo, -1: −x(entry) >= −hi
+    double lambda;
+  };
+  std::vector<Held> held;
+  for (int j = 0; j < r; ++j) held.push_back({-1, 1.0, -first(n + j)});
+  const auto normal = [&](const Held& h, int index) {
+    VectorXd a = VectorXd::Zero(n);
+    if (h.entry < 0) a = C.row(index).transpose();
+    else a(h.entry) = h.sign;
+    return a;
+  };
+  const int max_steps = 20 * (n + r) + 100;
+  for (int step = 0; step < max_steps;) {
+    // The most violated bound (none: x is the minimum).
+    int entry = -1;
+    double sign = 0.0, worst = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double below = lo(i) - x(i), above = x(i) - hi(i);
+      const double tolerance = 1e-12 * (1.0 + std::abs(x(i)));
+      if (below > tolerance && below > worst) { entry = i; sign = 1.0; worst = below; }
+      if (above > tolerance && above > worst) { entry = i; sign = -1.0; worst = above; }
+    }
+    if (entry < 0) {
+      for (const Held& h : held)
+        if (h.entry >= 0) x(h.entry) = h.sign > 0 ? lo(h.entry) : hi(h.entry);
+      *u = x;
+      return true;
+    }
+    const double bound = sign > 0 ? lo(entry) : -hi(entry);
+    VectorXd a_p = VectorXd::Zero(n);
+    a_p(entry) = sign;
+    double lambda_p = 0.0;
+    // Raise λ_p until the bound holds, dropping held bounds whose multipliers reach zero.
+    for (; step < max_steps; ++step) {
+      const int a = static_cast<int>(held.size());
+      MatrixXd m = MatrixXd::Zero(n + a, n + a);
+      m.topLeftCorner(n, n) = K;
+      for (int k = 0; k < a; ++k) {  // the equalities are held[0..r)
+        const VectorXd normal_k = normal(held[k], k);
+        m.block(0, n + k, n, 1) = -normal_k;
+        m.block(n + k, 0, 1, n) = normal_k.transpose();
+      }
+      VectorXd b = VectorXd::Zero(n + a);
+      b.head(n) = a_p;
+      const Eigen::FullPivLU<MatrixXd> direction_lu(m);
+      if (direction_lu.rank() < n + a) return false;
+      const VectorXd direction = direction_lu.solve(b);  // [dx; dλ] per unit of λ_p
+      if (!accurate(m, direction, b)) return false;
+      const VectorXd z = direction.head(n);
+      // Partial step: the first held bound whose multiplier falls to zero.
+      double t_drop = std::numeric_limits<double>::infinity();
+      int drop = -1;
+      for (int k = 0; k < a; ++k) {
+        const double rate = direction(n + k);
+        if (held[k].entry >= 0 && rate < 0.0 && held[k].lambda / -rate < t_drop) {
+          t_drop = held[k].lambda / -rate;
+          drop = k;
+        }
+      }
+      // Full step: the bound reached (a_p in the span of the held normals: z = 0, no step).
+      const double curvature = z.dot(a_p);
+      const double slack = a_p.dot(x) - bound;  // < 0
+      const double t_full = curvature > 1e-14 * (1.0 + z.norm()) ? -slack / curvature
+                                                                 : std::numeric_limits<double>::infinity();
+      const double t = std::min(t_drop, t_full);
+      if (!std::isfinite(t)) return false;  // the bound cannot hold together with the held ones
+      if (std::isfinite(t_full)) x += t * z;
+      for (int k = 0; k < a; ++k) held[k].lambda += t * direction(n + k);
+      lambda_p += t;
+      if (t_full <= t_drop) {
+        held.push_back({entry, sign, lambda_p});
+        ++step;
+        break;
+      }
+      held.erase(held.begin() + drop);
+    }
+  }
+  return false;
+}
+
 /// Successive-linearisation MPC with the interface of hion::RecedingController (see the file
 /// comment).
 ///
@@ -231,8 +351,10 @@ class Slmpc : public internal::RecedingBaseline<Slmpc<System, Cost>, System::kSt
   using typename Base::Reference;
   using typename Base::State;
 
-  Slmpc(const System& model, const Cost& cost, const SlmpcOptions& options)
-      : model_(model), cost_(cost), terms_(cost), options_(options) {
+  /// `box`: bounds on the moves (default none); each QP then has them as constraints.
+  Slmpc(const System& model, const Cost& cost, const SlmpcOptions& options,
+        const ControlBox<System::kControls>& box = {})
+      : model_(model), cost_(cost), terms_(cost), options_(options), box_(box) {
     const double ratio = options.horizon / options.sample_period;
     // Range-checked before the conversion: an absurd ratio makes the controller invalid.
     moves_ = ratio >= 0.5 && ratio < kSlmpcMaxMoves + 0.5 ? static_cast<int>(std::lround(ratio)) : 0;
@@ -324,19 +446,15 @@ class Slmpc : public internal::RecedingBaseline<Slmpc<System, Cost>, System::kSt
       C.row(j) = S.row(cost_.referenced[j]);
       d(j) = x_r[j] - s(cost_.referenced[j]);
     }
-    Matrix kkt = Matrix::Zero(U + R, U + R);
-    kkt.topLeftCorner(U, U) = H + H.transpose();
-    kkt.topRightCorner(U, R) = C.transpose();
-    kkt.bottomLeftCorner(R, U) = C;
-    Vector rhs(U + R);
-    rhs.head(U) = -2.0 * g;
-    rhs.tail(R) = d;
-    const Eigen::FullPivLU<Matrix> lu(kkt);
-    if (lu.rank() < U + R) return false;
-    const Vector solution = lu.solve(rhs);
-    if (!solution.allFinite()) return false;
-    const double residual = (kkt * solution - rhs).norm();
-    if (!(residual <= 1e-8 * (1.0 + rhs.norm() + kkt.norm() * solution.norm()))) return false;
+    Vector lo(U), hi(U);
+    for (int k = 0; k < P; ++k)
+      for (int c = 0; c < M; ++c) {
+        lo(k * M + c) = box_.min[c];
+        hi(k * M + c) = box_.max[c];
+      }
+    // Unbounded, the active set is empty and this is the one KKT solve of the file comment.
+    Vector solution;
+    if (!SolveBoxedQp(H + H.transpose(), 2.0 * g, C, d, lo, hi, &solution)) return false;
     u->resize(P);
     for (int k = 0; k < P; ++k)
       for (int c = 0; c < M; ++c) (*u)[k][c] = solution(k * M + c);
@@ -398,6 +516,7 @@ class Slmpc : public internal::RecedingBaseline<Slmpc<System, Cost>, System::kSt
   Cost cost_;
   ocp::LagrangianResiduals<Cost> terms_;
   SlmpcOptions options_;
+  ControlBox<System::kControls> box_;
   int moves_ = 0;
   bool valid_ = false;
   std::vector<double> updates_;

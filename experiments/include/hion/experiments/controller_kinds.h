@@ -13,14 +13,16 @@
 // changes: the runner, the metrics, the CSV and the plots work on AnyController.
 //
 // For the baselines (ideal NMPC, SLMPC, PINC) the helpers ModelOf() (the controller's internal
-// model: the plant unless "model_constants" says otherwise) and CostOf() (the cost and horizon:
-// a "cost" block, a "cost_from" weights file, or the scenario's "cost") do the common reading;
+// model: the plant unless "model_constants" says otherwise) and ObjectiveOf() (the cost, horizon
+// and control box: a "cost" block, a "cost_from" weights file, or the scenario's "cost";
+// "control_bounds") do the common reading;
 // docs/experiments.md lists the fields.
 //
 // Host only; needs hion::trainer.
 #ifndef HION_EXPERIMENTS_CONTROLLER_KINDS_H_
 #define HION_EXPERIMENTS_CONTROLLER_KINDS_H_
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -39,6 +41,7 @@
 #include "hion/baselines/ideal_nmpc.h"
 #include "hion/baselines/pinc.h"
 #include "hion/baselines/slmpc.h"
+#include "hion/control_box.h"
 #include "hion/sim/any_controller.h"
 #include "hion/sim/hion_controller.h"
 #include "hion/experiments/scenario.h"
@@ -181,34 +184,60 @@ System ModelOf(const ControllerContext<System>& context, model::ObjectReader* fi
   return model;
 }
 
-/// The cost and horizon a controller optimises, from its optional fields: "cost" (a cost block,
-/// docs/formats.md) or "cost_from" (a weights file whose problem's cost is taken), else the
-/// scenario's "cost"; "horizon" (s) overrides the horizon of "cost_from". For baselines.
+/// What a baseline optimises: its cost, its horizon if the fields give one, and its control box.
 template <class System>
-std::pair<typename model::Setup<System>::Cost, std::optional<double>> CostOf(
-    const ControllerContext<System>& context, model::ObjectReader* fields) {
-  using Cost = typename model::Setup<System>::Cost;
-  std::optional<Cost> cost;
+struct Objective {
+  typename model::Setup<System>::Cost cost;
   std::optional<double> horizon;
+  ControlBox<System::kControls> box;  ///< unbounded unless the fields or cost_from give bounds
+};
+
+/// The objective of a baseline, from its optional fields: "cost" (a cost block, docs/formats.md)
+/// or "cost_from" (a weights file whose problem's cost, horizon and control bounds are taken),
+/// else the scenario's "cost"; "horizon" (s) overrides the horizon of "cost_from", and
+/// "control_bounds" (a problem's control_bounds block) its bounds, so that a baseline solves the
+/// bounded problem a bounded controller was trained on.
+template <class System>
+Objective<System> ObjectiveOf(const ControllerContext<System>& context, model::ObjectReader* fields) {
+  Objective<System> out;
   const nlohmann::json* block = fields->Find("cost");
   const nlohmann::json* from = fields->Find("cost_from");
   if (block != nullptr && from != nullptr)
     model::Fail(fields->PathOf("cost_from"), "give either \"cost\" or \"cost_from\", not both");
   if (block != nullptr) {
-    cost = CostFromSpec<System>(model::ReadCostBlock(*block, fields->PathOf("cost"), System::kName));
+    out.cost = CostFromSpec<System>(model::ReadCostBlock(*block, fields->PathOf("cost"), System::kName));
   } else if (from != nullptr) {
     const std::string path = fields->PathOf("cost_from");
     const auto loaded = LoadWeightsFor(context, path, model::ReadString(*from, path));
-    cost = loaded.setup.cost;
-    horizon = loaded.horizon;
+    out.cost = loaded.setup.cost;
+    out.horizon = loaded.horizon;
+    out.box = loaded.setup.box;
   } else if (context.run.cost) {
-    cost = CostFromSpec<System>(*context.run.cost);
+    out.cost = CostFromSpec<System>(*context.run.cost);
   } else {
     model::Fail(fields->PathOf("cost"), "required: this controller needs a cost (\"cost\" or \"cost_from\" here, "
                                    "or the scenario's \"cost\")");
   }
-  if (const nlohmann::json* h = fields->Find("horizon")) horizon = model::ReadHorizon(*h, fields->PathOf("horizon"));
-  return {*cost, horizon};
+  if (const nlohmann::json* h = fields->Find("horizon")) out.horizon = model::ReadHorizon(*h, fields->PathOf("horizon"));
+  if (const nlohmann::json* b = fields->Find("control_bounds")) {
+    std::vector<double> lo, hi;
+    model::ReadControlBoundsBlock(*b, fields->PathOf("control_bounds"), System::kName, &lo, &hi);
+    std::copy(lo.begin(), lo.end(), out.box.min.begin());
+    std::copy(hi.begin(), hi.end(), out.box.max.begin());
+  }
+  return out;
+}
+
+/// The box as a description's "control_bounds" (null for an unbounded side); null if unbounded.
+template <int M>
+nlohmann::json DescribeBox(const ControlBox<M>& box) {
+  if (!box.AnyBounded()) return nullptr;
+  nlohmann::json lo = nlohmann::json::array(), hi = nlohmann::json::array();
+  for (int c = 0; c < M; ++c) {
+    lo.push_back(std::isfinite(box.min[c]) ? nlohmann::json(box.min[c]) : nlohmann::json());
+    hi.push_back(std::isfinite(box.max[c]) ? nlohmann::json(box.max[c]) : nlohmann::json());
+  }
+  return {{"min", lo}, {"max", hi}};
 }
 
 /// kind "hion": a shipped (or any) Hion weights file run as firmware runs it.
@@ -291,12 +320,8 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
                      {"training_box", box},
                      {"training_box_deviations", sim::kTrainingBoxDeviations}};
   if (limits_from_weights) {
-    nlohmann::json lo = nlohmann::json::array(), hi = nlohmann::json::array();
-    for (int c = 0; c < System::kControls; ++c) {
-      lo.push_back(std::isfinite(u_min[c]) ? nlohmann::json(u_min[c]) : nlohmann::json());
-      hi.push_back(std::isfinite(u_max[c]) ? nlohmann::json(u_max[c]) : nlohmann::json());
-    }
-    out.description["actuator_limits"] = {{"u_min", lo}, {"u_max", hi}, {"from", "weights"}};
+    const nlohmann::json bounds = DescribeBox(loaded.setup.box);
+    out.description["actuator_limits"] = {{"u_min", bounds["min"]}, {"u_max", bounds["max"]}, {"from", "weights"}};
   }
   out.controller = std::make_unique<sim::ControllerAdapter<sim::HionController<Model>>>(
       *loaded.setup.model, std::move(loaded.params), loaded.horizon, options);
@@ -305,7 +330,7 @@ ControllerBuild<System> MakeHion(const ControllerContext<System>& context) {
 
 // The baselines (baselines/include/hion/baselines/): they have RecedingController's interface,
 // so ControllerAdapter wraps them as they are. Their common fields: "model_constants" (ModelOf),
-// "cost" | "cost_from", "horizon" (CostOf).
+// "cost" | "cost_from", "horizon", "control_bounds" (ObjectiveOf).
 
 /// kind "ideal-nmpc": baselines::IdealNmpc, the exact model solved to convergence at every
 /// observation. "intervals" (default: one per tick over the horizon, so that the control grid is
@@ -316,9 +341,10 @@ ControllerBuild<System> MakeIdealNmpc(const ControllerContext<System>& context) 
   model::ObjectReader f(context.run.controller, "controller");
   f.Allow("kind");
   const System model = ModelOf(context, &f);
-  const auto [cost, horizon] = CostOf(context, &f);
+  const Objective<System> objective = ObjectiveOf(context, &f);
+  const Cost& cost = objective.cost;
   baselines::IdealNmpcOptions options;
-  options.horizon = horizon.value_or(options.horizon);
+  options.horizon = objective.horizon.value_or(options.horizon);
   if (const auto* v = f.Find("intervals")) {
     options.intervals = static_cast<int>(model::ReadInteger(*v, "controller.intervals", 1, 1000000));
   } else {
@@ -346,8 +372,9 @@ ControllerBuild<System> MakeIdealNmpc(const ControllerContext<System>& context) 
   out.description = {{"kind", "ideal-nmpc"}, {"horizon", options.horizon},
                      {"intervals", options.intervals}, {"substeps", options.substeps},
                      {"warm_start", options.warm_start}};
+  if (objective.box.AnyBounded()) out.description["control_bounds"] = DescribeBox(objective.box);
   out.controller = std::make_unique<sim::ControllerAdapter<baselines::IdealNmpc<System, Cost>>>(
-      model, cost, options);
+      model, cost, options, objective.box);
   return out;
 }
 
@@ -360,9 +387,10 @@ ControllerBuild<System> MakeSlmpc(const ControllerContext<System>& context) {
   model::ObjectReader f(context.run.controller, "controller");
   f.Allow("kind");
   const System model = ModelOf(context, &f);
-  const auto [cost, horizon] = CostOf(context, &f);
+  const Objective<System> objective = ObjectiveOf(context, &f);
+  const Cost& cost = objective.cost;
   baselines::SlmpcOptions options;
-  options.horizon = horizon.value_or(options.horizon);
+  options.horizon = objective.horizon.value_or(options.horizon);
   options.sample_period = context.run.sample_ticks * context.run.tick;
   std::string point = "move-start";
   if (const auto* v = f.Find("iterations"))
@@ -385,8 +413,9 @@ ControllerBuild<System> MakeSlmpc(const ControllerContext<System>& context) {
   out.description = {{"kind", "slmpc"}, {"horizon", options.horizon},
                      {"move_seconds", options.sample_period}, {"iterations", options.iterations},
                      {"linearisation_point", point}};
+  if (objective.box.AnyBounded()) out.description["control_bounds"] = DescribeBox(objective.box);
   out.controller = std::make_unique<sim::ControllerAdapter<baselines::Slmpc<System, Cost>>>(
-      model, cost, options);
+      model, cost, options, objective.box);
   return out;
 }
 
@@ -400,7 +429,9 @@ ControllerBuild<System> MakePinc(const ControllerContext<System>& context) {
   model::ObjectReader f(context.run.controller, "controller");
   f.Allow("kind");
   const std::string name = model::ReadString(f.Required("model", "a hion-pinc-weights file"), "controller.model");
-  const auto [cost, horizon] = CostOf(context, &f);
+  const Objective<System> objective = ObjectiveOf(context, &f);
+  const Cost& cost = objective.cost;
+  const std::optional<double>& horizon = objective.horizon;
   baselines::PincMpcOptions options;
   if (const auto* v = f.Find("terminal_weight"))
     options.terminal_weight = model::ReadPositive(*v, "controller.terminal_weight");
@@ -415,11 +446,28 @@ ControllerBuild<System> MakePinc(const ControllerContext<System>& context) {
   if (horizon && std::abs(*horizon - pinc_horizon) > 1e-9)
     model::Fail("controller.horizon", "PINC's horizon is its " + std::to_string(Mpc::kMoves) +
                                      " windows of " + std::to_string(model.window) + " s");
+  // The moves stay inside the network's control domain (outside it PINC was never trained);
+  // control bounds narrow that further.
+  ControlBox<System::kControls> moves_box;
+  for (int c = 0; c < System::kControls; ++c) {
+    moves_box.min[c] = std::max(model.domain.control[c].lo, objective.box.min[c]);
+    moves_box.max[c] = std::min(model.domain.control[c].hi, objective.box.max[c]);
+    if (!(moves_box.min[c] < moves_box.max[c]))
+      model::Fail("controller.control_bounds", "leave no room inside the PINC model's control domain [" +
+                                                   model::NumberText(model.domain.control[c].lo) + ", " +
+                                                   model::NumberText(model.domain.control[c].hi) + "]");
+    options.u_min.push_back(moves_box.min[c]);
+    options.u_max.push_back(moves_box.max[c]);
+  }
   ControllerBuild<System> out;
   out.cost = cost;
   out.description = {{"kind", "pinc"}, {"model", path}, {"horizon", pinc_horizon},
                      {"window", model.window}, {"moves", Mpc::kMoves},
                      {"terminal_weight", options.terminal_weight}};
+  if (objective.box.AnyBounded()) {
+    out.description["control_bounds"] = DescribeBox(objective.box);
+    out.description["move_limits"] = DescribeBox(moves_box);
+  }
   auto controller = std::make_unique<sim::ControllerAdapter<Mpc>>(model, cost, options);
   if (!controller->controller().valid()) model::Fail("controller.model", controller->controller().error());
   out.controller = std::move(controller);

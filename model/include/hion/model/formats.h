@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -99,6 +100,13 @@ bool ParseTrainingConfig(const nlohmann::json& j, TrainingConfig* out, std::stri
 /// scenario's), with the rules and messages of a config's problem.cost. For readers built on
 /// hion/model/json_reader.h: throws InvalidDocument (naming the field under `path`).
 CostSpec ReadCostBlock(const nlohmann::json& j, const std::string& path, const std::string& system);
+
+/// Reads a "control_bounds" block ({"min": [..], "max": [..]}, null for an unbounded side) of a
+/// problem of `system` found at `path` of another document, with the rules and messages of a
+/// config's problem.control_bounds: `*min` and `*max` get one value per control, ±infinity where
+/// unbounded. Throws InvalidDocument.
+void ReadControlBoundsBlock(const nlohmann::json& j, const std::string& path, const std::string& system,
+                            std::vector<double>* min, std::vector<double>* max);
 
 /// Reads and validates a config file; messages start with `path`.
 bool LoadTrainingConfig(const std::string& path, TrainingConfig* out, std::string* error);

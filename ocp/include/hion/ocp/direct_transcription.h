@@ -161,6 +161,12 @@ struct TranscriptionResult {
 
   /// Bounded controls: false when the active set did not settle (the message says so).
   bool active_set_settled = true;
+  /// Bounded controls on a singular problem whose own active set does not settle: the control
+  /// weight ε the accepted solution was regularised with (0: the problem's own solution), and
+  /// the rigorous bound ε·t_f·Σ_c max(u_min,c², u_max,c²) on how far its `cost` (under the
+  /// problem's own L) can be above the optimum's: J(u_ε) ≤ J_ε(u_ε) ≤ J_ε(u*) ≤ J(u*) + ε∫|u*|².
+  double regularisation = 0.0;
+  double suboptimality_bound = 0.0;
   int iterations = 0;        ///< Levenberg–Marquardt iterations over all outer rounds
   int outer_iterations = 0;  ///< Ceres solves (multiplier updates)
   double penalty = 0.0;      ///< final ρ
@@ -239,11 +245,21 @@ class DirectTranscription {
                  Result* result) const;
   bool SolveWithActiveSet(const Reference& x_r, double h, ceres::Solver::Options* options,
                           MultiplierRounds* rounds, Result* result) const;
-  /// The solution of the problem with every control weight raised to
-  /// kRegularisingControlWeight, when that changes the problem and it converges.
-  std::optional<Result> RegularisedStart(const State& x_o, const Reference& x_r,
-                                         double horizon) const;
-  static constexpr double kRegularisingControlWeight = 1e-3;
+  /// The solution of the problem with every control weight raised to at least `weight`
+  /// (from `start`, else cold), when that changes the problem and it converges.
+  std::optional<Result> Regularised(const State& x_o, const Reference& x_r, double horizon,
+                                    double weight, const Guess* start) const;
+  /// For a bounded problem whose active set did not settle from a cold start (a singular arc
+  /// against a bound): see Solve.
+  Result SolveByContinuation(const State& x_o, const Reference& x_r, double horizon,
+                             Result failed) const;
+  static constexpr double kRegularisingControlWeight = 1e-3;   // the first ε
+  static constexpr double kContinuationFactor = 1e-2;          // ε shrinks by this per step
+  static constexpr double kSmallestControlWeight = 1e-13;
+  /// A regularised solution is accepted when its suboptimality bound is this small relative
+  /// to 1 + J.
+  static constexpr double kAcceptedSuboptimality = 1e-6;
+  void EvaluateCosts(const State& x_o, const Reference& x_r, double h, Result* result) const;
 
   std::vector<State> MeasureDefects(const Result& result, double h, const Reference& x_r,
                                     double* absolute, double* relative) const;
@@ -450,37 +466,78 @@ typename DirectTranscription<System, Cost>::Result DirectTranscription<System, C
   }
   if (solved) Summarize(x_o, x_r, h, rounds, &result);
   if (!result.converged && box_.AnyBounded() && guess == nullptr && !result.active_set_settled) {
-    // A singular arc against a bound (no control cost) can keep the active set from settling
-    // from a cold start; the same problem with a small control cost settles, and its solution is
-    // a start from which this one does (measured on the comparison problem with |u| <= 20).
-    if (const auto start = RegularisedStart(x_o, x_r, horizon)) {
-      const Guess warm = start->AsGuess();
-      Result retried = Solve(x_o, x_r, horizon, &warm);
-      retried.solve_seconds += seconds_so_far();
-      return retried;
-    }
+    result = SolveByContinuation(x_o, x_r, horizon, std::move(result));
   }
   result.solve_seconds = seconds_so_far();
   return result;
 }
 
+/// A singular arc against a bound (no control cost) can keep the active set from settling from
+/// a cold start. The same problem with a small control cost ε = kRegularisingControlWeight
+/// settles, and its solution is usually a start from which the problem itself does (measured:
+/// 60 of 60 samples of the comparison problem with |u| <= 20 at N = 400). Where it is not, ε
+/// continues down by kContinuationFactor, each solve warm-started from the last, until the
+/// suboptimality bound ε·t_f·Σ max(u_min², u_max²) is below kAcceptedSuboptimality (1 + J):
+/// that regularised solution is the result, its cost under the problem's own L, with
+/// `regularisation` and `suboptimality_bound` saying so. Otherwise `failed` is returned.
+template <class System, class Cost>
+typename DirectTranscription<System, Cost>::Result
+DirectTranscription<System, Cost>::SolveByContinuation(const State& x_o, const Reference& x_r,
+                                                       double horizon, Result failed) const {
+  std::optional<Result> regularised =
+      Regularised(x_o, x_r, horizon, kRegularisingControlWeight, nullptr);
+  if (!regularised) return failed;
+  Guess warm = regularised->AsGuess();
+  Result exact = Solve(x_o, x_r, horizon, &warm);
+  if (exact.converged) return exact;
+  double squared_box = 0.0;  // Σ_c max(u_min², u_max²): the largest ∫|u|²/t_f in the box
+  for (int c = 0; c < kControls; ++c)
+    squared_box += std::max(box_.min[c] * box_.min[c], box_.max[c] * box_.max[c]);
+  const double h = horizon / options_.intervals;
+  for (double weight = kRegularisingControlWeight; weight >= kSmallestControlWeight;
+       weight *= kContinuationFactor) {
+    if (weight < kRegularisingControlWeight) {
+      regularised = Regularised(x_o, x_r, horizon, weight, &warm);
+      if (!regularised) return failed;
+      warm = regularised->AsGuess();
+    }
+    const double bound = weight * horizon * squared_box;  // infinite if a side is unbounded
+    EvaluateCosts(x_o, x_r, h, &*regularised);
+    if (bound <= kAcceptedSuboptimality * (1.0 + std::abs(regularised->cost))) {
+      Result out = std::move(*regularised);
+      out.regularisation = weight;
+      out.suboptimality_bound = bound;
+      char note[160];
+      std::snprintf(note, sizeof note,
+                    "; regularised by a control weight %.0e (the active set of the problem "
+                    "itself does not settle): J within %.1e of the optimum",
+                    weight, bound);
+      out.message += note;
+      return out;
+    }
+  }
+  return failed;
+}
+
 template <class System, class Cost>
 std::optional<typename DirectTranscription<System, Cost>::Result>
-DirectTranscription<System, Cost>::RegularisedStart(const State& x_o, const Reference& x_r,
-                                                    double horizon) const {
+DirectTranscription<System, Cost>::Regularised(const State& x_o, const Reference& x_r,
+                                               double horizon, double weight,
+                                               const Guess* start) const {
   if constexpr (internal::HasControlWeight<Cost>::value) {
     Cost regularised = cost_;
     bool changed = false;
     for (int c = 0; c < kControls; ++c) {
-      if (regularised.control_weight[c] < kRegularisingControlWeight) {
-        regularised.control_weight[c] = kRegularisingControlWeight;
+      if (regularised.control_weight[c] < weight) {
+        regularised.control_weight[c] = weight;
         changed = true;
       }
     }
     if (!changed) return std::nullopt;
-    const Result start =
-        DirectTranscription(system_, regularised, options_, box_).Solve(x_o, x_r, horizon);
-    if (start.converged) return start;
+    // A cold solve that does not settle continues from a larger weight: none above the first.
+    Result solution =
+        DirectTranscription(system_, regularised, options_, box_).Solve(x_o, x_r, horizon, start);
+    if (solution.converged && solution.regularisation == 0.0) return solution;
   }
   return std::nullopt;
 }
@@ -811,7 +868,6 @@ void DirectTranscription<System, Cost>::Summarize(const State& x_o, const Refere
   const TranscriptionOptions& o = options_;
   const int n_int = o.intervals;
   const std::vector<State>& x = result->states;
-  const std::vector<Control>& u = result->controls;
   result->penalty = rounds.penalty;
 
   // Terminal reference (held by the manifold, so exact unless the guess was overwritten).
@@ -827,22 +883,7 @@ void DirectTranscription<System, Cost>::Summarize(const State& x_o, const Refere
     for (int i = 0; i < kStates; ++i) result->costates[k + 1][i] = -rounds.multipliers[k][i];
   }
 
-  // Cost of the discrete problem, and of the control re-simulated finely from x_o.
-  double transcription_cost = 0.0, cost = 0.0, simulation_error = 0.0;
-  State simulated = x_o;
-  for (int k = 0; k < n_int; ++k) {
-    double interval_cost = 0.0;
-    Propagate(result->times[k], h, o.substeps, x[k], u[k], x_r, &interval_cost);
-    transcription_cost += interval_cost;
-    simulated = Propagate(result->times[k], h, o.evaluation_substeps, simulated, u[k], x_r,
-                          &interval_cost);
-    cost += interval_cost;
-    // Node N holds x_r in its referenced components, so the plant's miss of x_r counts too.
-    simulation_error = std::max(simulation_error, internal::MaxAbsDifference(simulated, x[k + 1]));
-  }
-  result->transcription_cost = transcription_cost;
-  result->cost = cost;
-  result->simulation_error = simulation_error;
+  EvaluateCosts(x_o, x_r, h, result);
 
   char summary_line[200];
   std::snprintf(summary_line, sizeof summary_line,
@@ -856,6 +897,31 @@ void DirectTranscription<System, Cost>::Summarize(const State& x_o, const Refere
     result->message += rounds.inner_converged ? "; the defects did not reach the tolerance"
                                               : "; last Ceres solve: " + rounds.ceres_message;
   }
+}
+
+/// The costs of a solution under this problem's L: discrete, and re-simulated finely from x_o
+/// (with the simulation error).
+template <class System, class Cost>
+void DirectTranscription<System, Cost>::EvaluateCosts(const State& x_o, const Reference& x_r,
+                                                      double h, Result* result) const {
+  const TranscriptionOptions& o = options_;
+  const std::vector<State>& x = result->states;
+  const std::vector<Control>& u = result->controls;
+  double transcription_cost = 0.0, cost = 0.0, simulation_error = 0.0;
+  State simulated = x_o;
+  for (int k = 0; k < o.intervals; ++k) {
+    double interval_cost = 0.0;
+    Propagate(result->times[k], h, o.substeps, x[k], u[k], x_r, &interval_cost);
+    transcription_cost += interval_cost;
+    simulated = Propagate(result->times[k], h, o.evaluation_substeps, simulated, u[k], x_r,
+                          &interval_cost);
+    cost += interval_cost;
+    // Node N holds x_r in its referenced components, so the plant's miss of x_r counts too.
+    simulation_error = std::max(simulation_error, internal::MaxAbsDifference(simulated, x[k + 1]));
+  }
+  result->transcription_cost = transcription_cost;
+  result->cost = cost;
+  result->simulation_error = simulation_error;
 }
 
 template <int N, int M>
