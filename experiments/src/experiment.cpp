@@ -280,7 +280,8 @@ std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSp
 
     ocp::TranscriptionOptions dt_options;
     dt_options.intervals = run.oracle_intervals;
-    const ocp::DirectTranscription<System, Cost> oracle(plant, cost, dt_options);
+    // The problem the controller was trained on, its control bounds included.
+    const ocp::DirectTranscription<System, Cost> oracle(plant, cost, dt_options, loaded->setup.box);
     const auto optimum = oracle.Solve(x_o, x_r, horizon);
 
     const int n = run.grid_intervals + run.grid_intervals % 2;  // even, for Simpson
@@ -318,8 +319,11 @@ std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSp
     }
     const double j_h = simpson * horizon / (3.0 * n);
     const double j_star = optimum.converged ? optimum.cost : std::numeric_limits<double>::quiet_NaN();
-    const auto limit = train::CalculusOfVariationsLimit(SpecOf(cost), System::kPrimitives, System::kOrder,
-                                                        x_o[0], x_r[0], horizon);
+    // The closed form is of the unbounded problem: no limit for a bounded one.
+    const auto limit = loaded->setup.box.AnyBounded()
+                           ? std::nullopt
+                           : train::CalculusOfVariationsLimit(SpecOf(cost), System::kPrimitives,
+                                                              System::kOrder, x_o[0], x_r[0], horizon);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     out.metrics = {
         {"label", run.label},
@@ -347,6 +351,11 @@ std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSp
         {"grid_intervals", n},
         {"wall_seconds", wall},
     };
+    if (loaded->setup.box.AnyBounded()) {
+      out.metrics["controller"]["control_bounds"] = DescribeBox(loaded->setup.box);
+      out.metrics["oracle"]["regularisation"] = optimum.regularisation;
+      out.metrics["oracle"]["suboptimality_bound"] = optimum.suboptimality_bound;
+    }
     return out;
   };
 }

@@ -416,7 +416,8 @@ TEST(IdealNmpcTest, BoundedPlanIsTheBoundedTranscriptionOptimum) {
   ASSERT_TRUE(unbounded.converged);
   EXPECT_GT(oracle.cost, unbounded.cost * 1.01);
 
-  // Warm-started from the shifted bounded plan, off the prediction: the cold bounded optimum.
+  // Warm-started from the shifted bounded plan, off the prediction: the cold bounded optimum
+  // (from a regularised plan, at the same regularisation first).
   State x;
   nmpc.Predict(0.5, &x, &u);
   const State observed = {x[0] + 0.01, x[1] - 0.02};
@@ -425,10 +426,44 @@ TEST(IdealNmpcTest, BoundedPlanIsTheBoundedTranscriptionOptimum) {
   const auto cold = ocp::DirectTranscription<VanDerPol, SecondOrderCost>(VanDerPol{}, cost, t, box)
                         .Solve(observed, {0.0}, o.horizon);
   ASSERT_TRUE(cold.converged) << cold.message;
-  EXPECT_LT(MaxAbsDifference(nmpc.plan().moves, cold.controls), 1e-5);
+  // Both may be regularised solutions, each within its stated bound of the optimum: on the
+  // singular arc the moves are ill-determined (J is flat there), the cost is not.
+  const auto& warm = nmpc.last_solution();
+  EXPECT_LE(std::abs(warm.cost - cold.cost),
+            std::max(warm.suboptimality_bound, cold.suboptimality_bound) + 1e-9);
+  EXPECT_LT(MaxAbsDifference(nmpc.plan().moves, cold.controls), 1e-3);
   std::printf("bounded ideal NMPC (|u| <= 4, 25 ms grid): J %.5f (unbounded %.5f), %d moves on "
               "the bound, regularisation %.0e (J within %.1e)\n", oracle.cost, unbounded.cost,
               on_bound, oracle.regularisation, oracle.suboptimality_bound);
+}
+
+// The same shortened comparison scenario with |u| <= 20: every solve succeeds (warm-started
+// plans continue at the regularisation of the plan they come from), every command is in the
+// box, the reference is reached, and J is above the unbounded loop's (measured alongside).
+TEST(IdealNmpcClosedLoopTest, BoundedComparisonScenarioShort) {
+  const SecondOrderCost cost = ComparisonCost();
+  ControlBox<1> box;
+  box.min = {-20.0};
+  box.max = {20.0};
+  Nmpc bounded(VanDerPol{}, cost, CoarseNmpc(250), box);
+  Nmpc free(VanDerPol{}, cost, CoarseNmpc(250));
+  sim::LoopOptions<1> options;
+  options.duration = 6.5;
+  options.sample_ticks = 500;
+  options.references = kComparisonSteps;
+  const auto r = sim::SimulateLoop(VanDerPol{}, cost, bounded, {1.0, 0.0}, options);
+  const auto u = sim::SimulateLoop(VanDerPol{}, cost, free, {1.0, 0.0}, options);
+  ASSERT_TRUE(r.finite && u.finite);
+  EXPECT_EQ(bounded.stats().failures(), 0);
+  EXPECT_EQ(bounded.stats().solves(), 14);
+  EXPECT_LE(r.max_abs_u, 20.0);
+  EXPECT_GT(u.max_abs_u, 20.0);
+  EXPECT_LE(ErrorJustBefore(r, 5.0), 1e-3);
+  EXPECT_LE(ErrorJustBefore(r, 6.5 + 1e-3), 0.01);
+  EXPECT_GT(r.cost, u.cost);
+  std::printf("bounded ideal NMPC (|u| <= 20), 10 ms grid, 6.5 s: J = %.4f (unbounded %.4f), "
+              "solve median %.3f s, max %.3f s\n",
+              r.cost, u.cost, bounded.stats().median_seconds(), bounded.stats().max_seconds());
 }
 
 // ---------------------------------------------------------------------------------------------

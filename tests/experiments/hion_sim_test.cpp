@@ -17,6 +17,7 @@
 #include "hion/experiments/experiment.h"
 #include "hion/experiments/scenario.h"
 #include "hion/model/formats.h"
+#include "saturated_optimum.h"
 
 namespace hion::experiments {
 namespace {
@@ -395,6 +396,55 @@ TEST(ScenarioRunTest, BoundedWeightsLimitTheHionKindsCommandsByDefault) {
   EXPECT_GT(given["max_abs_u"].get<double>(), 0.3);
   EXPECT_LE(given["max_abs_u"].get<double>(), 0.5);
   EXPECT_FALSE(given["controller"].contains("actuator_limits"));
+}
+
+// The open-loop oracle solves the problem the controller was trained on, bounds included: the
+// double-integrator weights with |u| <= 1 written in, under the scenario's cost L = u²/2 from
+// rest to 1.6 in 2 s, give J* of the saturated closed form (tests/support/saturated_optimum.h:
+// u = 1 then a ramp), above the unbounded optimum.
+TEST(ScenarioRunTest, OpenLoopOracleIsBounded) {
+  model::WeightsFile weights;
+  std::string error;
+  ASSERT_TRUE(model::LoadWeightsFile(std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json",
+                                     &weights, &error))
+      << error;
+  weights.problem.control_min = {-1.0};
+  weights.problem.control_max = {1.0};
+  weights.provenance.config.problem = weights.problem;
+  const fs::path dir = FreshDirectory("bounded-open-loop");
+  fs::create_directories(dir);
+  const std::string bounded = (dir / "bounded.json").string();
+  ASSERT_TRUE(model::SaveWeightsFile(bounded, weights, &error)) << error;
+  const Json j = Json::parse(R"({
+    "format": "hion-scenario", "version": 1, "mode": "open-loop",
+    "plant": {"system": "double_integrator"}, "initial_state": [0.0, 0.0],
+    "references": [[0.0, 1.6]],
+    "cost": {"referenced": [0], "state_weight": [0, 0], "error_weight": [0], "control_weight": [0.5]},
+    "controller": {"kind": "hion", "weights": "W"},
+    "open_loop": {"grid_intervals": 200, "oracle_intervals": 400},
+    "runs": [{"label": "bounded"}, {"label": "free", "controller": {"weights": "F"}}]
+  })");
+  Json scenario_json = j;
+  scenario_json["controller"]["weights"] = bounded;
+  scenario_json["runs"][1]["controller"]["weights"] =
+      std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json";
+  Scenario scenario;
+  ASSERT_TRUE(ParseScenario(scenario_json, "test", ".", &scenario, &error)) << error;
+  PreparedScenario prepared;
+  ASSERT_TRUE(PrepareScenario(scenario, {HION_SOURCE_DIR}, &prepared, &error)) << error;
+  std::vector<RunOutput> outputs;
+  ASSERT_TRUE(RunScenario(prepared, &outputs, &error)) << error;
+  const Json& m = outputs.at(0).metrics;
+  const Json& free = outputs.at(1).metrics;
+  ASSERT_TRUE(m["oracle"]["converged"].get<bool>()) << m["oracle"]["message"];
+  const testing::SaturatedOptimum exact(0.0, 0.0, 1.6, 2.0, 1.0);
+  ASSERT_GT(exact.SwitchTime(exact.c), 0.0) << "the case must saturate";
+  EXPECT_NEAR(m["J_star"].get<double>(), exact.Cost(), 2e-3 * exact.Cost());
+  // Above the unbounded optimum c²T³/6 = 0.48 (u = 0.6 (T − t), which starts at 1.2 > 1).
+  EXPECT_NEAR(free["J_star"].get<double>(), 0.48, 1e-4);
+  EXPECT_GT(m["J_star"].get<double>(), 0.48 * 1.005);
+  EXPECT_EQ(m["controller"]["control_bounds"]["max"][0].get<double>(), 1.0);
+  EXPECT_FALSE(free["controller"].contains("control_bounds"));
 }
 
 // The baselines solve the bounded problem of a bounded controller: with "cost_from" bounded

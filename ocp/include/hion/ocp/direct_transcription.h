@@ -132,6 +132,10 @@ struct TranscriptionGuess {
   std::vector<StateVector<double, N>> costates;
   /// ρ to start from; 0 for TranscriptionOptions::initial_penalty.
   double penalty = 0.0;
+  /// The control weight ε of the regularised solution this guess comes from (0: none). A
+  /// bounded problem warm-started from such a guess is solved at the same ε first (its own
+  /// active set did not settle before, and trying again would cost ~50 active-set rounds).
+  double regularisation = 0.0;
 };
 
 /// What DirectTranscription::Solve found. After invalid input only `message` is set; after a
@@ -173,7 +177,9 @@ struct TranscriptionResult {
   double solve_seconds = 0.0;
 
   /// This solution as the initial guess of a problem on the same grid.
-  TranscriptionGuess<N, M> AsGuess() const { return {states, controls, costates, penalty}; }
+  TranscriptionGuess<N, M> AsGuess() const {
+    return {states, controls, costates, penalty, regularisation};
+  }
 };
 
 /// A warm start for the problem that begins `shift` seconds later with a horizon of the same
@@ -213,11 +219,20 @@ class DirectTranscription {
   /// Solves the problem from x_o to x_r over [0, horizon]. Without a guess, the states start on
   /// the straight line from x_o to x_o with its referenced components replaced by x_r, and the
   /// controls at zero. Never throws for bad input: the result then has converged = false and
-  /// says why in `message`.
+  /// says why in `message`. With bounds on a singular problem the answer may be a regularised
+  /// solution within a stated bound of the optimum (Result::regularisation; SolveByContinuation).
   Result Solve(const State& x_o, const Reference& x_r, double horizon,
                const Guess* guess = nullptr) const;
 
  private:
+  /// Solve without the continuation: the problem itself, from the guess.
+  /// `active_set_rounds`: the most rounds a bounded problem's active set may take.
+  Result SolveOnce(const State& x_o, const Reference& x_r, double horizon, const Guess* guess,
+                   int active_set_rounds = kMaxActiveSetRounds) const;
+  static constexpr int kMaxActiveSetRounds = 50;
+  /// From a regularised solution the set settles in a few rounds or not at all (measured: at
+  /// N = 2500 on the comparison problem 50 failing rounds cost 11 s, 25× the regularised solve).
+  static constexpr int kRoundsFromRegularisedStart = 10;
   class IntervalResidual;
   struct Transcription;
   struct MultiplierRounds;
@@ -243,8 +258,9 @@ class DirectTranscription {
                            Result* result) const;
   void Summarize(const State& x_o, const Reference& x_r, double h, const MultiplierRounds& rounds,
                  Result* result) const;
-  bool SolveWithActiveSet(const Reference& x_r, double h, ceres::Solver::Options* options,
-                          MultiplierRounds* rounds, Result* result) const;
+  bool SolveWithActiveSet(const Reference& x_r, double h, int max_rounds,
+                          ceres::Solver::Options* options, MultiplierRounds* rounds,
+                          Result* result) const;
   /// The solution of the problem with every control weight raised to at least `weight`
   /// (from `start`, else cold), when that changes the problem and it converges.
   std::optional<Result> Regularised(const State& x_o, const Reference& x_r, double horizon,
@@ -252,7 +268,11 @@ class DirectTranscription {
   /// For a bounded problem whose active set did not settle from a cold start (a singular arc
   /// against a bound): see Solve.
   Result SolveByContinuation(const State& x_o, const Reference& x_r, double horizon,
-                             Result failed) const;
+                             const Guess* guess, Result failed) const;
+  /// `solution` (of the problem regularised with `weight`) as this problem's answer if its
+  /// suboptimality bound is small enough (costs under this problem's L, the note in the message).
+  bool AcceptRegularised(const State& x_o, const Reference& x_r, double horizon, double weight,
+                         Result* solution) const;
   static constexpr double kRegularisingControlWeight = 1e-3;   // the first ε
   static constexpr double kContinuationFactor = 1e-2;          // ε shrinks by this per step
   static constexpr double kSmallestControlWeight = 1e-13;
@@ -438,6 +458,33 @@ template <class System, class Cost>
 typename DirectTranscription<System, Cost>::Result DirectTranscription<System, Cost>::Solve(
     const State& x_o, const Reference& x_r, double horizon, const Guess* guess) const {
   const auto start_time = std::chrono::steady_clock::now();
+  Result result;
+  if (box_.AnyBounded() && guess != nullptr && guess->regularisation > 0.0) {
+    // Continue where the guess's own solve ended: at its regularisation.
+    std::optional<Result> regularised =
+        Regularised(x_o, x_r, horizon, guess->regularisation, guess);
+    if (regularised && AcceptRegularised(x_o, x_r, horizon, guess->regularisation, &*regularised)) {
+      result = std::move(*regularised);
+    } else {
+      Guess exact = *guess;
+      exact.regularisation = 0.0;
+      result = Solve(x_o, x_r, horizon, &exact);
+    }
+  } else {
+    result = SolveOnce(x_o, x_r, horizon, guess);
+    if (!result.converged && box_.AnyBounded() && !result.active_set_settled)
+      result = SolveByContinuation(x_o, x_r, horizon, guess, std::move(result));
+  }
+  result.solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return result;
+}
+
+template <class System, class Cost>
+typename DirectTranscription<System, Cost>::Result DirectTranscription<System, Cost>::SolveOnce(
+    const State& x_o, const Reference& x_r, double horizon, const Guess* guess,
+    int active_set_rounds) const {
+  const auto start_time = std::chrono::steady_clock::now();
   const auto seconds_so_far = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   };
@@ -458,42 +505,35 @@ typename DirectTranscription<System, Cost>::Result DirectTranscription<System, C
   }
   bool solved = false;
   if (box_.AnyBounded()) {
-    solved = SolveWithActiveSet(x_r, h, &solver_options, &rounds, &result);
+    solved = SolveWithActiveSet(x_r, h, active_set_rounds, &solver_options, &rounds, &result);
   } else {
     Transcription transcription;
     BuildProblem(x_r, h, &result, &transcription);
     solved = RunMultiplierRounds(x_r, h, &solver_options, &transcription, &rounds, &result);
   }
   if (solved) Summarize(x_o, x_r, h, rounds, &result);
-  if (!result.converged && box_.AnyBounded() && guess == nullptr && !result.active_set_settled) {
-    result = SolveByContinuation(x_o, x_r, horizon, std::move(result));
-  }
   result.solve_seconds = seconds_so_far();
   return result;
 }
 
-/// A singular arc against a bound (no control cost) can keep the active set from settling from
-/// a cold start. The same problem with a small control cost ε = kRegularisingControlWeight
-/// settles, and its solution is usually a start from which the problem itself does (measured:
-/// 60 of 60 samples of the comparison problem with |u| <= 20 at N = 400). Where it is not, ε
-/// continues down by kContinuationFactor, each solve warm-started from the last, until the
-/// suboptimality bound ε·t_f·Σ max(u_min², u_max²) is below kAcceptedSuboptimality (1 + J):
-/// that regularised solution is the result, its cost under the problem's own L, with
-/// `regularisation` and `suboptimality_bound` saying so. Otherwise `failed` is returned.
+/// A singular arc against a bound (no control cost) can keep the active set from settling. The
+/// same problem with a small control cost ε = kRegularisingControlWeight settles, and its
+/// solution is usually a start from which the problem itself does (measured: 60 of 60 samples of
+/// the comparison problem with |u| <= 20 at N = 400). Where it is not, ε continues down by
+/// kContinuationFactor, each solve warm-started from the last, until the suboptimality bound
+/// ε·t_f·Σ max(u_min², u_max²) is below kAcceptedSuboptimality (1 + J): that regularised
+/// solution is the result (AcceptRegularised). Otherwise `failed` is returned.
 template <class System, class Cost>
 typename DirectTranscription<System, Cost>::Result
 DirectTranscription<System, Cost>::SolveByContinuation(const State& x_o, const Reference& x_r,
-                                                       double horizon, Result failed) const {
+                                                       double horizon, const Guess* guess,
+                                                       Result failed) const {
   std::optional<Result> regularised =
-      Regularised(x_o, x_r, horizon, kRegularisingControlWeight, nullptr);
+      Regularised(x_o, x_r, horizon, kRegularisingControlWeight, guess);
   if (!regularised) return failed;
   Guess warm = regularised->AsGuess();
-  Result exact = Solve(x_o, x_r, horizon, &warm);
+  Result exact = SolveOnce(x_o, x_r, horizon, &warm, kRoundsFromRegularisedStart);
   if (exact.converged) return exact;
-  double squared_box = 0.0;  // Σ_c max(u_min², u_max²): the largest ∫|u|²/t_f in the box
-  for (int c = 0; c < kControls; ++c)
-    squared_box += std::max(box_.min[c] * box_.min[c], box_.max[c] * box_.max[c]);
-  const double h = horizon / options_.intervals;
   for (double weight = kRegularisingControlWeight; weight >= kSmallestControlWeight;
        weight *= kContinuationFactor) {
     if (weight < kRegularisingControlWeight) {
@@ -501,22 +541,30 @@ DirectTranscription<System, Cost>::SolveByContinuation(const State& x_o, const R
       if (!regularised) return failed;
       warm = regularised->AsGuess();
     }
-    const double bound = weight * horizon * squared_box;  // infinite if a side is unbounded
-    EvaluateCosts(x_o, x_r, h, &*regularised);
-    if (bound <= kAcceptedSuboptimality * (1.0 + std::abs(regularised->cost))) {
-      Result out = std::move(*regularised);
-      out.regularisation = weight;
-      out.suboptimality_bound = bound;
-      char note[160];
-      std::snprintf(note, sizeof note,
-                    "; regularised by a control weight %.0e (the active set of the problem "
-                    "itself does not settle): J within %.1e of the optimum",
-                    weight, bound);
-      out.message += note;
-      return out;
-    }
+    if (AcceptRegularised(x_o, x_r, horizon, weight, &*regularised)) return std::move(*regularised);
   }
   return failed;
+}
+
+template <class System, class Cost>
+bool DirectTranscription<System, Cost>::AcceptRegularised(const State& x_o, const Reference& x_r,
+                                                          double horizon, double weight,
+                                                          Result* solution) const {
+  double squared_box = 0.0;  // Σ_c max(u_min², u_max²): the largest ∫|u|²/t_f in the box
+  for (int c = 0; c < kControls; ++c)
+    squared_box += std::max(box_.min[c] * box_.min[c], box_.max[c] * box_.max[c]);
+  const double bound = weight * horizon * squared_box;  // infinite if a side is unbounded
+  EvaluateCosts(x_o, x_r, horizon / options_.intervals, solution);
+  if (!(bound <= kAcceptedSuboptimality * (1.0 + std::abs(solution->cost)))) return false;
+  solution->regularisation = weight;
+  solution->suboptimality_bound = bound;
+  char note[160];
+  std::snprintf(note, sizeof note,
+                "; regularised by a control weight %.0e (the active set of the problem itself "
+                "does not settle): J within %.1e of the optimum",
+                weight, bound);
+  solution->message += note;
+  return true;
 }
 
 template <class System, class Cost>
@@ -534,10 +582,15 @@ DirectTranscription<System, Cost>::Regularised(const State& x_o, const Reference
       }
     }
     if (!changed) return std::nullopt;
-    // A cold solve that does not settle continues from a larger weight: none above the first.
-    Result solution =
-        DirectTranscription(system_, regularised, options_, box_).Solve(x_o, x_r, horizon, start);
-    if (solution.converged && solution.regularisation == 0.0) return solution;
+    // The regularised problem itself (a start from a regularised solution is used as a start).
+    Guess plain;
+    if (start != nullptr) {
+      plain = *start;
+      plain.regularisation = 0.0;
+    }
+    Result solution = DirectTranscription(system_, regularised, options_, box_)
+                          .SolveOnce(x_o, x_r, horizon, start != nullptr ? &plain : nullptr);
+    if (solution.converged) return solution;
   }
   return std::nullopt;
 }
@@ -708,13 +761,13 @@ typename DirectTranscription<System, Cost>::State DirectTranscription<System, Co
 /// until no control changes. (Ceres' own bounds project the trust-region step onto the box,
 /// which stalls the method of multipliers here: the defects stop shrinking.) A held control
 /// whose gradient is zero to rounding (1e-6 of the largest) stays held. False, with converged =
-/// false and a message, when Ceres fails or the set does not settle in 50 rounds.
+/// false and a message, when Ceres fails or the set does not settle in `max_rounds` rounds.
 template <class System, class Cost>
 bool DirectTranscription<System, Cost>::SolveWithActiveSet(const Reference& x_r, double h,
+                                                           int max_rounds,
                                                            ceres::Solver::Options* options,
                                                            MultiplierRounds* rounds,
                                                            Result* result) const {
-  constexpr int kMaxActiveSetRounds = 50;
   constexpr double kReleaseTolerance = 1e-6;  // of the largest held gradient
   const int n_int = options_.intervals;
   // -1 at min, +1 at max, 0 free; a start (a guess) on a bound is held from the first round.
@@ -724,7 +777,8 @@ bool DirectTranscription<System, Cost>::SolveWithActiveSet(const Reference& x_r,
       held[k][c] = result->controls[k][c] == box_.min[c]   ? -1
                    : result->controls[k][c] == box_.max[c] ? 1
                                                            : 0;
-  for (int round = 0; round < kMaxActiveSetRounds; ++round) {
+  std::vector<std::vector<std::array<int, kControls>>> seen{held};
+  for (int round = 0; round < max_rounds; ++round) {
     Transcription transcription;
     BuildProblem(x_r, h, result, &transcription);
     for (int k = 0; k < n_int; ++k) {
@@ -781,13 +835,17 @@ bool DirectTranscription<System, Cost>::SolveWithActiveSet(const Reference& x_r,
       }
     }
     if (!changed) return true;
+    // A set seen before: the rounds would cycle through the same sets (a singular arc against a
+    // bound); stop now rather than after max_rounds full solves.
+    if (std::find(seen.begin(), seen.end(), held) != seen.end()) break;
+    seen.push_back(held);
   }
   // Not settled (measured: 2 of 20 samples of the comparison problem with |u| <= 20 at N = 400,
   // where a singular arc runs against the bound): no optimum to report.
   result->converged = false;
   result->active_set_settled = false;
-  result->message = "the bounded controls' active set did not settle in " +
-                    std::to_string(kMaxActiveSetRounds) + " rounds";
+  result->message = "the bounded controls' active set did not settle (it cycled, or took more "
+                    "than " + std::to_string(max_rounds) + " rounds)";
   return false;
 }
 
@@ -937,6 +995,7 @@ TranscriptionGuess<N, M> ShiftedGuess(const TranscriptionResult<N, M>& previous,
   const double horizon = previous.times.back();
   const double h = horizon / intervals;
   guess.penalty = previous.penalty;
+  guess.regularisation = previous.regularisation;
   guess.states.resize(intervals + 1);
   if (!previous.costates.empty()) guess.costates.resize(intervals + 1);
   for (int k = 0; k <= intervals; ++k) {
