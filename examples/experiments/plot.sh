@@ -120,6 +120,44 @@ control_range() {
     }'
 }
 
+# gnuplot commands that draw the control bounds of the runs behind the trajectory CSVs given, as
+# dashed red lines across the control panel: the plant's saturation (faults.saturation), else the
+# controller's limits (control_bounds, actuator_limits); nothing for unbounded runs or without
+# metrics.json. Runs with different bounds each get theirs.
+bound_marks() {
+  local metrics
+  metrics="$(dirname "$1")/metrics.json"
+  [ -f "$metrics" ] || return 0
+  python3 - "$metrics" "$@" <<'PY'
+import json, math, os, sys
+try:
+    runs = json.load(open(sys.argv[1])).get("runs", [])
+except (OSError, ValueError):
+    sys.exit(0)
+by_csv = {r.get("trajectory"): r for r in runs}
+levels = set()
+for path in sys.argv[2:]:
+    r = by_csv.get(os.path.basename(path))
+    if not r:
+        continue
+    sat = (r.get("faults") or {}).get("saturation")
+    if sat:
+        levels.update({-sat, sat})
+        continue
+    c = r.get("controller", {})
+    box = c.get("control_bounds") or {}
+    lim = c.get("actuator_limits") or {}
+    for v in (box.get("min", []) + box.get("max", []) + lim.get("u_min", []) + lim.get("u_max", [])):
+        if isinstance(v, (int, float)) and math.isfinite(v):
+            levels.add(v)
+for i, v in enumerate(sorted(levels)):
+    print(f'set arrow {20 + i} from graph 0, first {v:.17g} to graph 1, first {v:.17g} nohead dt 4 lc rgb "#c00000" front')
+if levels:
+    print("set offsets 0, 0, graph 0.06, graph 0.06")  # the bound off the frame when autoscaled
+    print(f'set label 2 "bound: {", ".join(f"{v:g}" for v in sorted(levels))}" at graph 0.99, graph 0.03 right front textcolor rgb "#c00000" font ",10" noenhanced')
+PY
+}
+
 common_header() {
   cat <<GP
 set terminal pngcairo size 1200,1000 enhanced font "Sans,11" linewidth 1.5
@@ -190,10 +228,11 @@ plot_closed_loop() {
     done
     echo "set ylabel \"$(axis_label "$file" $(columns_like "$file" 'u_[0-9]+'))\""
     control_range "$file"
+    bound_marks "$file"
     [ "$has_costate" -eq 1 ] || echo "set xlabel \"t [s]\""
     echo "plot $plot"
     echo "set autoscale y"
-    echo "unset label 1"
+    echo "unset label 1; unset label 2; unset arrow; set offsets 0, 0, 0, 0"
     if [ "$has_costate" -eq 1 ]; then
       plot="" i=0
       for l in $costates; do
@@ -276,11 +315,14 @@ plot_overview() {
         plot+=", '${files[0]}' using 1:(column(\"x_r_0\")) with steps lc rgb \"black\" dt 3 title \"x_r\""
       fi
       echo "set ylabel \"$label\""
-      [ "$col" = "u_0" ] && control_range "${files[@]}"
+      if [ "$col" = "u_0" ]; then
+        control_range "${files[@]}"
+        bound_marks "${files[@]}"
+      fi
       [ "$group" = "$last" ] && echo "set xlabel \"t [s]\""
       echo "plot $plot"
       echo "set autoscale y"
-      echo "unset label 1"
+      echo "unset label 1; unset label 2; unset arrow; set offsets 0, 0, 0, 0"
     done
     echo "unset multiplot"
   } > "$png.gp"

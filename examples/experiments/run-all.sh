@@ -9,7 +9,8 @@
 # from $BUILD_DIR/experiments/hion-sim (BUILD_DIR default: build), which is built if missing. Without
 # gnuplot the simulations still run and the plots are skipped with a message. The fault scenarios
 # (faults-*.json) give OUTDIR/FAULTS.md (faults_table.py) and are plotted only with PLOT_FAULTS=1;
-# the comparison scenario gives OUTDIR/TABLE1.md (table1.py), also printed.
+# the comparison scenario gives OUTDIR/TABLE1.md (table1.py), also printed, and the bounded
+# comparison OUTDIR/TABLE1-bounded.md.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
@@ -56,6 +57,20 @@ if [ -f "$out/fig11-comparison/metrics.json" ]; then
   else
     rm -f "$out/TABLE1.md.tmp"
     echo "run-all.sh: table1.py failed" >&2
+    status=1
+  fi
+fi
+
+# The bounded Table 1 (issue #16) from the bounded comparison scenario
+# (examples/experiments/TABLE1-bounded.md is this file, committed).
+if [ -f "$out/fig11-comparison-bounded/metrics.json" ]; then
+  if python3 "$here/table1.py" "$out/fig11-comparison-bounded/metrics.json" > "$out/TABLE1-bounded.md.tmp"; then
+    mv "$out/TABLE1-bounded.md.tmp" "$out/TABLE1-bounded.md"
+    cat "$out/TABLE1-bounded.md"
+    echo "run-all.sh: the bounded Table 1 in $out/TABLE1-bounded.md"
+  else
+    rm -f "$out/TABLE1-bounded.md.tmp"
+    echo "run-all.sh: table1.py failed on the bounded comparison" >&2
     status=1
   fi
 fi
