@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "hion/cli/cli.h"
@@ -83,6 +84,12 @@ hion::cli::Tool MakeTool(Options* opt) {
 
 template <class Setup>
 int PrintPlan(const Setup& setup, const hion::model::WeightsFile& w, const Options& opt) {
+  using System = std::decay_t<decltype(setup.model->system())>;
+  if constexpr (System::kStates != 2 || System::kOrder != 2) {
+    std::fprintf(stderr, "hion-plan: error: %s: only second-order systems with two states are "
+                 "printed (%s has %d states)\n", opt.weights.c_str(), System::kName, System::kStates);
+    return 1;
+  } else {
   const auto& model = *setup.model;
   const std::vector<double> params = hion::model::FlatParams(w);
   const double horizon = w.problem.horizon;
@@ -113,7 +120,6 @@ int PrintPlan(const Setup& setup, const hion::model::WeightsFile& w, const Optio
     sum += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * setup.cost(t, p.State(), x_r, p.Control());
   }
   const double j_plan = sum * horizon / (3.0 * n);
-  using System = std::decay_t<decltype(model.system())>;
   hion::ocp::TranscriptionOptions dt;
   dt.intervals = 400;
   const auto optimum =
@@ -126,6 +132,7 @@ int PrintPlan(const Setup& setup, const hion::model::WeightsFile& w, const Optio
     std::printf("# open-loop cost of the plan J_h = %.6g (optimum not found: %s)\n", j_plan,
                 optimum.message.c_str());
   return 0;
+  }
 }
 
 int Main(int argc, char** argv) {

@@ -227,7 +227,7 @@ TEST(JsonIoRejectsConfig, MissingRequiredFields) {
   EXPECT_EQ(ConfigError(Without(ConfigJson(), "/problem")), "problem: required field is missing");
   EXPECT_EQ(ConfigError(Without(ConfigJson(), "/problem/system")),
             "problem.system: required field is missing; a problem must name its system (known: "
-            "double_integrator, van_der_pol, damped_pendulum)");
+            "double_integrator, van_der_pol, damped_pendulum, rate_limited_van_der_pol)");
   EXPECT_EQ(ConfigError(Without(ConfigJson(), "/problem/cost")),
             "problem.cost: required field is missing");
   EXPECT_EQ(ConfigError(Without(ConfigJson(), "/problem/cost/referenced")),
@@ -263,7 +263,7 @@ TEST(JsonIoRejectsConfig, WrongTypes) {
 TEST(JsonIoRejectsConfig, UnknownSystem) {
   EXPECT_EQ(ConfigError(With(ConfigJson(), "/problem/system", "foo")),
             "problem.system: unknown system \"foo\" (known: double_integrator, van_der_pol, "
-            "damped_pendulum)");
+            "damped_pendulum, rate_limited_van_der_pol)");
 }
 
 TEST(JsonIoRejectsConfig, UnknownConstant) {

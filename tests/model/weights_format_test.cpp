@@ -106,7 +106,7 @@ TEST(JsonIoRejectsWeights, ProvenanceRequired) {
 TEST(JsonIoRejectsWeights, InvalidProvenanceConfigNamesItsPath) {
   EXPECT_EQ(WeightsError(With(WeightsJson(), "/provenance/config/problem/system", "foo")),
             "provenance.config.problem.system: unknown system \"foo\" (known: "
-            "double_integrator, van_der_pol, damped_pendulum)");
+            "double_integrator, van_der_pol, damped_pendulum, rate_limited_van_der_pol)");
   EXPECT_EQ(WeightsError(With(WeightsJson(), "/provenance/config/threads", 0)),
             "provenance.config.threads: expected an integer in [1, 1024]; found 0");
 }

@@ -8,6 +8,7 @@ hion_add_test(mlp_test Ceres::ceres)
 hion_add_test(receding_controller_test)
 hion_add_test(rk4_test)
 hion_add_test(systems_test)
+hion_add_test(rate_limited_test)
 hion_add_test(no_heap_test hion::ocp)
 # The benchmarks' FLOP counter (header-only; bench/ itself is not built by default).
 hion_add_test(flop_counter_test)

@@ -12,6 +12,7 @@
 #include "hion/system.h"
 #include "hion/systems/damped_pendulum.h"
 #include "hion/systems/double_integrator.h"
+#include "hion/systems/rate_limited.h"
 #include "hion/systems/van_der_pol.h"
 #include "hion/taylor.h"
 #include "hion/tmano.h"
@@ -40,13 +41,23 @@ T Exercise(const T* params) {
   return sum;
 }
 
+// The rate-limited wrapper's functions (its Taylor-of-degree-1 derivatives) on T.
+template <class T>
+T ExerciseRateLimited() {
+  const hion::RateLimited<hion::VanDerPol> s;
+  const auto x = s.ObservedState(T(0), hion::StateVector<T, 2>{T(1), T(0)}, hion::ControlVector<T, 1>{T(0.5)});
+  const auto f = s.Dynamics(T(0), x, hion::ControlVector<T, 1>{T(1)});
+  const hion::DerivativeVector<T, 1, 3> xbar{x[0], x[1], x[2], f[2]};
+  return f[2] + s.Control(T(0), xbar)[0] + s.Command(T(0), x)[0];
+}
+
 }  // namespace
 
 float ExerciseFloat(const float* params) {
   return Exercise<hion::VanDerPol>(params) + Exercise<hion::DoubleIntegrator>(params) +
-         Exercise<hion::DampedPendulum>(params);
+         Exercise<hion::DampedPendulum>(params) + ExerciseRateLimited<float>();
 }
 double ExerciseDouble(const double* params) {
   return Exercise<hion::VanDerPol>(params) + Exercise<hion::DoubleIntegrator>(params) +
-         Exercise<hion::DampedPendulum>(params);
+         Exercise<hion::DampedPendulum>(params) + ExerciseRateLimited<double>();
 }

@@ -14,6 +14,7 @@
 
 #include "hion/systems/damped_pendulum.h"
 #include "hion/systems/double_integrator.h"
+#include "hion/systems/rate_limited.h"
 #include "hion/systems/van_der_pol.h"
 
 // A project's own systems (hion_add_system() in cmake/HionSystem.cmake, docs/own-plant.md):
@@ -37,7 +38,7 @@ struct SystemList {
 
 /// The systems this build knows: the shipped ones, then the project's own (HION_EXTRA_SYSTEMS).
 using KnownSystems =
-    SystemList<DoubleIntegrator, VanDerPol, DampedPendulum HION_EXTRA_SYSTEMS>;
+    SystemList<DoubleIntegrator, VanDerPol, DampedPendulum, RateLimited<VanDerPol> HION_EXTRA_SYSTEMS>;
 
 namespace internal {
 constexpr bool SameName(const char* a, const char* b) {
