@@ -47,45 +47,34 @@ mv "$summary.tmp" "$summary"
 cat "$summary"
 echo "run-all.sh: simulations took $((simulated - start)) s; outputs in $out"
 
-# Table 1 from the comparison scenario, printed (examples/experiments/TABLE1.md is this file,
-# committed: python3 examples/experiments/table1.py OUTDIR/fig11-comparison/metrics.json).
-if [ -f "$out/fig11-comparison/metrics.json" ]; then
-  if python3 "$here/table1.py" "$out/fig11-comparison/metrics.json" > "$out/TABLE1.md.tmp"; then
-    mv "$out/TABLE1.md.tmp" "$out/TABLE1.md"
-    cat "$out/TABLE1.md"
-    echo "run-all.sh: Table 1 in $out/TABLE1.md"
+# write_table OUT SCRIPT ARG: python3 SCRIPT ARG into OUTDIR/OUT, atomically (nothing on failure).
+write_table() {
+  local name=$1 script=$2 input=$3
+  if python3 "$here/$script" "$input" > "$out/$name.tmp"; then
+    mv "$out/$name.tmp" "$out/$name"
+    echo "run-all.sh: wrote $out/$name"
   else
-    rm -f "$out/TABLE1.md.tmp"
-    echo "run-all.sh: table1.py failed" >&2
+    rm -f "$out/$name.tmp"
+    echo "run-all.sh: $script failed on $input" >&2
     status=1
+    return 1
   fi
-fi
+}
 
-# The bounded Table 1 (issue #16) from the bounded comparison scenario
-# (examples/experiments/TABLE1-bounded.md is this file, committed).
-if [ -f "$out/fig11-comparison-bounded/metrics.json" ]; then
-  if python3 "$here/table1.py" "$out/fig11-comparison-bounded/metrics.json" > "$out/TABLE1-bounded.md.tmp"; then
-    mv "$out/TABLE1-bounded.md.tmp" "$out/TABLE1-bounded.md"
-    cat "$out/TABLE1-bounded.md"
-    echo "run-all.sh: the bounded Table 1 in $out/TABLE1-bounded.md"
-  else
-    rm -f "$out/TABLE1-bounded.md.tmp"
-    echo "run-all.sh: table1.py failed on the bounded comparison" >&2
-    status=1
+# Table 1 from the comparison scenario, printed (examples/experiments/TABLE1.md is this file,
+# committed: python3 examples/experiments/table1.py OUTDIR/fig11-comparison/metrics.json), and
+# the bounded Table 1 of issue #16 from the bounded comparison (TABLE1-bounded.md).
+for table in fig11-comparison:TABLE1.md fig11-comparison-bounded:TABLE1-bounded.md; do
+  scenario=${table%%:*} name=${table#*:}
+  if [ -f "$out/$scenario/metrics.json" ]; then
+    if write_table "$name" table1.py "$out/$scenario/metrics.json"; then cat "$out/$name"; fi
   fi
-fi
+done
 
 # The degradation table of the faults-*.json scenarios (examples/experiments/FAULTS.md is this
 # file, committed: python3 examples/experiments/faults_table.py OUTDIR > examples/experiments/FAULTS.md).
 if ls -d "$out"/faults-*/ >/dev/null 2>&1; then
-  if python3 "$here/faults_table.py" "$out" > "$out/FAULTS.md.tmp"; then
-    mv "$out/FAULTS.md.tmp" "$out/FAULTS.md"
-    echo "run-all.sh: degradation table in $out/FAULTS.md"
-  else
-    rm -f "$out/FAULTS.md.tmp"
-    echo "run-all.sh: faults_table.py failed" >&2
-    status=1
-  fi
+  write_table FAULTS.md faults_table.py "$out" || true
 fi
 
 if command -v gnuplot >/dev/null 2>&1; then

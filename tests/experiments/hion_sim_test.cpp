@@ -356,35 +356,49 @@ TEST(HionSimToolTest, OpenLoopOptimumMatchesTheClosedForm) {
   EXPECT_TRUE(std::isfinite(first[csv.Column("lambda_dt_1")]));
 }
 
+/// The shipped double-integrator weights with control bounds [lo, hi] written into their problem
+/// (as if trained so), saved in a fresh directory `name`; the file's path.
+std::string BoundedDoubleIntegratorWeights(const std::string& name, double lo, double hi) {
+  model::WeightsFile weights;
+  std::string error;
+  EXPECT_TRUE(model::LoadWeightsFile(std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json",
+                                     &weights, &error))
+      << error;
+  weights.problem.control_min = {lo};
+  weights.problem.control_max = {hi};
+  weights.provenance.config.problem = weights.problem;
+  const fs::path dir = FreshDirectory(name);
+  fs::create_directories(dir);
+  const std::string path = (dir / "bounded.json").string();
+  EXPECT_TRUE(model::SaveWeightsFile(path, weights, &error)) << error;
+  return path;
+}
+
+/// Reads, prepares and runs the scenario `j` in this process; the metrics of every run.
+std::vector<Json> RunInProcess(const Json& j) {
+  Scenario scenario;
+  std::string error;
+  EXPECT_TRUE(ParseScenario(j, "test", ".", &scenario, &error)) << error;
+  PreparedScenario prepared;
+  EXPECT_TRUE(PrepareScenario(scenario, {HION_SOURCE_DIR}, &prepared, &error)) << error;
+  std::vector<RunOutput> outputs;
+  EXPECT_TRUE(RunScenario(prepared, &outputs, &error)) << error;
+  std::vector<Json> metrics;
+  for (const RunOutput& o : outputs) metrics.push_back(o.metrics);
+  return metrics;
+}
+
 // A controller trained with control bounds is limited to them by default, as the generated
 // header's RecedingController is: the shipped double-integrator weights with bounds written
 // into their problem (|u| <= 0.3, which their plan exceeds) run with every command inside, and
 // the run says where the limits came from; with actuator_limits in the scenario, those win.
 TEST(ScenarioRunTest, BoundedWeightsLimitTheHionKindsCommandsByDefault) {
-  model::WeightsFile weights;
-  std::string error;
-  ASSERT_TRUE(model::LoadWeightsFile(std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json",
-                                     &weights, &error))
-      << error;
-  weights.problem.control_min = {-0.3};
-  weights.problem.control_max = {0.3};
-  weights.provenance.config.problem = weights.problem;  // as if trained so
-  const fs::path dir = FreshDirectory("bounded-weights");
-  fs::create_directories(dir);
-  const std::string bounded = (dir / "bounded.json").string();
-  ASSERT_TRUE(model::SaveWeightsFile(bounded, weights, &error)) << error;
+  const std::string bounded = BoundedDoubleIntegratorWeights("bounded-weights", -0.3, 0.3);
   auto run = [&](const std::string& path, const Json* limits) {
     Json j = GoodScenario();
     j["controller"]["weights"] = path;
     if (limits) j["controller"]["actuator_limits"] = *limits;
-    Scenario scenario;
-    std::string e;
-    EXPECT_TRUE(ParseScenario(j, "test", ".", &scenario, &e)) << e;
-    PreparedScenario prepared;
-    EXPECT_TRUE(PrepareScenario(scenario, {HION_SOURCE_DIR}, &prepared, &e)) << e;
-    std::vector<RunOutput> outputs;
-    EXPECT_TRUE(RunScenario(prepared, &outputs, &e)) << e;
-    return outputs.at(0).metrics;
+    return RunInProcess(j).at(0);
   };
   const Json free = run(std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json", nullptr);
   ASSERT_GT(free["max_abs_u"].get<double>(), 0.35) << "the case must exceed the bound";
@@ -403,18 +417,7 @@ TEST(ScenarioRunTest, BoundedWeightsLimitTheHionKindsCommandsByDefault) {
 // rest to 1.6 in 2 s, give J* of the saturated closed form (tests/support/saturated_optimum.h:
 // u = 1 then a ramp), above the unbounded optimum.
 TEST(ScenarioRunTest, OpenLoopOracleIsBounded) {
-  model::WeightsFile weights;
-  std::string error;
-  ASSERT_TRUE(model::LoadWeightsFile(std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json",
-                                     &weights, &error))
-      << error;
-  weights.problem.control_min = {-1.0};
-  weights.problem.control_max = {1.0};
-  weights.provenance.config.problem = weights.problem;
-  const fs::path dir = FreshDirectory("bounded-open-loop");
-  fs::create_directories(dir);
-  const std::string bounded = (dir / "bounded.json").string();
-  ASSERT_TRUE(model::SaveWeightsFile(bounded, weights, &error)) << error;
+  const std::string bounded = BoundedDoubleIntegratorWeights("bounded-open-loop", -1.0, 1.0);
   const Json j = Json::parse(R"({
     "format": "hion-scenario", "version": 1, "mode": "open-loop",
     "plant": {"system": "double_integrator"}, "initial_state": [0.0, 0.0],
@@ -428,14 +431,10 @@ TEST(ScenarioRunTest, OpenLoopOracleIsBounded) {
   scenario_json["controller"]["weights"] = bounded;
   scenario_json["runs"][1]["controller"]["weights"] =
       std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json";
-  Scenario scenario;
-  ASSERT_TRUE(ParseScenario(scenario_json, "test", ".", &scenario, &error)) << error;
-  PreparedScenario prepared;
-  ASSERT_TRUE(PrepareScenario(scenario, {HION_SOURCE_DIR}, &prepared, &error)) << error;
-  std::vector<RunOutput> outputs;
-  ASSERT_TRUE(RunScenario(prepared, &outputs, &error)) << error;
-  const Json& m = outputs.at(0).metrics;
-  const Json& free = outputs.at(1).metrics;
+  const std::vector<Json> runs = RunInProcess(scenario_json);
+  ASSERT_EQ(runs.size(), 2u);
+  const Json& m = runs[0];
+  const Json& free = runs[1];
   ASSERT_TRUE(m["oracle"]["converged"].get<bool>()) << m["oracle"]["message"];
   const testing::SaturatedOptimum exact(0.0, 0.0, 1.6, 2.0, 1.0);
   ASSERT_GT(exact.SwitchTime(exact.c), 0.0) << "the case must saturate";
@@ -453,29 +452,11 @@ TEST(ScenarioRunTest, OpenLoopOracleIsBounded) {
 // explicit "control_bounds" replaces the weights' bounds.
 TEST(ScenarioRunTest, BaselinesTakeTheControlBoundsOfCostFromWeights) {
   constexpr double kBound = 0.8;
-  model::WeightsFile weights;
-  std::string error;
-  ASSERT_TRUE(model::LoadWeightsFile(std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json",
-                                     &weights, &error))
-      << error;
-  weights.problem.control_min = {-kBound};
-  weights.problem.control_max = {kBound};
-  weights.provenance.config.problem = weights.problem;
-  const fs::path dir = FreshDirectory("bounded-baselines");
-  fs::create_directories(dir);
-  const std::string bounded = (dir / "bounded.json").string();
-  ASSERT_TRUE(model::SaveWeightsFile(bounded, weights, &error)) << error;
+  const std::string bounded = BoundedDoubleIntegratorWeights("bounded-baselines", -kBound, kBound);
   auto run = [&](Json controller) {
     Json j = GoodScenario();
     j["controller"] = controller;
-    Scenario scenario;
-    std::string e;
-    EXPECT_TRUE(ParseScenario(j, "test", ".", &scenario, &e)) << e;
-    PreparedScenario prepared;
-    EXPECT_TRUE(PrepareScenario(scenario, {HION_SOURCE_DIR}, &prepared, &e)) << e;
-    std::vector<RunOutput> outputs;
-    EXPECT_TRUE(RunScenario(prepared, &outputs, &e)) << e;
-    return outputs.at(0).metrics;
+    return RunInProcess(j).at(0);
   };
   const std::string unbounded = std::string(HION_SOURCE_DIR) + "/weights/double-integrator.json";
   for (const char* kind : {"ideal-nmpc", "slmpc"}) {
