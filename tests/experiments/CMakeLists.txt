@@ -59,3 +59,10 @@ if(TARGET hion-sim)
                    ${PROJECT_SOURCE_DIR} ${HION_TEST_DATA_DIR}/scenarios/comparison-short.json)
   set_tests_properties(experiments_plot PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# examples/experiments/table1.py (Table 1 and the bounded Table 1) on made-up metrics.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME experiments_table1
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/table1_test.py ${PROJECT_SOURCE_DIR})
+endif()
