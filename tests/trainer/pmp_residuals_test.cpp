@@ -190,11 +190,11 @@ Prediction<double, 1, 2, 1, K> SaturatedPredictionAt(const testing::SaturatedOpt
 
 Residuals EvaluateBounded(const Prediction<double, 1, 2, 1, 3>& at_t,
                           const Prediction<double, 1, 2, 1, 2>& at_final, double t, double r,
-                          const ControlBox<1>& box) {
+                          const ControlBox<1>& box, double control_weight = 0.5) {
   const PmpScales unit{1.0, 1.0, 1.0, 1.0};
-  SecondOrderCost cost;  // L = u^2 / 2
+  SecondOrderCost cost;  // L = w u^2 (u^2 / 2 by default)
   cost.referenced = {0};
-  cost.control_weight = {0.5};
+  cost.control_weight = {control_weight};
   Residuals residuals;
   PmpResiduals<DoubleIntegratorModel, SecondOrderCost, double, 3, 2>(
       DoubleIntegratorModel{}, cost, unit, t, at_t, at_final, {r}, residuals.data(), box);
@@ -254,6 +254,26 @@ TEST_F(PmpResidualsAtABoundedOptimumTest, SeeAControlOffTheOptimum) {
   p = SaturatedPredictionAt<3>(optimum_, t);
   p.control[0].c[0] += d;
   EXPECT_NEAR(EvaluateBounded(p, at_final, t, optimum_.r, box_)[kStationarity], d, 1e-12);
+}
+
+// With a control weight w the residual's step is 1/∂²H/∂u² = 1/(2w): it is u minus the box's
+// minimiser of H in u, Π(−λ_1/(2w)) for the double integrator (∂H/∂u = 2wu + λ_1), evaluated
+// here from the prediction's co-state; for w = 1/2 (step 1) that is the plain natural residual.
+TEST_F(PmpResidualsAtABoundedOptimumTest, StepIsTheInverseCurvatureOfTheControlCost) {
+  const auto at_final = SaturatedPredictionAt<2>(optimum_, optimum_.horizon);
+  for (double w : {0.5, 0.05, 0.01}) {
+    for (double t : {0.1, 1.0, 1.9}) {
+      auto p = SaturatedPredictionAt<3>(optimum_, t);
+      for (double u : {-0.7, 0.2, 0.95}) {
+        p.control[0].c[0] = u;
+        const double lambda_1 = p.costate[1].c[0];
+        const double minimiser = std::clamp(-lambda_1 / (2 * w), -1.0, 1.0);
+        EXPECT_NEAR(EvaluateBounded(p, at_final, t, optimum_.r, box_, w)[kStationarity],
+                    u - minimiser, 1e-12)
+            << "w = " << w << ", t = " << t << ", u = " << u;
+      }
+    }
+  }
 }
 
 }  // namespace

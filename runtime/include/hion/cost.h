@@ -3,6 +3,8 @@
 #define HION_COST_H_
 
 #include <array>
+#include <type_traits>
+#include <utility>
 
 #include "hion/scalar.h"
 #include "hion/system.h"
@@ -88,6 +90,27 @@ inline SecondOrderCost TrackingAndSpeedCost() {
   c.state_weight = {0.0, 0.1};
   c.error_weight = {1.0};
   return c;
+}
+
+namespace internal {
+/// Whether a cost has per-control weights (QuadraticCost::control_weight).
+template <class Cost, class = void>
+struct HasControlWeight : std::false_type {};
+template <class Cost>
+struct HasControlWeight<Cost, std::void_t<decltype(std::declval<Cost&>().control_weight[0])>>
+    : std::true_type {};
+}  // namespace internal
+
+/// The weight of u_c² in `cost` where it has per-control weights (QuadraticCost), else 0.
+template <class Cost>
+double ControlWeightOf(const Cost& cost, int c) {
+  if constexpr (internal::HasControlWeight<Cost>::value) {
+    return cost.control_weight[c];
+  } else {
+    (void)cost;
+    (void)c;
+    return 0.0;
+  }
 }
 
 }  // namespace hion

@@ -299,12 +299,7 @@ class DirectTranscription {
 
 namespace internal {
 
-/// Whether a cost has per-control weights to raise (QuadraticCost::control_weight).
-template <class Cost, class = void>
-struct HasControlWeight : std::false_type {};
-template <class Cost>
-struct HasControlWeight<Cost, std::void_t<decltype(std::declval<Cost&>().control_weight[0])>>
-    : std::true_type {};
+using hion::internal::HasControlWeight;  // hion/cost.h
 
 template <std::size_t N>
 double MaxAbsDifference(const std::array<double, N>& a, const std::array<double, N>& b) {

@@ -6,8 +6,9 @@
 //
 //   costate            lambda_h'(t̂) + dH/dx(t̂, x_h, u_h, lambda_h)       n values
 //   stationarity       dH/du(t̂, x_h, u_h, lambda_h)                      m values
-//                      (for a bounded control the natural residual u_h − Π(u_h − dH/du),
-//                      zero exactly where u_h minimises H over [u_min, u_max])
+//                      (for a bounded control the natural residual u_h − Π(u_h − s dH/du),
+//                      zero exactly where u_h minimises H over [u_min, u_max]; s = 1/(2 w_c)
+//                      for a control weight w_c, else 1)
 //   terminal_state     x_h[referenced[j]](t_f) - x_r[j]                   R values
 //   terminal_costate   lambda_h[i](t_f) for the states i not referenced    n - R values
 //
@@ -25,6 +26,7 @@
 #include <cmath>
 
 #include "hion/control_box.h"
+#include "hion/cost.h"
 #include "hion/ocp/hamiltonian.h"
 #include "hion/tmano.h"
 #include "hion/model/spec.h"
@@ -86,10 +88,20 @@ void PmpResiduals(const Model& model, const Cost& cost, const PmpScales& scales,
   for (int i = 0; i < L::kCostate; ++i)
     *r++ = Constant<T>(scales.costate) * (at_t.costate[i].c[1] + dh.dx[i]);
   for (int c = 0; c < L::kStationarity; ++c) {
-    // Minimum of H over the box: u = Π(u − ∂H/∂u). Inside the box this is ∂H/∂u = 0; at a
-    // bound, ∂H/∂u may be anything that points out of the box. Its derivative is that of ∂H/∂u
-    // inside and that of u outside (Π's kinks are a set of measure zero).
-    const T stationarity = box.Bounded(c) ? u[c] - box.Project(c, u[c] - dh.du[c]) : dh.du[c];
+    // Minimum of H over the box: u = Π(u − s ∂H/∂u) for any step s > 0. Inside the box this is
+    // ∂H/∂u = 0; at a bound, ∂H/∂u may be anything that points out of the box. Its derivative
+    // is that of s ∂H/∂u inside and that of u outside (Π's kinks are a set of measure zero).
+    // s = 1/∂²H/∂u² = 1/(2 w_c) where the cost weighs u_c (exact for control-affine dynamics):
+    // then u − s ∂H/∂u is H's unconstrained minimiser and the residual u − Π(that) measures
+    // how far u is from the box's minimiser in u's own units; with s = 1 instead, a small
+    // ∂H/∂u (a small w_c) leaves u anywhere in a large neighbourhood nearly free of residual
+    // (measured on the comparison problem with |u| <= 20, w = 0.01: terminal error 4e-2 with
+    // s = 1, 6e-3 with s = 50). s = 1 without a control weight.
+    const double weight = ControlWeightOf(cost, c);
+    const double step = weight > 0.0 ? 0.5 / weight : 1.0;
+    const T stationarity = box.Bounded(c)
+                               ? u[c] - box.Project(c, u[c] - Constant<T>(step) * dh.du[c])
+                               : dh.du[c];
     *r++ = Constant<T>(scales.stationarity) * stationarity;
   }
 
