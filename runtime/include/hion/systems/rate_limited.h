@@ -87,7 +87,7 @@ struct RateLimited {
       xi[j].c[0] = x[j];
       xi[j].c[1] = x[j + p];
     }
-    const ControlVector<T, kControls> u = inner.Control(t, x);
+    const ControlVector<T, kControls> u = Command(t, x);
     ControlVector<D, kControls> ui;
     for (int c = 0; c < kControls; ++c) {
       ui[c].c[0] = u[c];

@@ -95,8 +95,9 @@ void PmpResiduals(const Model& model, const Cost& cost, const PmpScales& scales,
     // then u − s ∂H/∂u is H's unconstrained minimiser and the residual u − Π(that) measures
     // how far u is from the box's minimiser in u's own units; with s = 1 instead, a small
     // ∂H/∂u (a small w_c) leaves u anywhere in a large neighbourhood nearly free of residual
-    // (measured on the comparison problem with |u| <= 20, w = 0.01: terminal error 4e-2 with
-    // s = 1, 6e-3 with s = 50). s = 1 without a control weight.
+    // (measured on weights/experiments/vdp-compare-u20-w0.01.config.json, w = 0.01: the
+    // trainer's held-out terminal error 4e-2 in stage 3 with s = 1, before this step existed;
+    // 6e-3 with s = 50). s = 1 without a control weight.
     const double weight = ControlWeightOf(cost, c);
     const double step = weight > 0.0 ? 0.5 / weight : 1.0;
     const T stationarity = box.Bounded(c)
