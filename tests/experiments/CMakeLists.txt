@@ -60,9 +60,12 @@ if(TARGET hion-sim)
   set_tests_properties(experiments_plot PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
-# examples/experiments/table1.py (Table 1 and the bounded Table 1) on made-up metrics.
+# examples/experiments/table1.py (Table 1 and the bounded Table 1) and settling.py (the
+# every-tick settling table) on made-up metrics.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME experiments_table1
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/table1_test.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME experiments_settling
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/settling_test.py ${PROJECT_SOURCE_DIR})
 endif()

@@ -1,0 +1,69 @@
+#!/usr/bin/env python3
+"""examples/experiments/settling.py on made-up metrics: each Hion run against the ideal NMPC at
+its own period, the every-tick run against the shortest period the NMPC ran at, the unbounded
+tracker beside, and the bars met or missed as the numbers say.
+
+    settling_test.py REPO
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+repo = sys.argv[1]
+script = os.path.join(repo, "examples", "experiments", "settling.py")
+
+
+def run(label, kind, period, j, final_error=1e-3):
+    controller = {"kind": kind, "horizon": 5.0}
+    if kind == "hion":
+        controller.update(weights="w.json", actuator_limits={"u_min": [-20.0], "u_max": [20.0]})
+    return {"label": label, "J": j, "tracking": j / 2, "max_abs_u": 13.0, "final_error": final_error,
+            "sampling_period": period, "controller": controller,
+            "cost": {"referenced": [0], "error_weight": [1.0], "state_weight": [0.0, 0.0],
+                     "control_weight": [0.01]},
+            "initial_state": [0.0, 0.0], "duration": 30.0,
+            "references": [[0.0, 1.0], [10.0, -0.5]]}
+
+
+def table(*metrics):
+    names = []
+    try:
+        for m in metrics:
+            with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+                json.dump(m, f)
+                names.append(f.name)
+        return subprocess.run([sys.executable, script, *names], check=True, capture_output=True,
+                              text=True).stdout
+    finally:
+        for n in names:
+            os.unlink(n)
+
+
+failures = []
+
+
+def expect(condition, what):
+    if not condition:
+        failures.append(what)
+
+
+bounded = {"scenario": "made-up", "runs": [
+    run("every-tick", "hion", "every tick", 2.02, final_error=5e-4),
+    run("0.5", "hion", 0.5, 2.1, final_error=2e-3),
+    run("ideal-nmpc-0.1", "ideal-nmpc", 0.1, 2.0),
+    run("ideal-nmpc-0.5", "ideal-nmpc", 0.5, 2.0)]}
+unbounded = {"runs": [run("every-tick", "hion", "every tick", 7.6, final_error=0.4)]}
+out = table(bounded, unbounded)
+expect("L = (x₀ − x_r)² + u²/100, |u| ≤ 20, horizon 5 s" in out, "the problem from the metrics")
+expect("| 1 tick | 2.02000 | 2.00000 (at 0.1 s) | 1.0100 | 0.0005 |" in out, "every tick vs 0.1 s")
+expect("| 7.6000 / 0.4 / 13 |" in out, "the unbounded tracker beside")
+expect("| 0.5 s | 2.10000 | 2.00000 | 1.0500 |" in out, "0.5 s vs its own period")
+expect("- met: Δ = 1 tick: J / J_NMPC = 1.0100 ≤ 1.02" in out, "J bar met")
+expect("- met: every tick: final error 0.0005 ≤ 1e-3" in out, "final error bar met")
+expect("- MISSED: Δ = 0.5 s: J / J_NMPC = 1.0500 ≤ 1.02" in out, "J bar missed")
+
+if failures:
+    sys.exit("settling_test: failed: " + ", ".join(failures) + "\n" + out)
+print("settling_test: ok")
