@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 evaluate=${HION_EVALUATE:-../build/trainer/hion-evaluate}
 mkdir -p results
-all="double-integrator vdp-velocity vdp-compare vdp-tracker vdp-velocity-k0.1 vdp-velocity-k0.5 vdp-velocity-k2"
+all="double-integrator vdp-velocity vdp-compare vdp-compare-u20 vdp-tracker vdp-velocity-k0.1 vdp-velocity-k0.5 vdp-velocity-k2"
 for name in ${*:-$all}; do
   "$evaluate" "$name.json" --samples 200 --json "results/$name.json" | tee "results/$name.txt"
 done
@@ -42,8 +42,10 @@ for n in names:
     r = d["residual_rms"]
     verdict = ", ".join(f"{b['name']} {'ok' if b['met'] else 'MISSED'}" for b in d["bars"]) or "no bars"
     cost_bar = bars.get("cost_ratio_median", "—")
+    beyond = d.get("fraction_beyond_bound")
+    beyond = "—" if beyond is None else f"{100 * beyond:.2g} %"
     rows.append(f"| {n} | {q(d,'terminal_error')} | {q(d,'plant_terminal_error')} | {q(d,'cost_ratio','{:.4f}')} | "
-                f"{q(d,'limit_ratio','{:.4f}')} | {q(d,'oracle_limit_ratio','{:.4f}')} | {cost_bar} | "
+                f"{q(d,'limit_ratio','{:.4f}')} | {q(d,'oracle_limit_ratio','{:.4f}')} | {cost_bar} | {beyond} | "
                 f"{r['terminal_state']:.2g} / {r['costate']:.2g} / {r['terminal_costate']:.2g} / {r['stationarity']:.2g} | "
                 f"{training(n, w)} | {verdict} |")
 with open("RESULTS.md", "w") as f:
@@ -61,19 +63,30 @@ median / 95th percentile.
 - J_h / J_lim: over the closed-form infimum (calculus of variations, docs/method.md §3) where one exists;
   the cost bar (the config's `cost_ratio_median`) applies to this ratio where it exists (it is the
   stricter one: J* of a finite grid lies above J_lim, see the J* / J_lim column), else to J_h / J*
+- u_h beyond 1.01 × bound: of a bounded controller's held-out plan points, the share where the
+  plan's own u_h leaves its box by more than 1 % of the bound (bar: ≤ 1 %); — where unbounded
 - PMP residual RMS on 2000 held-out points: terminal state / co-state equation / terminal co-state /
   stationarity
 - training: wall time in seconds of `weights/train-all.sh` on this 2-core machine
   (training-times.txt); a fine-tuned controller's own time, plus its parent's
 - verdict: hion-evaluate's, against the bars of the controller's config
 
-| controller | terminal error | plant terminal error | J_h / J* | J_h / J_lim | J* / J_lim | cost bar (median) | PMP residual RMS | training (s) | verdict |
-|---|---|---|---|---|---|---|---|---|---|
+| controller | terminal error | plant terminal error | J_h / J* | J_h / J_lim | J* / J_lim | cost bar (median) | u_h beyond 1.01 × bound | PMP residual RMS | training (s) | verdict |
+|---|---|---|---|---|---|---|---|---|---|---|
 """)
     f.write("\n".join(rows) + "\n")
     f.write("""
 vdp-compare is the controller of the comparison (Table 1), trained from scratch by the trainer's
 own Levenberg–Marquardt (`lm_blas`, docs/training.md).
+
+vdp-compare-u20 is the bounded controller of issue #16: the comparison's L plus a control term
+u²/100, with |u| ≤ 20 in training (`control_bounds`), on the states |q| ≤ 3 (every reference
+of the distribution is reachable there under the bound; on vdp-compare's |q| ≤ 5 about 1 % are
+not). Its J* is the bounded direct-transcription optimum, no closed-form limit exists, and the
+bound's own bar is the plan's |u_h| above 1.01 × 20 at no more than 1 % of held-out plan points
+(hion-evaluate's `u_h beyond 1.01 x bound`; in results/vdp-compare-u20.txt). Without the control
+term the bounded optimum is bang–singular (a jump to the bound, a switch, a singular arc),
+which no training run learned (docs/development.md).
 
 vdp-velocity-k* are vdp-velocity fine-tuned (`--init`) to L = κ q'² with κ = 0.1, 0.5, 2 for the
 paper's Fig. 10; only the terminal bars apply to them.

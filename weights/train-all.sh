@@ -16,6 +16,7 @@ run() {  # name [--init parent.json]
 run double-integrator
 run vdp-velocity
 run vdp-compare                                 # the controller of the comparison (Table 1)
+run vdp-compare-u20                             # the same with |u| <= 20 and u^2/100 (bounded Table 1)
 run vdp-tracker --init vdp-velocity.json
 # Fig. 10 (paper §4.5): vdp-velocity fine-tuned to other transient weights κ in L = κ q'².
 for kappa in 0.1 0.5 2; do run vdp-velocity-k$kappa --init vdp-velocity.json; done

@@ -24,8 +24,8 @@ FAMILIES = [
     ("faults-nan", "Burst of NaN readings from 5.2 s"),
     ("faults-combined", "All faults at once"),
 ]
-CONTROLLERS = ["hion", "slmpc", "pinc"]
-NAMES = {"hion": "Hion", "slmpc": "SLMPC", "pinc": "PINC"}
+CONTROLLERS = ["hion", "hionu20", "slmpc", "pinc"]
+NAMES = {"hion": "Hion", "hionu20": "Hion bounded (vdp-compare-u20)", "slmpc": "SLMPC", "pinc": "PINC"}
 
 
 def number(v, digits=4):
@@ -107,7 +107,11 @@ def main():
         "command and re-plans from there, so while the actuator saturates Hion re-plans every tick from its "
         "own prediction, and plays the plan once it fits the limits. With both remedies (rows "
         "`*-remedied` of the combined table) Hion stays within ×2 of its fault-free J at the fault "
-        "levels of the combined scenario.",
+        "levels of the combined scenario. The saturation table also has the bounded controller "
+        "(rows Hion bounded, `weights/vdp-compare-u20.json`: trained with |u| ≤ 20 and a control term "
+        "u²/100 in L, judged here on this scenario's L like the others): its plans have no opening "
+        "jump to lose, so limits below its own commands cost it what the lost authority costs, "
+        "told or not.",
         "",
     ]
     for name, title in FAMILIES:

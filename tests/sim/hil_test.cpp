@@ -15,6 +15,7 @@
 
 #include "comparison_scenario.h"
 #include "vdp_compare_controller.hpp"  // generated (float) from weights/vdp-compare.json
+#include "vdp_compare_u20_controller.hpp"  // generated (float) from weights/vdp-compare-u20.json
 
 namespace hion {
 namespace {
@@ -162,6 +163,98 @@ TEST(GeneratedControllerHilTest, MatchesTheTemplateModelInClosedLoop) {
   std::printf("generated float vs template double: max |Δx| = %.2e, J %.6f vs %.6f\n", worst,
               b.cost, a.cost);
 }
+
+// Issue #16: the bounded comparison controller (weights/vdp-compare-u20.json: the comparison's L
+// plus u²/100, |u| ≤ 20), the actuator limited to the bound its weights carry, on the comparison
+// scenario from one tick to t_f. Beside it, today's remedy on the same cost: the unbounded
+// vdp-compare told the same limits, clamping and re-planning from its model.
+struct BoundedRun {
+  sim::LoopResult<2, 1, 1> bounded, remedy;
+};
+
+BoundedRun RunBounded(int sample_ticks) {
+  ShippedController<VanDerPol> bounded("vdp-compare-u20");
+  const ControlBox<1>& box = bounded.m.setup.box;
+  EXPECT_TRUE(box.Bounded(0));
+  auto limited = ShippedController<VanDerPol>::TickHold();
+  limited.u_min = box.min;
+  limited.u_max = box.max;
+  RecedingController<ShippedController<VanDerPol>::Planner> controller(bounded.planner, limited);
+  ShippedController<VanDerPol> unbounded("vdp-compare");
+  RecedingController<ShippedController<VanDerPol>::Planner, VanDerPol> remedy(
+      unbounded.planner, VanDerPol{}, limited);
+  const auto options = testing::ComparisonLoop(20.0, sample_ticks);
+  const auto& cost = bounded.m.setup.cost;
+  return {sim::SimulateLoop(VanDerPol{}, cost, controller, testing::kComparisonStart, options),
+          sim::SimulateLoop(VanDerPol{}, cost, remedy, testing::kComparisonStart, options)};
+}
+
+class BoundedComparisonTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(BoundedComparisonTest, TracksWithinTheBoundAheadOfTheClampedController) {
+  const BoundedRun r = RunBounded(GetParam());
+  ASSERT_TRUE(r.bounded.finite && r.remedy.finite);
+  EXPECT_LE(r.bounded.max_abs_u, 20.0);
+  // Settled over the last second before each step, at every sampling period: a bounded plan's
+  // opening move lasts long enough for re-planning every tick to converge. Not to zero: holding
+  // q = x_r takes u = x_r, which u²/100 charges for, so each plan keeps a small offset until
+  // its end and each re-plan postpones that end (the bounded ideal NMPC's own final error at
+  // Δ = 0.5 s is 0.010; this controller's, measured: 0.014 at 0.5 s, 0.023 every tick).
+  for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3})
+    EXPECT_LE(MaxErrorBetween(r.bounded, next - 1.0, next), 0.03) << "before t = " << next;
+  // The clamped unbounded controller tracks as fast as the bound lets it and pays for it in
+  // u²/100: the bounded optimum is cheaper on the problem both run.
+  EXPECT_LT(r.bounded.cost, r.remedy.cost);
+  double max_jump = 0.0;
+  for (double j : r.bounded.observation_jumps) max_jump = std::max(max_jump, j);
+  RecordProperty("J", std::to_string(r.bounded.cost));
+  RecordProperty("max_observation_jump", std::to_string(max_jump));
+  std::printf("Δ = %d ticks: bounded J = %.5f (clamped vdp-compare %.5f), max|u| = %.3g, "
+              "max command jump at observations %.3g; error before steps:",
+              GetParam(), r.bounded.cost, r.remedy.cost, r.bounded.max_abs_u, max_jump);
+  for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3}) std::printf(" %.2e", ErrorJustBefore(r.bounded, next));
+  std::printf("\n");
+}
+
+// Part 2 of issue #16 where it holds: observed every tick, a new plan continues the last one,
+// so the command moves by less than 1 % of the bound at every observation.
+TEST(BoundedComparisonRealTimeTest, CommandsAreSmoothAcrossObservations) {
+  const BoundedRun r = RunBounded(1);
+  ASSERT_GT(r.bounded.observation_jumps.size(), 19000u);
+  for (double j : r.bounded.observation_jumps) ASSERT_LE(j, 0.01 * 20.0);
+}
+
+// The generated float header of the bounded controller, its bound taken from the header's own
+// kControlMin/kControlMax, in the same closed loop as the template double model.
+TEST(GeneratedControllerHilTest, BoundedHeaderMatchesTheTemplateModelInClosedLoop) {
+  const ControllerOptions<float, 2, 1> float_options(1e-3f);
+  RecedingController<vdp_compare_u20::Model> generated(vdp_compare_u20::Model{}, float_options);
+  ASSERT_EQ(vdp_compare_u20::Model{}.ControlMax()[0], 20.0f);
+  ShippedController<VanDerPol> shipped("vdp-compare-u20");
+  auto limited = ShippedController<VanDerPol>::TickHold();
+  limited.u_min = shipped.m.setup.box.min;
+  limited.u_max = shipped.m.setup.box.max;
+  RecedingController<ShippedController<VanDerPol>::Planner> controller(shipped.planner, limited);
+  const auto options = testing::ComparisonLoop(20.0, 500);
+  const auto& cost = shipped.m.setup.cost;
+  const auto a = sim::SimulateLoop(VanDerPol{}, cost, controller, testing::kComparisonStart, options);
+  const auto b = sim::SimulateLoop(VanDerPol{}, cost, generated, testing::kComparisonStart, options);
+  ASSERT_TRUE(a.finite && b.finite);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.trace.size(); ++i)
+    for (int j = 0; j < 2; ++j) worst = std::max(worst, std::abs(a.trace[i].x[j] - b.trace[i].x[j]));
+  EXPECT_LE(b.max_abs_u, 20.0);
+  // As for the unbounded header: float rounding enters through the command.
+  EXPECT_LT(worst, 1e-6 * a.max_abs_u);
+  EXPECT_NEAR(b.cost, a.cost, 1e-4 * a.cost);
+  std::printf("bounded header, generated float vs template double: max |Δx| = %.2e, J %.6f vs %.6f\n",
+              worst, b.cost, a.cost);
+}
+
+INSTANTIATE_TEST_SUITE_P(SamplingPeriods, BoundedComparisonTest,
+                         ::testing::Values(1 /* every tick */, 500 /* 0.5 s */, 2500 /* t_f */),
+                         [](const auto& info) { return "ticks" + std::to_string(info.param); });
 
 INSTANTIATE_TEST_SUITE_P(SamplingPeriods, ComparisonScenarioTest,
                          ::testing::Values(500 /* 0.5 s */, 2500 /* t_f */),

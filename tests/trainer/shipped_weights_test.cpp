@@ -50,7 +50,7 @@ TEST_P(ShippedWeightsTest, MeetsItsBars) {
 
 INSTANTIATE_TEST_SUITE_P(
     Weights, ShippedWeightsTest,
-    ::testing::Values("double-integrator", "vdp-velocity", "vdp-compare", "vdp-tracker",
+    ::testing::Values("double-integrator", "vdp-velocity", "vdp-compare", "vdp-compare-u20", "vdp-tracker",
                       "vdp-velocity-k0.1", "vdp-velocity-k0.5", "vdp-velocity-k2"),
     [](const auto& info) {
       std::string n = info.param;
