@@ -80,9 +80,9 @@ vdp-compare is the controller of the comparison (Table 1), trained from scratch 
 own Levenberg–Marquardt (`lm_blas`, docs/training.md).
 
 vdp-compare-u20 is the bounded controller of issue #16: the comparison's L plus a control term
-u²/100, with |u| ≤ 20 in training (`control_bounds`), on the states |q| ≤ 3 (every reference
-of the distribution is reachable there under the bound; on vdp-compare's |q| ≤ 5 about 1 % are
-not). Its J* is the bounded direct-transcription optimum, no closed-form limit exists, and the
+u²/100, with |u| ≤ 20 in training (`control_bounds`), on the states |q| ≤ 3 (0.2 % of the
+distribution's references are out of reach there under the bound, 1.9 % on vdp-compare's |q| ≤ 5:
+`weights/experiments/reachability.py 20 3 1 2000`). Its J* is the bounded direct-transcription optimum, no closed-form limit exists, and the
 bound's own bar is the plan's |u_h| above 1.01 × 20 at no more than 1 % of held-out plan points
 (hion-evaluate's `u_h beyond 1.01 x bound`; in results/vdp-compare-u20.txt). Without the control
 term the bounded optimum is bang–singular (a jump to the bound, a switch, a singular arc),

@@ -5,11 +5,10 @@ tracker beside, and the bars met or missed as the numbers say.
 
     settling_test.py REPO
 """
-import json
 import os
-import subprocess
 import sys
-import tempfile
+
+from script_check import Checks, run_script
 
 repo = sys.argv[1]
 script = os.path.join(repo, "examples", "experiments", "settling.py")
@@ -28,25 +27,11 @@ def run(label, kind, period, j, final_error=1e-3):
 
 
 def table(*metrics):
-    names = []
-    try:
-        for m in metrics:
-            with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-                json.dump(m, f)
-                names.append(f.name)
-        return subprocess.run([sys.executable, script, *names], check=True, capture_output=True,
-                              text=True).stdout
-    finally:
-        for n in names:
-            os.unlink(n)
+    return run_script(script, *metrics)
 
 
-failures = []
-
-
-def expect(condition, what):
-    if not condition:
-        failures.append(what)
+checks = Checks()
+expect = checks.expect
 
 
 bounded = {"scenario": "made-up", "runs": [
@@ -64,6 +49,4 @@ expect("- met: Δ = 1 tick: J / J_NMPC = 1.0100 ≤ 1.02" in out, "J bar met")
 expect("- met: every tick: final error 0.0005 ≤ 1e-3" in out, "final error bar met")
 expect("- MISSED: Δ = 0.5 s: J / J_NMPC = 1.0500 ≤ 1.02" in out, "J bar missed")
 
-if failures:
-    sys.exit("settling_test: failed: " + ", ".join(failures) + "\n" + out)
-print("settling_test: ok")
+checks.finish("settling_test", out)

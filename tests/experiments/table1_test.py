@@ -6,12 +6,11 @@ as the numbers say.
 
     table1_test.py REPO
 """
-import json
 import math
 import os
-import subprocess
 import sys
-import tempfile
+
+from script_check import Checks, run_script
 
 repo = sys.argv[1]
 script = os.path.join(repo, "examples", "experiments", "table1.py")
@@ -34,21 +33,11 @@ def run(label, kind, period, j, saturation=None, jump=None):
 
 
 def table(runs):
-    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-        json.dump({"runs": runs}, f)
-    try:
-        return subprocess.run([sys.executable, script, f.name], check=True, capture_output=True,
-                              text=True).stdout
-    finally:
-        os.unlink(f.name)
+    return run_script(script, {"runs": runs})
 
 
-failures = []
-
-
-def expect(condition, what):
-    if not condition:
-        failures.append(what)
+checks = Checks()
+expect = checks.expect
 
 
 # Unbounded: J_limit = Σ e² √(w_e w_v) coth(√(w_e/w_v) T) over the steps 1 and 0.5.
@@ -77,6 +66,4 @@ expect("- MISSED: hion-2.5: max command jump at observations 0.5 ≤ 1 % of the 
 out = table([r for r in runs if not r["label"].startswith("hion")])
 expect("No bounded Hion run in this scenario yet" in out, "no Hion row")
 
-if failures:
-    sys.exit("table1_test: failed: " + ", ".join(failures) + "\n" + out)
-print("table1_test: ok")
+checks.finish("table1_test", out)

@@ -47,11 +47,13 @@ LoadedModel<System> Load(const std::string& name) {
   return m;
 }
 
-/// A shipped controller as firmware runs it: template double model, command held for a tick.
+/// A shipped controller as firmware runs it: template double model, command held for a tick,
+/// limited to the control bounds of its weights (none for an unbounded controller).
 template <class System>
 struct ShippedController {
   using Model = typename LoadedModel<System>::Setup::Model;
   using Planner = TManoPlanner<Model, double>;
+  using Options = ControllerOptions<double, System::kStates, System::kControls>;
   LoadedModel<System> m;
   Planner planner;
   RecedingController<Planner> controller;
@@ -59,8 +61,12 @@ struct ShippedController {
       : m(Load<System>(name)),
         planner(&*m.setup.model, m.params.data(), m.horizon),
         controller(planner, TickHold()) {}
-  static ControllerOptions<double, System::kStates, System::kControls> TickHold() {
-    return ControllerOptions<double, System::kStates, System::kControls>(1e-3);
+  /// A tick's hold, the actuator limited to the weights' control box (±∞ where unbounded).
+  Options TickHold() const {
+    Options options(1e-3);
+    options.u_min = m.setup.box.min;
+    options.u_max = m.setup.box.max;
+    return options;
   }
 };
 
@@ -174,18 +180,13 @@ struct BoundedRun {
 
 BoundedRun RunBounded(int sample_ticks) {
   ShippedController<VanDerPol> bounded("vdp-compare-u20");
-  const ControlBox<1>& box = bounded.m.setup.box;
-  EXPECT_TRUE(box.Bounded(0));
-  auto limited = ShippedController<VanDerPol>::TickHold();
-  limited.u_min = box.min;
-  limited.u_max = box.max;
-  RecedingController<ShippedController<VanDerPol>::Planner> controller(bounded.planner, limited);
+  EXPECT_TRUE(bounded.m.setup.box.Bounded(0));
   ShippedController<VanDerPol> unbounded("vdp-compare");
   RecedingController<ShippedController<VanDerPol>::Planner, VanDerPol> remedy(
-      unbounded.planner, VanDerPol{}, limited);
+      unbounded.planner, VanDerPol{}, bounded.TickHold());
   const auto options = testing::ComparisonLoop(20.0, sample_ticks);
   const auto& cost = bounded.m.setup.cost;
-  return {sim::SimulateLoop(VanDerPol{}, cost, controller, testing::kComparisonStart, options),
+  return {sim::SimulateLoop(VanDerPol{}, cost, bounded.controller, testing::kComparisonStart, options),
           sim::SimulateLoop(VanDerPol{}, cost, remedy, testing::kComparisonStart, options)};
 }
 
@@ -199,7 +200,8 @@ TEST_P(BoundedComparisonTest, TracksWithinTheBoundAheadOfTheClampedController) {
   // opening move lasts long enough for re-planning every tick to converge. Not to zero: holding
   // q = x_r takes u = x_r, which u²/100 charges for, so each plan keeps a small offset until
   // its end and each re-plan postpones that end (the bounded ideal NMPC's own final error at
-  // Δ = 0.5 s is 0.010; this controller's, measured: 0.014 at 0.5 s, 0.023 every tick).
+  // Δ = 0.5 s is 0.010; this controller's just before the steps, measured: up to 0.025 at
+  // 0.5 s, 0.013 every tick, 6e-4 at t_f).
   for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3})
     EXPECT_LE(MaxErrorBetween(r.bounded, next - 1.0, next), 0.03) << "before t = " << next;
   // The clamped unbounded controller tracks as fast as the bound lets it and pays for it in
@@ -231,13 +233,9 @@ TEST(GeneratedControllerHilTest, BoundedHeaderMatchesTheTemplateModelInClosedLoo
   RecedingController<vdp_compare_u20::Model> generated(vdp_compare_u20::Model{}, float_options);
   ASSERT_EQ(vdp_compare_u20::Model{}.ControlMax()[0], 20.0f);
   ShippedController<VanDerPol> shipped("vdp-compare-u20");
-  auto limited = ShippedController<VanDerPol>::TickHold();
-  limited.u_min = shipped.m.setup.box.min;
-  limited.u_max = shipped.m.setup.box.max;
-  RecedingController<ShippedController<VanDerPol>::Planner> controller(shipped.planner, limited);
   const auto options = testing::ComparisonLoop(20.0, 500);
   const auto& cost = shipped.m.setup.cost;
-  const auto a = sim::SimulateLoop(VanDerPol{}, cost, controller, testing::kComparisonStart, options);
+  const auto a = sim::SimulateLoop(VanDerPol{}, cost, shipped.controller, testing::kComparisonStart, options);
   const auto b = sim::SimulateLoop(VanDerPol{}, cost, generated, testing::kComparisonStart, options);
   ASSERT_TRUE(a.finite && b.finite);
   ASSERT_EQ(a.trace.size(), b.trace.size());
