@@ -123,7 +123,8 @@ inline void CheckConfig(const model::TrainingConfig& config) {
   CheckProblem(config.problem);
   CheckNetworks(config.problem, config.state_network, config.costate_network);
   const model::ResidualWeights& w = config.weights;
-  for (const double v : {w.terminal_state, w.costate, w.terminal_costate, w.stationarity})
+  for (const double v : {w.terminal_state, w.costate, w.terminal_costate, w.stationarity,
+                         w.relative_to_rest})
     HION_FUZZ_CHECK(Finite(v) && v >= 0, "residual_weights");
   HION_FUZZ_CHECK(!config.schedule.empty(), "empty schedule");
   for (const model::StageSpec& s : config.schedule) {
@@ -202,7 +203,8 @@ inline bool Same(const model::ProblemSpec& a, const model::ProblemSpec& b) {
   }
   return a.cost.referenced == b.cost.referenced && Same(a.cost.state_weight, b.cost.state_weight) &&
          Same(a.cost.error_weight, b.cost.error_weight) &&
-         Same(a.cost.control_weight, b.cost.control_weight) && SameBits(a.horizon, b.horizon) &&
+         Same(a.cost.control_weight, b.cost.control_weight) &&
+         a.cost.control_origin == b.cost.control_origin && SameBits(a.horizon, b.horizon) &&
          a.invariant == b.invariant && Same(a.sampling.observed, b.sampling.observed) &&
          Same(a.sampling.reference_noise, b.sampling.reference_noise);
 }
@@ -232,7 +234,9 @@ inline bool Same(const model::TrainingConfig& a, const model::TrainingConfig& b)
          Same(a.costate_network, b.costate_network) &&
          SameBits(w.terminal_state, v.terminal_state) && SameBits(w.costate, v.costate) &&
          SameBits(w.terminal_costate, v.terminal_costate) &&
-         SameBits(w.stationarity, v.stationarity) && a.seed == b.seed && a.threads == b.threads &&
+         SameBits(w.stationarity, v.stationarity) &&
+         SameBits(w.relative_to_rest, v.relative_to_rest) && a.seed == b.seed &&
+         a.threads == b.threads &&
          SameBits(a.checkpoint_seconds, b.checkpoint_seconds);
 }
 

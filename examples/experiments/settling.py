@@ -45,7 +45,10 @@ def main():
     first = hion[0]
     bound = first["controller"].get("actuator_limits", {}).get("u_max", [None])[0]
     print("# Settling when observed every tick: a bounded tracker on Fig. 9's schedule\n")
-    print(f"Van der Pol μ = 1 from {tuple(first['initial_state'])}, {first['duration']:g} s, x_r "
+    plant = first.get("plant", {})
+    constants = ", ".join(f"{k} = {v:g}" for k, v in sorted(plant.get("constants", {}).items()))
+    print(f"{plant.get('system', 'plant')}{' (' + constants + ')' if constants else ''} "
+          f"from {tuple(first['initial_state'])}, {first['duration']:g} s, x_r "
           + " → ".join(f"{v:g} ({t:g} s)" for t, v in first["references"])
           + f", L = {describe_cost(first['cost'])}"
           + (f", |u| ≤ {bound:g}" if bound is not None else "")
@@ -77,12 +80,20 @@ def main():
         if p == 0.0:
             checks.append((f"every tick: final error {r['final_error']:.2g} ≤ 1e-3",
                            r["final_error"] <= 1e-3))
-    print("\nThe final error of a receding-horizon loop with a control term in L is not zero even for "
-          "the exact optimum where holding the reference takes an input (Van der Pol: u = q at rest), "
-          "which L charges for: each plan stays near the turnpike that balances the two terms "
-          "(Van der Pol with L = (q − x_r)² + w u²: q = x_r / (1 + w), an offset w x_r / (1 + w)) "
-          "until its end, and each re-plan postpones that end. Observations at multiples of t_f "
-          "see the plan's end and have none.\n")
+    if first["cost"].get("control_origin") == "equilibrium":
+        print("\nL measures the control from u_eq, the input that holds the plant at rest on its "
+              "reference (Van der Pol: u_eq = x_r), so L vanishes on the reference and a loop that "
+              "re-plans often can settle there. Measured from 0 (w u²), each plan would stay near "
+              "the turnpike that balances the two terms (Van der Pol with L = (q − x_r)² + w u²: "
+              "q = x_r / (1 + w)) until its end, and every re-plan would postpone that end.\n")
+    elif any(first["cost"].get("control_weight", [])):
+        print("\nThe final error of a receding-horizon loop with a control term w u² in L is not "
+              "zero even for the exact optimum where holding the reference takes an input (Van der "
+              "Pol: u = q at rest), which L charges for: each plan stays near the turnpike that "
+              "balances the two terms (Van der Pol with L = (q − x_r)² + w u²: q = x_r / (1 + w), "
+              "an offset w x_r / (1 + w)) until its end, and each re-plan postpones that end. "
+              "Observations at multiples of t_f see the plan's end and have none. Measuring the "
+              "control from the equilibrium input (cost.control_origin) removes the offset.\n")
     print("Bars (issue #16, part 3), measured on the plant trajectory:\n")
     for text, ok in checks:
         print(f"- {'met' if ok else 'MISSED'}: {text}")

@@ -118,7 +118,8 @@ def main():
 
 
 def describe_cost(cost):
-    """L of a scenario's cost block, e.g. "(x₀ − x_r)² + x₁²/10 + u²/100"."""
+    """L of a scenario's cost block, e.g. "(x₀ − x_r)² + x₁²/10 + u²/100" or, with the control
+    measured from the equilibrium input, "... + (u − u_eq)²/100"."""
     def term(weight, name):
         if weight == 1:
             return f"{name}²"
@@ -128,8 +129,11 @@ def describe_cost(cost):
     terms = [term(w, f"(x{referenced[j]} − x_r)".replace("x0", "x₀").replace("x1", "x₁"))
              for j, w in enumerate(cost.get("error_weight", [])) if w]
     terms += [term(w, f"x{'₀₁₂₃'[i]}") for i, w in enumerate(cost.get("state_weight", [])) if w]
-    terms += [term(w, "u" if len(cost.get("control_weight", [])) == 1 else f"u{'₀₁₂₃'[c]}")
-              for c, w in enumerate(cost.get("control_weight", [])) if w]
+    def control(c):
+        name = "u" if len(cost.get("control_weight", [])) == 1 else f"u{'₀₁₂₃'[c]}"
+        # Measured from the input that holds the plant at rest on the reference.
+        return f"({name} − {name}_eq)" if cost.get("control_origin") == "equilibrium" else name
+    terms += [term(w, control(c)) for c, w in enumerate(cost.get("control_weight", [])) if w]
     return " + ".join(terms) if terms else "0"
 
 

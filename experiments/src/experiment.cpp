@@ -93,14 +93,17 @@ model::CostSpec SpecOf(const Cost& cost) {
   spec.state_weight.assign(cost.state_weight.begin(), cost.state_weight.end());
   spec.error_weight.assign(cost.error_weight.begin(), cost.error_weight.end());
   spec.control_weight.assign(cost.control_weight.begin(), cost.control_weight.end());
+  if (!cost.control_origin.empty()) spec.control_origin = model::CostSpec::ControlOrigin::kEquilibrium;
   return spec;
 }
 
 template <class Cost>
 Json CostJson(const Cost& cost) {
   const model::CostSpec s = SpecOf(cost);
-  return {{"referenced", s.referenced}, {"state_weight", s.state_weight},
-          {"error_weight", s.error_weight}, {"control_weight", s.control_weight}};
+  Json j = {{"referenced", s.referenced}, {"state_weight", s.state_weight},
+            {"error_weight", s.error_weight}, {"control_weight", s.control_weight}};
+  if (s.control_origin == model::CostSpec::ControlOrigin::kEquilibrium) j["control_origin"] = "equilibrium";
+  return j;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -158,7 +161,7 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
   Cost cost;
   std::string cost_source = "scenario";
   if (run.cost) {
-    cost = CostFromSpec<System>(*run.cost);
+    cost = CostFromSpec<System>(*run.cost, context.plant);
   } else if (build.cost) {
     cost = *build.cost;
     cost_source = "controller";
@@ -264,7 +267,7 @@ std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSp
   const std::string weights = ReadString(f.Required("weights", "a hion-weights file"), "controller.weights");
   f.RejectUnknownFields();
   auto loaded = std::make_shared<LoadedWeights<System>>(LoadWeightsFor(context, "controller.weights", weights));
-  const Cost cost = run.cost ? CostFromSpec<System>(*run.cost) : loaded->setup.cost;
+  const Cost cost = run.cost ? CostFromSpec<System>(*run.cost, context.plant) : loaded->setup.cost;
   const std::string cost_source = run.cost ? "scenario" : "controller";
   const System plant = context.plant;
   const std::string csv_name = CsvName(scenario, run);

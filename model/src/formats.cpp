@@ -181,7 +181,8 @@ std::vector<bool> ShiftInvariantPrimitives(const CostSpec& spec) {
 
 CostSpec ReadCost(const Json& j, const std::string& path, const std::string& system, int n, int m) {
   const ObjectReader fields(j, path,
-                            {"referenced", "state_weight", "error_weight", "control_weight"});
+                            {"referenced", "state_weight", "error_weight", "control_weight",
+                             "control_origin"});
   fields.RejectUnknownFields();
   CostSpec cost;
   const std::string referenced_path = fields.PathOf("referenced");
@@ -200,6 +201,15 @@ CostSpec ReadCost(const Json& j, const std::string& path, const std::string& sys
   cost.state_weight = ReadWeights(fields, "state_weight", n, "one per state of " + system);
   cost.error_weight = ReadWeights(fields, "error_weight", r, "one per referenced state");
   cost.control_weight = ReadWeights(fields, "control_weight", m, "one per control of " + system);
+  if (const Json* origin = fields.Find("control_origin")) {
+    const std::string path_of_origin = fields.PathOf("control_origin");
+    const std::string name = ReadString(*origin, path_of_origin);
+    if (name == "equilibrium") {
+      cost.control_origin = CostSpec::ControlOrigin::kEquilibrium;
+    } else if (name != "zero") {
+      Fail(path_of_origin, "expected \"zero\" or \"equilibrium\"; found \"" + name + "\"");
+    }
+  }
   const auto all_zero = [](const std::vector<double>& v) {
     return std::all_of(v.begin(), v.end(), [](double w) { return w == 0.0; });
   };
@@ -493,7 +503,8 @@ TrainingConfig ReadConfig(const Json& j, const std::string& path) {
                           {{"terminal_state", &w.terminal_state},
                            {"costate", &w.costate},
                            {"terminal_costate", &w.terminal_costate},
-                           {"stationarity", &w.stationarity}});
+                           {"stationarity", &w.stationarity},
+                           {"relative_to_rest", &w.relative_to_rest}});
   }
   if (const Json* schedule = top.Find("schedule")) {
     const std::string schedule_path = top.PathOf("schedule");
@@ -562,6 +573,9 @@ Json ProblemToJson(const ProblemSpec& problem) {
                {"state_weight", NumbersToJson(problem.cost.state_weight)},
                {"error_weight", NumbersToJson(problem.cost.error_weight)},
                {"control_weight", NumbersToJson(problem.cost.control_weight)}};
+  // Only when not the default, so that files of the paper's costs keep their bytes.
+  if (problem.cost.control_origin == CostSpec::ControlOrigin::kEquilibrium)
+    j["cost"]["control_origin"] = "equilibrium";
   j["horizon"] = problem.horizon;
   j["invariant"] = std::move(invariant);
   j["sampling"] = {{"observed", DistributionsToJson(problem.sampling.observed)},
@@ -814,6 +828,8 @@ nlohmann::json TrainingConfigToJson(const TrainingConfig& config) {
                            {"costate", w.costate},
                            {"terminal_costate", w.terminal_costate},
                            {"stationarity", w.stationarity}};
+  // Only when on, so that configs with absolute residuals keep their bytes.
+  if (w.relative_to_rest > 0.0) j["residual_weights"]["relative_to_rest"] = w.relative_to_rest;
   j["schedule"] = std::move(schedule);
   j["seed"] = config.seed;
   j["threads"] = config.threads;

@@ -312,6 +312,54 @@ TEST(HionSimToolTest, ClosedLoopCostAgreesWithTheTrajectory) {
   EXPECT_GT(m["compute"]["per_second_of_operation"].get<double>(), 0.0);
 }
 
+// A scenario cost that measures the control from the equilibrium input: J is that of
+// L = (q − x_r)² + q'²/10 + w (u − u_eq)², recomputed from the CSV with u_eq = x_r (Van der Pol
+// rests at q under u = q: q'' = mu (1 − q²) q' − q + u), not with w u².
+TEST(HionSimToolTest, ClosedLoopCostMeasuresTheControlFromTheEquilibriumInput) {
+  const fs::path out = FreshDirectory("equilibrium-origin");
+  fs::create_directories(out);
+  const double w = 0.01;
+  Json scenario = Json::parse(R"({
+    "format": "hion-scenario", "version": 1, "name": "equilibrium-origin",
+    "mode": "closed-loop", "plant": {"system": "van_der_pol", "constants": {"mu": 1.0}},
+    "initial_state": [0.0, 0.0], "duration": 3.0, "references": [[0.0, 1.0], [1.5, -0.5]],
+    "cost": {"referenced": [0], "state_weight": [0, 0.1], "error_weight": [1],
+             "control_weight": [0.01], "control_origin": "equilibrium"},
+    "controller": {"kind": "hion", "weights": "W"},
+    "timing": {"tick": 0.001, "plant_substeps": 10, "sampling_period": 0.5}
+  })");
+  scenario["controller"]["weights"] = std::string(HION_SOURCE_DIR) + "/weights/vdp-compare.json";
+  const fs::path file = out / "scenario.json";
+  {
+    std::ofstream f(file);
+    f << scenario.dump(2);
+  }
+  ASSERT_EQ(RunTool(Quote(file.string()) + " -o " + Quote((out / "run").string())), 0);
+  const Json m = ReadJson(out / "run" / "metrics.json")["runs"][0];
+  EXPECT_EQ(m["cost"]["control_origin"], "equilibrium");
+  const Csv csv = ReadCsv(out / "run" / "trajectory.csv");
+  const int t = csv.Column("t"), x0 = csv.Column("x_0"), x1 = csv.Column("x_1"),
+            u = csv.Column("u_0"), r = csv.Column("x_r_0");
+  auto lagrangian = [&](const std::vector<double>& at, const std::vector<double>& held,
+                        double u_eq) {
+    const double e = at[x0] - held[r], d = held[u] - u_eq;
+    return e * e + 0.1 * at[x1] * at[x1] + w * d * d;
+  };
+  double from_equilibrium = 0.0, from_zero = 0.0;
+  for (std::size_t k = 0; k + 1 < csv.rows.size(); ++k) {
+    const auto& a = csv.rows[k];
+    const auto& b = csv.rows[k + 1];
+    const double h = b[t] - a[t];
+    from_equilibrium += 0.5 * h * (lagrangian(a, a, a[r]) + lagrangian(b, a, a[r]));
+    from_zero += 0.5 * h * (lagrangian(a, a, 0.0) + lagrangian(b, a, 0.0));
+  }
+  const double tolerance = 1e-5 * from_equilibrium;  // the trapezoid's, as above
+  EXPECT_NEAR(m["J"].get<double>(), from_equilibrium, tolerance);
+  // Measured: the origins differ by 0.016 in J = 20.7 (vdp-compare's impulses dominate w u²).
+  EXPECT_GT(std::abs(from_equilibrium - from_zero), 20 * tolerance)
+      << "the two origins must give J farther apart than the tolerance, or this shows nothing";
+}
+
 // The double integrator with L = u^2/2 + q'^2 from (q0, v0) to q(T) = r, q'(T) free: with
 // v = q', minimise ∫ v'^2/2 + v^2 subject to ∫ v = r - q0 and v(0) = v0. Euler–Lagrange with a
 // multiplier μ for the integral: v'' = 2 v + μ, natural condition v'(T) = 0, so

@@ -23,6 +23,7 @@ def run(label, kind, period, j, final_error=1e-3):
             "cost": {"referenced": [0], "error_weight": [1.0], "state_weight": [0.0, 0.0],
                      "control_weight": [0.01]},
             "initial_state": [0.0, 0.0], "duration": 30.0,
+            "plant": {"system": "van_der_pol", "constants": {"mu": 1.0}},
             "references": [[0.0, 1.0], [10.0, -0.5]]}
 
 
@@ -48,5 +49,16 @@ expect("| 0.5 s | 2.10000 | 2.00000 | 1.0500 |" in out, "0.5 s vs its own period
 expect("- met: Δ = 1 tick: J / J_NMPC = 1.0100 ≤ 1.02" in out, "J bar met")
 expect("- met: every tick: final error 0.0005 ≤ 1e-3" in out, "final error bar met")
 expect("- MISSED: Δ = 0.5 s: J / J_NMPC = 1.0500 ≤ 1.02" in out, "J bar missed")
+
+expect("van_der_pol (mu = 1) from (0.0, 0.0), 30 s" in out, "the plant from the metrics")
+expect("turnpike" in out and "removes the offset" in out, "the offset of w u² explained")
+
+# Measured from the equilibrium input: the cost says so, and the table says why it settles.
+for r in bounded["runs"]:
+    r["cost"]["control_origin"] = "equilibrium"
+out = table(bounded, unbounded)
+expect("L = (x₀ − x_r)² + (u − u_eq)²/100, |u| ≤ 20" in out, "the origin in L")
+expect("L vanishes on the reference" in out and "removes the offset" not in out,
+       "the equilibrium origin's paragraph instead")
 
 checks.finish("settling_test", out)

@@ -27,6 +27,7 @@ namespace hion::model::format_test {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 TEST(JsonIoRoundTrip, ConfigIsExactAndReserialisesToTheSameBytes) {
@@ -38,12 +39,13 @@ TEST(JsonIoRoundTrip, ConfigIsExactAndReserialisesToTheSameBytes) {
   config.problem.cost.state_weight = {0.1, -0.0};
   config.problem.cost.error_weight = {1.0 / 3.0};
   config.problem.cost.control_weight = {DBL_MAX};
+  config.problem.cost.control_origin = CostSpec::ControlOrigin::kEquilibrium;
   config.problem.horizon = std::nextafter(2.0, 3.0);
   config.problem.invariant = {false};
   config.problem.sampling.observed = {{Distribution::Kind::kUniform, -0.1, 0.30000000000000004},
                                       {Distribution::Kind::kNormal, -0.0, DBL_MIN}};
   config.problem.sampling.reference_noise = {{Distribution::Kind::kNormal, 1e-300, 0.0}};
-  config.weights = {0.1, 1.0 / 3.0, 0.0, 7.0};
+  config.weights = {0.1, 1.0 / 3.0, 0.0, 7.0, 1.0 / 7.0};
   config.seed = std::numeric_limits<std::uint64_t>::max();
   config.threads = 3;
   config.checkpoint_seconds = 0.1;
@@ -214,7 +216,7 @@ TEST(JsonIoRejectsConfig, UnknownTopLevelField) {
 TEST(JsonIoRejectsConfig, UnknownNestedField) {
   EXPECT_THAT(ConfigError(With(ConfigJson(), "/problem/cost/state_weigth", {0, 1})),
               HasSubstr("problem.cost.state_weigth: unknown field (known: referenced, "
-                        "state_weight, error_weight, control_weight)"));
+                        "state_weight, error_weight, control_weight, control_origin)"));
   EXPECT_THAT(ConfigError(With(ConfigJson(), "/schedule/1/iteration", 5)),
               HasSubstr("schedule[1].iteration: unknown field"));
   EXPECT_THAT(ConfigError(With(ConfigJson(), "/problem/sampling/noise", Json::array())),
@@ -376,6 +378,39 @@ TEST(JsonIoRejectsConfig, NegativeWeights) {
             "problem.cost.error_weight[0]: expected a number >= 0; found -1e-300");
   EXPECT_EQ(ConfigError(With(ConfigJson(), "/residual_weights/costate", -1)),
             "residual_weights.costate: expected a number >= 0; found -1");
+}
+
+TEST(JsonIoRejectsConfig, ControlOriginNotZeroOrEquilibrium) {
+  EXPECT_EQ(ConfigError(With(ConfigJson(), "/problem/cost/control_origin", "rest")),
+            "problem.cost.control_origin: expected \"zero\" or \"equilibrium\"; found \"rest\"");
+  EXPECT_THAT(ConfigError(With(ConfigJson(), "/problem/cost/control_origin", 0)),
+              HasSubstr("problem.cost.control_origin: expected a string"));
+}
+
+// The default origin is not written, so files of the paper's costs keep their bytes; "zero"
+// written out reads as the default.
+TEST(JsonIoDefaults, ControlOriginIsWrittenOnlyWhenEquilibrium) {
+  const TrainingConfig plain = Config(ConfigJson());
+  EXPECT_EQ(plain.problem.cost.control_origin, CostSpec::ControlOrigin::kZero);
+  EXPECT_THAT(Format(TrainingConfigToJson(plain)), Not(HasSubstr("control_origin")));
+  const TrainingConfig zero = Config(With(ConfigJson(), "/problem/cost/control_origin", "zero"));
+  EXPECT_EQ(Format(TrainingConfigToJson(zero)), Format(TrainingConfigToJson(plain)));
+  const TrainingConfig equilibrium =
+      Config(With(ConfigJson(), "/problem/cost/control_origin", "equilibrium"));
+  EXPECT_EQ(equilibrium.problem.cost.control_origin, CostSpec::ControlOrigin::kEquilibrium);
+  EXPECT_THAT(Format(TrainingConfigToJson(equilibrium)),
+              HasSubstr("\"control_origin\": \"equilibrium\""));
+}
+
+TEST(JsonIoDefaults, RelativeToRestIsWrittenOnlyWhenOn) {
+  const TrainingConfig plain = Config(ConfigJson());
+  EXPECT_EQ(plain.weights.relative_to_rest, 0.0);
+  EXPECT_THAT(Format(TrainingConfigToJson(plain)), Not(HasSubstr("relative_to_rest")));
+  const TrainingConfig on = Config(With(ConfigJson(), "/residual_weights/relative_to_rest", 0.05));
+  EXPECT_EQ(on.weights.relative_to_rest, 0.05);
+  EXPECT_THAT(Format(TrainingConfigToJson(on)), HasSubstr("\"relative_to_rest\": 0.05"));
+  EXPECT_EQ(ConfigError(With(ConfigJson(), "/residual_weights/relative_to_rest", -0.1)),
+            "residual_weights.relative_to_rest: expected a number >= 0; found -0.1");
 }
 
 TEST(JsonIoRejectsConfig, AllCostWeightsZero) {

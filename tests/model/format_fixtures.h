@@ -187,6 +187,7 @@ inline void ExpectSameProblem(const ProblemSpec& a, const ProblemSpec& b) {
   EXPECT_EQ(Bits(a.cost.state_weight), Bits(b.cost.state_weight));
   EXPECT_EQ(Bits(a.cost.error_weight), Bits(b.cost.error_weight));
   EXPECT_EQ(Bits(a.cost.control_weight), Bits(b.cost.control_weight));
+  EXPECT_EQ(a.cost.control_origin, b.cost.control_origin);
   EXPECT_EQ(Bits(a.horizon), Bits(b.horizon));
   EXPECT_EQ(a.invariant, b.invariant);
   const auto same = [](const std::vector<Distribution>& x, const std::vector<Distribution>& y) {
@@ -216,6 +217,7 @@ inline void ExpectSameConfig(const TrainingConfig& a, const TrainingConfig& b) {
   EXPECT_EQ(Bits(a.weights.terminal_state), Bits(b.weights.terminal_state));
   EXPECT_EQ(Bits(a.weights.costate), Bits(b.weights.costate));
   EXPECT_EQ(Bits(a.weights.terminal_costate), Bits(b.weights.terminal_costate));
+  EXPECT_EQ(Bits(a.weights.relative_to_rest), Bits(b.weights.relative_to_rest));
   EXPECT_EQ(Bits(a.weights.stationarity), Bits(b.weights.stationarity));
   ASSERT_EQ(a.schedule.size(), b.schedule.size());
   for (std::size_t i = 0; i < a.schedule.size(); ++i) {

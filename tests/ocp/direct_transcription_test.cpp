@@ -287,14 +287,46 @@ TEST(DirectTranscription, PendulumSatisfiesStationarity) {
   EXPECT_LT(r.constraint_violation, 1e-9);
 }
 
+// The turnpike: over a long horizon the optimum rests, mid-horizon, at the point of least L
+// among the system's equilibria. On Van der Pol those are (q, 0) held by u = q, so with
+// L = (q − x_r)² + w u² that point is q = x_r / (1 + w) (d/dq of (q − x_r)² + w q² = 0), and
+// with the control term measured from the equilibrium input, w (u − x_r)², it is x_r itself:
+// the offset that keeps a receding loop off its reference is gone.
+TEST(DirectTranscription, EquilibriumOriginMovesTheTurnpikeOntoTheReference) {
+  const double w = 0.01, x_r = 1.0, horizon = 12.0;
+  const int n = 600;
+  SecondOrderCost from_zero = TrackingCost(1.0);
+  from_zero.control_weight = {w};
+  SecondOrderCost from_equilibrium = from_zero;
+  ASSERT_TRUE(from_equilibrium.control_origin.Set(VanDerPol{}, from_equilibrium.referenced));
+  const Result plain = SolveWith(VanDerPol{}, from_zero, n, {0.0, 0.0}, x_r, horizon);
+  const Result settled = SolveWith(VanDerPol{}, from_equilibrium, n, {0.0, 0.0}, x_r, horizon);
+  ASSERT_TRUE(plain.converged) << plain.message;
+  ASSERT_TRUE(settled.converged) << settled.message;
+  const int mid = n / 2;
+  std::printf("turnpike at t = %.1f: q = %.6f from 0 (x_r/(1+w) = %.6f), %.6f from u_eq\n",
+              horizon / 2, plain.states[mid][0], x_r / (1 + w), settled.states[mid][0]);
+  // The approach is a lightly damped oscillation (Van der Pol's damping vanishes at |q| = 1):
+  // 12 s leave it within 3e-6 of the turnpike at mid-horizon.
+  EXPECT_NEAR(plain.states[mid][0], x_r / (1 + w), 3e-5);
+  EXPECT_NEAR(settled.states[mid][0], x_r, 3e-5);
+  EXPECT_NEAR(settled.controls[mid][0], x_r, 3e-4);
+  // From rest on the reference the optimum stays there at no cost.
+  const Result at_rest = SolveWith(VanDerPol{}, from_equilibrium, 100, {x_r, 0.0}, x_r, 2.0);
+  ASSERT_TRUE(at_rest.converged) << at_rest.message;
+  EXPECT_LT(at_rest.cost, 1e-12);
+}
+
 // ---------------------------------------------------------------------------------------------
 // The residual form of QuadraticCost is the cost itself.
 TEST(LagrangianResiduals, SumOfSquaresIsTheCost) {
   const State x{0.7, -1.3};
   const ControlVector<double, 1> u{2.1};
   const ReferenceVector<double, 1> x_r{-0.4};
+  SecondOrderCost from_equilibrium = ControlAndSpeedCost();  // (u − u_eq)²/2 + q'²
+  ASSERT_TRUE(from_equilibrium.control_origin.Set(DampedPendulum{}, from_equilibrium.referenced));
   for (const SecondOrderCost& cost : {ControlAndSpeedCost(), SpeedCost(3.0), TrackingCost(2.0),
-                                      TrackingAndSpeedCost()}) {
+                                      TrackingAndSpeedCost(), from_equilibrium}) {
     const LagrangianResiduals<SecondOrderCost> terms(cost);
     std::vector<double> r(terms.size());
     terms(0.3, x, x_r, u, r.data());

@@ -2,6 +2,7 @@
 // differences of H itself, for every system and every cost of the paper.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <string>
 
@@ -117,6 +118,76 @@ TEST(QuadraticCostTest, PaperCostsEvaluateTheirFormulas) {
   SecondOrderCost position_cost = ControlAndSpeedCost();
   position_cost.state_weight[0] = 1.0;
   EXPECT_FALSE(position_cost.IsShiftInvariant(0));
+}
+
+// The equilibrium input is checked against the dynamics, not against the control definition it
+// is computed from: at rest on the reference under u_eq the state does not move, f = 0.
+template <class System>
+void ExpectEquilibriumInputHoldsTheSystemStill(const System& system, const char* name) {
+  SecondOrderCost cost = TrackingCost(1.0);
+  ASSERT_TRUE(cost.control_origin.Set(system, cost.referenced)) << name;
+  for (double x_r : {-2.5, -0.3, 0.0, 0.7, 3.0}) {
+    const ControlVector<double, 1> u_eq = cost.ControlOrigin(ReferenceVector<double, 1>{x_r});
+    const auto f = system.Dynamics(0.0, StateVector<double, 2>{x_r, 0.0}, u_eq);
+    EXPECT_NEAR(f[0], 0.0, 1e-14) << name << " at x_r = " << x_r;
+    EXPECT_NEAR(f[1], 0.0, 1e-12 * (1.0 + std::abs(u_eq[0]))) << name << " at x_r = " << x_r;
+  }
+}
+
+TEST(EquilibriumInputTest, HoldsEachSystemAtRestOnTheReference) {
+  ExpectEquilibriumInputHoldsTheSystemStill(DoubleIntegrator{}, "double_integrator");
+  ExpectEquilibriumInputHoldsTheSystemStill(VanDerPol{}, "van_der_pol");
+  VanDerPol stiff;
+  stiff.mu = 3.0;
+  ExpectEquilibriumInputHoldsTheSystemStill(stiff, "van_der_pol mu = 3");
+  DampedPendulum heavy;  // constants away from the defaults, so a copy that lost them shows
+  heavy.mass = 2.0;
+  heavy.length = 0.5;
+  heavy.gravity = 3.7;
+  ExpectEquilibriumInputHoldsTheSystemStill(heavy, "damped_pendulum");
+}
+
+TEST(EquilibriumInputTest, KnownValuesAndCopiesOutliveTheSystem) {
+  // q'' = mu (1 − q²) q' − q + u holds q = x_r still with u = x_r; the pendulum
+  // m l² q'' + b q' + m g l sin q = u with u = m g l sin(x_r); the double integrator with 0.
+  SecondOrderCost cost = TrackingCost(1.0);
+  {
+    DampedPendulum pendulum;
+    pendulum.mass = 2.0;
+    pendulum.length = 0.5;
+    ASSERT_TRUE(cost.control_origin.Set(pendulum, cost.referenced));
+  }  // the system is gone; the cost keeps what it needs
+  const SecondOrderCost copy = cost;
+  EXPECT_DOUBLE_EQ(copy.ControlOrigin(ReferenceVector<double, 1>{0.4})[0],
+                   2.0 * 9.81 * 0.5 * std::sin(0.4));
+  ASSERT_TRUE(cost.control_origin.Set(VanDerPol{}, cost.referenced));
+  EXPECT_DOUBLE_EQ(cost.ControlOrigin(ReferenceVector<double, 1>{-1.25})[0], -1.25);
+  ASSERT_TRUE(cost.control_origin.Set(DoubleIntegrator{}, cost.referenced));
+  EXPECT_EQ(cost.ControlOrigin(ReferenceVector<double, 1>{2.0})[0], 0.0);
+  EXPECT_TRUE(SecondOrderCost{}.control_origin.empty());
+  EXPECT_EQ(SecondOrderCost{}.ControlOrigin(ReferenceVector<double, 1>{2.0})[0], 0.0);
+}
+
+TEST(QuadraticCostTest, ControlTermsMeasuredFromTheEquilibriumInput) {
+  SecondOrderCost cost = TrackingAndSpeedCost();
+  cost.control_weight = {0.01};
+  const SecondOrderCost from_zero = cost;
+  ASSERT_TRUE(cost.control_origin.Set(VanDerPol{}, cost.referenced));
+  const ReferenceVector<double, 1> r{0.75};
+  // At rest on the reference under its equilibrium input (u = x_r on Van der Pol) L vanishes;
+  // measured from 0 it charges w x_r² there, the term that moves a receding loop's rest point.
+  EXPECT_EQ(cost(0.0, StateVector<double, 2>{0.75, 0.0}, r, ControlVector<double, 1>{0.75}), 0.0);
+  EXPECT_DOUBLE_EQ(from_zero(0.0, StateVector<double, 2>{0.75, 0.0}, r,
+                             ControlVector<double, 1>{0.75}), 0.01 * 0.5625);
+  const StateVector<double, 2> x{1.5, -0.5};
+  const ControlVector<double, 1> u{2.0};
+  EXPECT_DOUBLE_EQ(cost(0.0, x, r, u), 0.5625 + 0.025 + 0.01 * 1.25 * 1.25);
+  // The same through Jets (the trainer's type): value and gradient in u.
+  using J = ceres::Jet<double, 1>;
+  const J lj = cost(J(0.0), StateVector<J, 2>{J(1.5), J(-0.5)}, ReferenceVector<J, 1>{J(0.75)},
+                    ControlVector<J, 1>{J(2.0, 0)});
+  EXPECT_DOUBLE_EQ(lj.a, 0.5625 + 0.025 + 0.01 * 1.25 * 1.25);
+  EXPECT_DOUBLE_EQ(lj.v[0], 2.0 * 0.01 * 1.25);
 }
 
 }  // namespace

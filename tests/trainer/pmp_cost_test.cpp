@@ -120,6 +120,75 @@ TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracleWithABoundedControl) {
   this->RecordProperty("worst_relative_jacobian_error", std::to_string(worst));
 }
 
+// A control term measured from the system's equilibrium input: both paths see the same origin
+// (it shifts ∂H/∂u by −2 w u_eq(x_r)), and the residuals differ from those measured from 0 where
+// u_eq is not 0 — so the origin reaches the residuals at all.
+TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracleWithAnEquilibriumOrigin) {
+  using Model = TMano<TypeParam, 1, Eigen::Dynamic>;
+  const Model model(TypeParam{}, {0}, typename Model::StateGenerator(8, 2, 2),
+                    typename Model::CostateGenerator(6, 1, 1));
+  const auto params = testing::RandomParams(model, 23);
+  SecondOrderCost cost = TrackingAndSpeedCost();
+  cost.control_weight = {0.05};
+  const SecondOrderCost from_zero = cost;
+  ASSERT_TRUE(cost.control_origin.Set(TypeParam{}, cost.referenced));
+  const model::ProblemSpec problem = PaperProblem(TypeParam::kName, 2.5);
+  const auto points = DrawCollocationPoints<2, 1>(problem, 8, 7);
+  model::ResidualWeights weights;
+  const PmpScales scales = PmpScales::For<Model>(weights, 8);
+  const double worst = CompareJacobians(model, cost, params, scales, problem.horizon, points, {});
+  this->RecordProperty("worst_relative_jacobian_error", std::to_string(worst));
+
+  constexpr int S = PmpLayout<Model>::kResiduals;
+  double moved = 0.0, largest_origin = 0.0;
+  for (const auto& point : points) {
+    PmpCostFunction<Model, SecondOrderCost> with(&model, &cost, scales, problem.horizon, {point});
+    PmpCostFunction<Model, SecondOrderCost> without(&model, &from_zero, scales, problem.horizon,
+                                                    {point});
+    std::vector<double> a(S), b(S);
+    ASSERT_TRUE(with.EvaluatePoint(point, params.data(), a.data(), nullptr));
+    ASSERT_TRUE(without.EvaluatePoint(point, params.data(), b.data(), nullptr));
+    for (int s = 0; s < S; ++s) moved = std::max(moved, std::abs(a[s] - b[s]));
+    largest_origin = std::max(largest_origin, std::abs(cost.ControlOrigin(point.x_r)[0]));
+  }
+  if (largest_origin > 1e-3) {
+    EXPECT_GT(moved, 1e-6) << "the equilibrium origin did not reach the residuals";
+  } else {
+    EXPECT_EQ(moved, 0.0) << "u_eq = 0 here (" << TypeParam::kName << "), yet residuals moved";
+  }
+}
+
+// Residuals relative to the distance from rest (residual_weights.relative_to_rest = ρ): both
+// paths scale every residual of a point by sqrt((1 + ρ²)/(d² + ρ²)), d computed here from x_o
+// and x_r (rest: x_r on the referenced state, 0 on the speed).
+TYPED_TEST(PmpCostTest, RelativeToRestScalesEachPointByItsDistanceFromRest) {
+  using Model = TMano<TypeParam, 1, Eigen::Dynamic>;
+  const Model model(TypeParam{}, {0}, typename Model::StateGenerator(8, 2, 2),
+                    typename Model::CostateGenerator(6, 1, 1));
+  const auto params = testing::RandomParams(model, 24);
+  const SecondOrderCost cost = TrackingAndSpeedCost();
+  const model::ProblemSpec problem = PaperProblem(TypeParam::kName, 2.5);
+  auto points = DrawCollocationPoints<2, 1>(problem, 8, 8);
+  points[0].x_o = {points[0].x_r[0], 0.0};  // exactly at rest: the floor alone
+  model::ResidualWeights weights;
+  const PmpScales absolute = PmpScales::For<Model>(weights, 8);
+  weights.relative_to_rest = 0.1;
+  const PmpScales relative = PmpScales::For<Model>(weights, 8);
+  const double worst = CompareJacobians(model, cost, params, relative, problem.horizon, points, {});
+  this->RecordProperty("worst_relative_jacobian_error", std::to_string(worst));
+  constexpr int S = PmpLayout<Model>::kResiduals;
+  for (const auto& point : points) {
+    PmpCostFunction<Model, SecondOrderCost> a(&model, &cost, absolute, problem.horizon, {point});
+    PmpCostFunction<Model, SecondOrderCost> r(&model, &cost, relative, problem.horizon, {point});
+    std::vector<double> ra(S), rr(S);
+    ASSERT_TRUE(a.EvaluatePoint(point, params.data(), ra.data(), nullptr));
+    ASSERT_TRUE(r.EvaluatePoint(point, params.data(), rr.data(), nullptr));
+    const double e = point.x_o[0] - point.x_r[0], v = point.x_o[1];
+    const double factor = std::sqrt((1.0 + 0.01) / (e * e + v * v + 0.01));
+    for (int s = 0; s < S; ++s) EXPECT_NEAR(rr[s], factor * ra[s], 1e-14 * (1 + std::abs(rr[s])));
+  }
+}
+
 TYPED_TEST(PmpCostTest, ShardEvaluationConcatenatesPoints) {
   using Model = TMano<TypeParam, 1, Eigen::Dynamic>;
   const Model model(TypeParam{}, {0}, typename Model::StateGenerator(6, 1, 1),

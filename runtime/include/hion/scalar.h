@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 namespace hion {
 
@@ -18,6 +19,25 @@ T Constant(double x) {
     return static_cast<T>(x);
   } else {
     return T(Constant<typename T::Scalar>(x));
+  }
+}
+
+namespace internal {
+template <class T, class = void> struct HasJetValue : std::false_type {};
+template <class T> struct HasJetValue<T, std::void_t<decltype(std::declval<const T&>().a)>>
+    : std::true_type {};
+}  // namespace internal
+
+/// The value of x as a double: x itself, or recursively the value part of a ceres::Jet (x.a) or
+/// of a hion::Taylor series (x.c[0]); what a function of data that is not differentiated sees.
+template <class T>
+double ValueOf(const T& x) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return static_cast<double>(x);
+  } else if constexpr (internal::HasJetValue<T>::value) {
+    return ValueOf(x.a);
+  } else {
+    return ValueOf(x.c[0]);
   }
 }
 

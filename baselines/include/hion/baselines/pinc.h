@@ -612,6 +612,7 @@ class PincMpc : public ControllerTypes<double, System::kStates, System::kControl
       std::array<T, kStates> x;
       for (int i = 0; i < kStates; ++i) x[i] = T(x_o[i]);
       int r = 0;
+      const std::array<double, kControls> origin = cost.ControlOrigin(x_r);
       for (int k = 0; k < Moves; ++k) {
         std::array<T, kControls> u;
         for (int c = 0; c < kControls; ++c) u[c] = moves[k * kControls + c];
@@ -624,7 +625,7 @@ class PincMpc : public ControllerTypes<double, System::kStates, System::kControl
             residuals[r++] = std::sqrt(base * cost.error_weight[j]) *
                              (xq[cost.referenced[j]] - T(x_r[j]));
           for (int c = 0; c < kControls; ++c)
-            residuals[r++] = std::sqrt(base * cost.control_weight[c]) * u[c];
+            residuals[r++] = std::sqrt(base * cost.control_weight[c]) * (u[c] - T(origin[c]));
         }
         x = net.State(params, T(window), x, u);
       }

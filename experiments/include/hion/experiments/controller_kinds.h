@@ -154,14 +154,13 @@ LoadedWeights<System> LoadWeightsFor(const ControllerContext<System>& context, c
   return out;
 }
 
-/// The QuadraticCost of a validated cost block (one referenced state).
+/// The QuadraticCost of a validated cost block (one referenced state) for the plant `system`
+/// (its equilibrium input, where the block measures the control terms from it).
 template <class System>
-typename model::Setup<System>::Cost CostFromSpec(const model::CostSpec& spec) {
+typename model::Setup<System>::Cost CostFromSpec(const model::CostSpec& spec, const System& system) {
   typename model::Setup<System>::Cost cost;
-  cost.referenced[0] = spec.referenced.at(0);
-  for (int i = 0; i < System::kStates; ++i) cost.state_weight[i] = spec.state_weight.at(i);
-  cost.error_weight[0] = spec.error_weight.at(0);
-  for (int c = 0; c < System::kControls; ++c) cost.control_weight[c] = spec.control_weight.at(c);
+  std::string error;
+  if (!model::BuildCost(spec, system, &cost, &error)) model::Fail("cost", error);
   return cost;
 }
 
@@ -205,7 +204,8 @@ Objective<System> ObjectiveOf(const ControllerContext<System>& context, model::O
   if (block != nullptr && from != nullptr)
     model::Fail(fields->PathOf("cost_from"), "give either \"cost\" or \"cost_from\", not both");
   if (block != nullptr) {
-    out.cost = CostFromSpec<System>(model::ReadCostBlock(*block, fields->PathOf("cost"), System::kName));
+    out.cost = CostFromSpec<System>(model::ReadCostBlock(*block, fields->PathOf("cost"), System::kName),
+                                    context.plant);
   } else if (from != nullptr) {
     const std::string path = fields->PathOf("cost_from");
     const auto loaded = LoadWeightsFor(context, path, model::ReadString(*from, path));
@@ -213,7 +213,7 @@ Objective<System> ObjectiveOf(const ControllerContext<System>& context, model::O
     out.horizon = loaded.horizon;
     out.box = loaded.setup.box;
   } else if (context.run.cost) {
-    out.cost = CostFromSpec<System>(*context.run.cost);
+    out.cost = CostFromSpec<System>(*context.run.cost, context.plant);
   } else {
     model::Fail(fields->PathOf("cost"), "required: this controller needs a cost (\"cost\" or \"cost_from\" here, "
                                    "or the scenario's \"cost\")");

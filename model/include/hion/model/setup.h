@@ -17,6 +17,27 @@
 
 namespace hion::model {
 
+/// The QuadraticCost of a cost spec with one referenced state, whose sizes fit `system`; its
+/// control terms measured from `system`'s equilibrium input where the spec asks for that.
+/// False, with a message, if the system has more constants than EquilibriumInput keeps.
+template <class System>
+bool BuildCost(const CostSpec& spec, const System& system,
+               QuadraticCost<System::kStates, System::kControls, 1>* cost, std::string* error) {
+  cost->referenced[0] = spec.referenced.at(0);
+  for (int i = 0; i < System::kStates; ++i) cost->state_weight[i] = spec.state_weight.at(i);
+  cost->error_weight[0] = spec.error_weight.at(0);
+  for (int c = 0; c < System::kControls; ++c) cost->control_weight[c] = spec.control_weight.at(c);
+  cost->control_origin = {};
+  if (spec.control_origin == CostSpec::ControlOrigin::kEquilibrium &&
+      !cost->control_origin.Set(system, cost->referenced)) {
+    *error = std::string("cost.control_origin: system '") + System::kName + "' has more than " +
+             std::to_string(decltype(cost->control_origin)::kMaxConstants) +
+             " constants, the most an equilibrium input keeps";
+    return false;
+  }
+  return true;
+}
+
 /// A system's model and cost built from the plain specs.
 template <class System>
 struct Setup {
@@ -40,12 +61,7 @@ struct Setup {
     }
     System system;
     ApplyConstants(problem.constants, &system);
-    cost.referenced[0] = problem.cost.referenced[0];
-    std::copy(problem.cost.state_weight.begin(), problem.cost.state_weight.end(),
-              cost.state_weight.begin());
-    cost.error_weight[0] = problem.cost.error_weight[0];
-    std::copy(problem.cost.control_weight.begin(), problem.cost.control_weight.end(),
-              cost.control_weight.begin());
+    if (!BuildCost(problem.cost, system, &cost, error)) return false;
     if (problem.HasControlBounds()) {
       std::copy(problem.control_min.begin(), problem.control_min.end(), box.min.begin());
       std::copy(problem.control_max.begin(), problem.control_max.end(), box.max.begin());

@@ -38,6 +38,9 @@ struct CostSpec {
   std::vector<double> state_weight;    ///< per state
   std::vector<double> error_weight;    ///< per reference
   std::vector<double> control_weight;  ///< per control
+  /// Where the control terms are measured from (QuadraticCost::control_origin): 0, or the
+  /// input that holds the system at rest on the reference.
+  enum class ControlOrigin { kZero, kEquilibrium } control_origin = ControlOrigin::kZero;
 };
 
 /// The optimal-control problem a model solves: system, cost, horizon, mask, input distribution.
@@ -69,6 +72,9 @@ struct ResidualWeights {
   double costate = 1.0;            ///< lambda_h' + dH/dx
   double terminal_costate = 1.0;   ///< lambda_h^{not r}(t_f)
   double stationarity = 1.0;       ///< dH/du
+  /// > 0: each point's residuals relative to how far its x_o is from rest on its reference,
+  /// that distance floored at this value (train::PmpScales::AtPoint). 0: absolute residuals.
+  double relative_to_rest = 0.0;
 };
 
 /// One stage of the optimisation schedule: `rounds` solves of `iterations` each, with fresh

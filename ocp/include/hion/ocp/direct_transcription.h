@@ -545,9 +545,14 @@ template <class System, class Cost>
 bool DirectTranscription<System, Cost>::AcceptRegularised(const State& x_o, const Reference& x_r,
                                                           double horizon, double weight,
                                                           Result* solution) const {
-  double squared_box = 0.0;  // Σ_c max(u_min², u_max²): the largest ∫|u|²/t_f in the box
-  for (int c = 0; c < kControls; ++c)
-    squared_box += std::max(box_.min[c] * box_.min[c], box_.max[c] * box_.max[c]);
+  // Σ_c max((u_min − o)², (u_max − o)²), o the control term's origin: the largest
+  // ∫|u − o|²/t_f in the box, so the regulariser adds at most weight·t_f times it to J.
+  const ControlVector<double, kControls> origin = ControlOriginOf(cost_, x_r);
+  double squared_box = 0.0;
+  for (int c = 0; c < kControls; ++c) {
+    const double low = box_.min[c] - origin[c], high = box_.max[c] - origin[c];
+    squared_box += std::max(low * low, high * high);
+  }
   const double bound = weight * horizon * squared_box;  // infinite if a side is unbounded
   EvaluateCosts(x_o, x_r, horizon / options_.intervals, solution);
   if (!(bound <= kAcceptedSuboptimality * (1.0 + std::abs(solution->cost)))) return false;

@@ -23,7 +23,8 @@ class LagrangianResiduals {
                 "hion::ocp::LagrangianResiduals has no specialisation for this cost type");
 };
 
-/// QuadraticCost as residuals: sqrt(w) x_i, sqrt(w) (x_{referenced[j]} − x_r[j]), sqrt(w) u_c.
+/// QuadraticCost as residuals: sqrt(w) x_i, sqrt(w) (x_{referenced[j]} − x_r[j]),
+/// sqrt(w) (u_c − u_origin,c(x_r)).
 /// Zero weights contribute no residual.
 template <int N, int M, int R>
 class LagrangianResiduals<QuadraticCost<N, M, R>> {
@@ -60,11 +61,15 @@ class LagrangianResiduals<QuadraticCost<N, M, R>> {
   template <class T>
   void operator()(const T& /*t*/, const StateVector<T, N>& x, const ReferenceVector<T, R>& x_r,
                   const ControlVector<T, M>& u, T* out) const {
+    const ControlVector<double, M> origin = cost_.ControlOrigin(x_r);
     for (const Term& term : terms_) {
       T value = Constant<T>(0);
       switch (term.kind) {
         case Term::kState: value = x[term.index]; break;
-        case Term::kControl: value = u[term.index]; break;
+        case Term::kControl:
+          value = cost_.control_origin.empty() ? u[term.index]
+                                               : u[term.index] - Constant<T>(origin[term.index]);
+          break;
         case Term::kError:
           if constexpr (R > 0) {  // x_r has no entries to index when R = 0
             value = x[cost_.referenced[term.index]] - x_r[term.index];

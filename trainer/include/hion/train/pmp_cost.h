@@ -51,7 +51,7 @@ struct PmpJetResidual {
     const auto at_final =
         model->template Evaluate<Layout::kTerminalDegree>(params[0], T(horizon), x_o, x_r);
     PmpResiduals<Model, Cost, T, Layout::kTransientDegree, Layout::kTerminalDegree>(
-        *model, *cost, scales, t, at_t, at_final, x_r, residuals, box);
+        *model, *cost, scales.AtPoint(*model, point), t, at_t, at_final, x_r, residuals, box);
     return true;
   }
 };
@@ -169,7 +169,8 @@ bool PmpCostFunction<Model, Cost>::EvaluatePoint(const Point& point, const doubl
        &at_final, &cin_f);
 
   std::array<J, S> r;
-  PmpResiduals<Model, Cost, J, KT, KF>(model, *cost_, scales_, J(point.t_hat), at_t, at_final,
+  PmpResiduals<Model, Cost, J, KT, KF>(model, *cost_, scales_.AtPoint(model, point),
+                                       J(point.t_hat), at_t, at_final,
                                        internal::CastArray<J>(point.x_r), r.data(), box_);
   for (int s = 0; s < S; ++s) {
     residuals[s] = r[s].a;

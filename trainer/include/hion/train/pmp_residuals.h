@@ -14,7 +14,8 @@
 //
 // Each group is scaled by sqrt(weight / (size * points)), so that Ceres' cost 1/2 sum r^2 is
 // one half of the paper's loss: the weighted sum over groups of the mean over points of
-// |group|^2 / size.
+// |group|^2 / size; optionally each point's relative to its distance from rest
+// (PmpScales::AtPoint, residual_weights.relative_to_rest).
 //
 // One template serves both Jacobian paths: the Jet oracle instantiates it with
 // T = ceres::Jet over all weights, the fast path with T = ceres::Jet over the networks' output
@@ -56,6 +57,34 @@ struct PmpScales {
   double stationarity = 0.0;
   double terminal_state = 0.0;
   double terminal_costate = 0.0;
+  /// ρ of ResidualWeights::relative_to_rest (0: every point as it is).
+  double relative_to_rest = 0.0;
+
+  /// The scales of one point (t̂, x_o, x_r). With ρ > 0 every group's multiplier times
+  /// sqrt((1 + ρ²) / (d² + ρ²)), d = |x_o − x_rest| the distance of x_o from rest on the
+  /// reference (x_rest = x_r on the referenced states, 0 on the others), in the states' own
+  /// units: 1 at d = 1, 1/ρ-fold near rest. A problem's residuals scale with d near rest, so
+  /// absolute residuals let the network be wrong by a constant there — cheap in the loss,
+  /// fatal to a loop observed often, which re-plans from near rest all the time and settles
+  /// where the plan's opening control error balances its feedback (the bounded tracker,
+  /// weights/vdp-tracker-u20: 0.058 off x_r = 1 with absolute residuals).
+  template <class Model, class Point>
+  PmpScales AtPoint(const Model& model, const Point& point) const {
+    if (!(relative_to_rest > 0.0)) return *this;
+    std::array<double, Model::kStates> rest{};
+    for (int j = 0; j < Model::kReferenced; ++j) rest[model.referenced()[j]] = point.x_r[j];
+    double d2 = 0.0;
+    for (int i = 0; i < Model::kStates; ++i) d2 += (point.x_o[i] - rest[i]) * (point.x_o[i] - rest[i]);
+    const double rho2 = relative_to_rest * relative_to_rest;
+    const double factor = std::sqrt((1.0 + rho2) / (d2 + rho2));
+    PmpScales out = *this;
+    out.costate *= factor;
+    out.stationarity *= factor;
+    out.terminal_state *= factor;
+    out.terminal_costate *= factor;
+    out.relative_to_rest = 0.0;
+    return out;
+  }
 
   template <class Model>
   static PmpScales For(const model::ResidualWeights& w, int points) {
@@ -65,7 +94,7 @@ struct PmpScales {
     };
     return {scale(w.costate, L::kCostate), scale(w.stationarity, L::kStationarity),
             scale(w.terminal_state, L::kTerminalState),
-            scale(w.terminal_costate, L::kTerminalCostate)};
+            scale(w.terminal_costate, L::kTerminalCostate), w.relative_to_rest};
   }
 };
 
