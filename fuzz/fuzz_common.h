@@ -221,7 +221,9 @@ inline bool SameSchedule(const std::vector<model::StageSpec>& a,
     const model::StageSpec &s = a[i], &t = b[i];
     if (s.solver != t.solver || s.rounds != t.rounds || s.iterations != t.iterations ||
         s.points != t.points || !SameBits(s.time_power, t.time_power) ||
-        s.precision != t.precision)
+        s.precision != t.precision ||
+        !SameBits(s.toward_rest.fraction, t.toward_rest.fraction) ||
+        !SameBits(s.toward_rest.down_to, t.toward_rest.down_to))
       return false;
   }
   return true;

@@ -456,7 +456,8 @@ void ReadNamedNonNegatives(const Json& j, const std::string& path,
 
 StageSpec ReadStage(const Json& j, const std::string& path) {
   const ObjectReader fields(j, path,
-                            {"solver", "rounds", "iterations", "points", "time_power", "precision"});
+                            {"solver", "rounds", "iterations", "points", "time_power", "precision",
+                             "toward_rest"});
   fields.RejectUnknownFields();
   StageSpec stage;
   stage.solver = ReadSolver(fields.Required("solver", "expected \"lbfgs\", \"lm\" or \"lm_blas\""),
@@ -480,6 +481,20 @@ StageSpec ReadStage(const Json& j, const std::string& path) {
     stage.time_power = ReadNumber(*v, fields.PathOf("time_power"));
     if (!(stage.time_power >= 1.0 && stage.time_power <= 10.0))
       Fail(fields.PathOf("time_power"), "expected a number in [1, 10]; found " + Describe(*v));
+  }
+  if (const Json* v = fields.Find("toward_rest")) {
+    const std::string path = fields.PathOf("toward_rest");
+    const ObjectReader rest(*v, path, {"fraction", "down_to"});
+    rest.RejectUnknownFields();
+    stage.toward_rest.fraction = ReadNumber(rest.Required("fraction"), rest.PathOf("fraction"));
+    if (!(stage.toward_rest.fraction > 0.0 && stage.toward_rest.fraction <= 1.0))
+      Fail(rest.PathOf("fraction"), "expected a number in (0, 1]; found " +
+                                        Describe(*rest.Find("fraction")));
+    if (const Json* d = rest.Find("down_to")) {
+      stage.toward_rest.down_to = ReadNumber(*d, rest.PathOf("down_to"));
+      if (!(stage.toward_rest.down_to >= 1e-9 && stage.toward_rest.down_to < 1.0))
+        Fail(rest.PathOf("down_to"), "expected a number in [1e-9, 1); found " + Describe(*d));
+    }
   }
   return stage;
 }
@@ -604,6 +619,9 @@ Json StageToJson(const StageSpec& stage) {
   // Written only when set, so files from configs without it keep their bytes.
   if (stage.time_power != 1.0) j["time_power"] = stage.time_power;
   if (stage.precision != StageSpec::Precision::kDouble) j["precision"] = "mixed";
+  if (stage.toward_rest.fraction > 0.0)
+    j["toward_rest"] = {{"fraction", stage.toward_rest.fraction},
+                        {"down_to", stage.toward_rest.down_to}};
   return j;
 }
 

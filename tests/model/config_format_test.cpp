@@ -54,6 +54,8 @@ TEST(JsonIoRoundTrip, ConfigIsExactAndReserialisesToTheSameBytes) {
   blas_mixed.precision = StageSpec::Precision::kMixed;
   StageSpec blas_double = blas_mixed;
   blas_double.precision = StageSpec::Precision::kDouble;
+  blas_double.toward_rest.fraction = 0.3;
+  blas_double.toward_rest.down_to = 1.0 / 3e4;
   config.schedule.push_back(blas_mixed);
   config.schedule.push_back(blas_double);
   config.bars.terminal_error_median = 1e-3;
@@ -411,6 +413,16 @@ TEST(JsonIoDefaults, RelativeToRestIsWrittenOnlyWhenOn) {
   EXPECT_THAT(Format(TrainingConfigToJson(on)), HasSubstr("\"relative_to_rest\": 0.05"));
   EXPECT_EQ(ConfigError(With(ConfigJson(), "/residual_weights/relative_to_rest", -0.1)),
             "residual_weights.relative_to_rest: expected a number >= 0; found -0.1");
+}
+
+TEST(JsonIoRejectsConfig, TowardRestOutOfRange) {
+  EXPECT_EQ(ConfigError(With(ConfigJson(), "/schedule/0/toward_rest", {{"fraction", 0}})),
+            "schedule[0].toward_rest.fraction: expected a number in (0, 1]; found 0");
+  EXPECT_EQ(ConfigError(With(ConfigJson(), "/schedule/0/toward_rest",
+                             {{"fraction", 0.5}, {"down_to", 1}})),
+            "schedule[0].toward_rest.down_to: expected a number in [1e-9, 1); found 1");
+  EXPECT_THAT(ConfigError(With(ConfigJson(), "/schedule/0/toward_rest", {{"down_to", 0.1}})),
+              HasSubstr("schedule[0].toward_rest.fraction"));
 }
 
 TEST(JsonIoRejectsConfig, AllCostWeightsZero) {

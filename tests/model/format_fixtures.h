@@ -227,6 +227,8 @@ inline void ExpectSameConfig(const TrainingConfig& a, const TrainingConfig& b) {
     EXPECT_EQ(a.schedule[i].points, b.schedule[i].points) << i;
     EXPECT_EQ(Bits(a.schedule[i].time_power), Bits(b.schedule[i].time_power)) << i;
     EXPECT_EQ(a.schedule[i].precision, b.schedule[i].precision) << i;
+    EXPECT_EQ(Bits(a.schedule[i].toward_rest.fraction), Bits(b.schedule[i].toward_rest.fraction)) << i;
+    EXPECT_EQ(Bits(a.schedule[i].toward_rest.down_to), Bits(b.schedule[i].toward_rest.down_to)) << i;
   }
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.threads, b.threads);

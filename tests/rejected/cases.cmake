@@ -299,6 +299,12 @@ rejected_case(hion-train.unknown-constant MAKE c.json FROM good.config.json
 rejected_case(hion-train.unknown-cost-field MAKE c.json FROM good.config.json
   SET problem.cost.control_weigth=[1] RUN "${tr}"
   EXPECT "${trerr}problem\\.cost\\.control_weigth: unknown field")
+rejected_case(hion-train.unknown-control-origin MAKE c.json FROM good.config.json
+  SET [[problem.cost.control_origin="rest"]] RUN "${tr}"
+  EXPECT "${trerr}problem\\.cost\\.control_origin: expected \"zero\" or \"equilibrium\"; found \"rest\"")
+rejected_case(hion-train.negative-relative-to-rest MAKE c.json FROM good.config.json
+  SET [[residual_weights={"relative_to_rest": -0.01}]] RUN "${tr}"
+  EXPECT "${trerr}residual_weights\\.relative_to_rest: expected a number >= 0; found -0\\.01")
 rejected_case(hion-train.system-not-a-string MAKE c.json FROM good.config.json SET problem.system=3
   RUN "${tr}" EXPECT "${trerr}problem\\.system: expected a string; found 3")
 rejected_case(hion-train.horizon-zero MAKE c.json FROM good.config.json SET problem.horizon=0
@@ -377,6 +383,9 @@ rejected_case(hion-train.unknown-precision MAKE c.json FROM good.config.json
 rejected_case(hion-train.zero-bar MAKE c.json FROM good.config.json
   SET [=[bars={"terminal_error_median": 0}]=] RUN "${tr}"
   EXPECT "${trerr}bars\\.terminal_error_median: expected a number > 0; found 0")
+rejected_case(hion-train.toward-rest-fraction-zero MAKE c.json FROM good.config.json
+  SET [[schedule.0.toward_rest={"fraction": 0}]] RUN "${tr}"
+  EXPECT "${trerr}schedule\\[0\\]\\.toward_rest\\.fraction: expected a number in \\(0, 1\\]; found 0")
 rejected_case(hion-train.zero-points MAKE c.json FROM good.config.json SET schedule.0.points=0
   RUN "${tr}" EXPECT "${trerr}schedule\\[0\\]\\.points: expected an integer in \\[1, 10000000\\]; found 0")
 rejected_case(hion-train.absurd-iterations MAKE c.json FROM good.config.json

@@ -77,6 +77,48 @@ TEST(CollocationTest, TimePowerConcentratesPointsNearZero) {
   EXPECT_EQ(uniform[0].t_hat, sampler.Uniform(0.0, problem.horizon));
 }
 
+// toward_rest moves a fraction of the points toward rest on their reference by a log-uniform
+// factor in [down_to, 1]: with fraction 1 and down_to 1e-3 a third of the points should lie
+// within 1e-2 of rest if the unmoved distances were all 1 (P(s < 1e-2) = 1/3); the unmoved ones
+// (|e| ~ N(0, 1), |q'| ~ N(0, 1)) have under 1 % there. The references and the elapsed times
+// are drawn as before the move.
+TEST(CollocationTest, TowardRestMovesPointsTowardRestAtEveryScale) {
+  model::ProblemSpec problem = TinyConfig().problem;
+  const int n = 20000;
+  auto near_rest = [&](const std::vector<CollocationPoint<2, 1>>& points, double radius) {
+    const auto within = std::count_if(points.begin(), points.end(), [&](const auto& p) {
+      return std::hypot(p.x_o[0] - p.x_r[0], p.x_o[1]) < radius;
+    });
+    return static_cast<double>(within) / static_cast<double>(points.size());
+  };
+  const auto plain = DrawCollocationPoints<2, 1>(problem, n, 12, 1.0);
+  model::StageSpec::TowardRest all;
+  all.fraction = 1.0;
+  all.down_to = 1e-3;
+  const auto moved = DrawCollocationPoints<2, 1>(problem, n, 12, 1.0, all);
+  model::StageSpec::TowardRest half = all;
+  half.fraction = 0.5;
+  const auto some = DrawCollocationPoints<2, 1>(problem, n, 12, 1.0, half);
+  EXPECT_LT(near_rest(plain, 1e-2), 0.01);
+  EXPECT_GT(near_rest(moved, 1e-2), 0.2);
+  EXPECT_NEAR(near_rest(some, 1e-2), 0.5 * near_rest(moved, 1e-2), 0.02);
+  EXPECT_GT(near_rest(moved, 1e-3 * 0.5), 0.0);  // down to the floor, not beyond by much
+  EXPECT_LT(near_rest(moved, 1e-5), 0.005);
+  // The first point's time and reference are drawn before the move, from the same stream.
+  EXPECT_EQ(moved[0].t_hat, plain[0].t_hat);
+  EXPECT_EQ(moved[0].x_r[0], plain[0].x_r[0]);
+  // Its offset from rest keeps its direction and shrinks.
+  const double e0 = plain[0].x_o[0] - plain[0].x_r[0], v0 = plain[0].x_o[1];
+  const double e1 = moved[0].x_o[0] - moved[0].x_r[0], v1 = moved[0].x_o[1];
+  EXPECT_NEAR(e1 * v0, e0 * v1, 1e-12 * (1 + std::abs(e0 * v0)));
+  EXPECT_LE(std::hypot(e1, v1), std::hypot(e0, v0));
+  EXPECT_GE(std::hypot(e1, v1), 1e-3 * std::hypot(e0, v0) * (1 - 1e-12));
+  // Without it the points are those drawn before it existed.
+  const auto default_args = DrawCollocationPoints<2, 1>(problem, 3, 12);
+  const auto explicit_off = DrawCollocationPoints<2, 1>(problem, 3, 12, 1.0, {});
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(default_args[i].x_o, explicit_off[i].x_o);
+}
+
 TEST(TrainerTest, TinyConfigReducesTheLossAndIsDeterministic) {
   model::TrainingConfig config = TinyConfig();
   config.checkpoint_seconds = 1e-9;  // checkpoint after every round

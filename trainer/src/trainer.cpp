@@ -79,7 +79,8 @@ bool RunTrainingSchedule(const S& setup, const model::TrainingConfig& config, Tr
   hooks.add_round = [&](int stage, int round, double* params, ceres::Problem* problem) {
     const model::StageSpec& spec = config.schedule[stage];
     points = DrawCollocationPoints<S::N, 1>(config.problem, spec.points,
-                                            RoundSeed(config.seed, stage, round), spec.time_power);
+                                            RoundSeed(config.seed, stage, round), spec.time_power,
+                                            spec.toward_rest);
     const PmpScales scales = PmpScales::For<Model>(config.weights, spec.points);
     const std::size_t half = points.size() / 2;
     for (int shard = 0; shard < 2; ++shard) {
@@ -155,7 +156,7 @@ bool RunTrainingSchedule(const S& setup, const model::TrainingConfig& config, Tr
     const model::StageSpec& last = config.schedule[stage];
     points = DrawCollocationPoints<S::N, 1>(config.problem, last.points,
                                             RoundSeed(config.seed, stage, last.rounds - 1),
-                                            last.time_power);
+                                            last.time_power, last.toward_rest);
   }
   *final_report = GroupReport(setup, horizon, points, state->params.data());
   return true;

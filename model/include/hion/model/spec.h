@@ -95,6 +95,14 @@ struct StageSpec {
   /// (density ∝ t̂^(1/time_power − 1)).
   double time_power = 1.0;
   Precision precision = Precision::kDouble;  ///< "lm_blas" only
+  /// A `fraction` of the points moved toward rest on their reference: x_o = x_rest + s (x_o −
+  /// x_rest), s log-uniform in [down_to, 1] (x_rest = x_r on the referenced states, 0 on the
+  /// others), so that plans from near rest — where a loop observed often spends its time —
+  /// are sampled at every scale. fraction 0: none (the problem's distribution as it is).
+  struct TowardRest {
+    double fraction = 0.0;
+    double down_to = 1e-3;
+  } toward_rest;
 };
 
 /// The solver's name in configs: "lbfgs", "lm" or "lm_blas".

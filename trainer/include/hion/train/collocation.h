@@ -2,6 +2,7 @@
 #ifndef HION_TRAIN_COLLOCATION_H_
 #define HION_TRAIN_COLLOCATION_H_
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -32,7 +33,9 @@ inline std::uint64_t RoundSeed(std::uint64_t seed, int stage, int round) {
 template <int N, int R>
 std::vector<CollocationPoint<N, R>> DrawCollocationPoints(const model::ProblemSpec& problem, int count,
                                                           std::uint64_t seed,
-                                                          double time_power = 1.0) {
+                                                          double time_power = 1.0,
+                                                          const model::StageSpec::TowardRest&
+                                                              toward_rest = {}) {
   model::Sampler sampler(seed);
   std::vector<CollocationPoint<N, R>> points(static_cast<std::size_t>(count));
   for (auto& p : points) {
@@ -42,6 +45,13 @@ std::vector<CollocationPoint<N, R>> DrawCollocationPoints(const model::ProblemSp
     for (int j = 0; j < R; ++j)
       p.x_r[j] = p.x_o[problem.cost.referenced[j]] +
                  sampler.Draw(problem.sampling.reference_noise[j]);
+    // Drawn only when asked for, so that the points of every other config keep their bits.
+    if (toward_rest.fraction > 0.0 && sampler.Unit() < toward_rest.fraction) {
+      const double scale = std::exp(std::log(toward_rest.down_to) * sampler.Unit());
+      std::array<double, N> rest{};
+      for (int j = 0; j < R; ++j) rest[problem.cost.referenced[j]] = p.x_r[j];
+      for (int i = 0; i < N; ++i) p.x_o[i] = rest[i] + scale * (p.x_o[i] - rest[i]);
+    }
   }
   return points;
 }
