@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 evaluate=${HION_EVALUATE:-../build/trainer/hion-evaluate}
 mkdir -p results
-all="double-integrator vdp-velocity vdp-compare vdp-compare-u20 vdp-tracker vdp-velocity-k0.1 vdp-velocity-k0.5 vdp-velocity-k2"
+all="double-integrator vdp-velocity vdp-compare vdp-compare-u20 vdp-compare-u10 vdp-tracker vdp-tracker-u20-base vdp-tracker-u20 vdp-velocity-k0.1 vdp-velocity-k0.5 vdp-velocity-k2"
 for name in ${*:-$all}; do
   "$evaluate" "$name.json" --samples 200 --json "results/$name.json" | tee "results/$name.txt"
 done
@@ -80,13 +80,24 @@ vdp-compare is the controller of the comparison (Table 1), trained from scratch 
 own Levenberg–Marquardt (`lm_blas`, docs/training.md).
 
 vdp-compare-u20 is the bounded controller of issue #16: the comparison's L plus a control term
-u²/100, with |u| ≤ 20 in training (`control_bounds`), on the states |q| ≤ 3 (0.2 % of the
-distribution's references are out of reach there under the bound, 1.9 % on vdp-compare's |q| ≤ 5:
-`weights/experiments/reachability.py 20 3 1 2000`). Its J* is the bounded direct-transcription optimum, no closed-form limit exists, and the
-bound's own bar is the plan's |u_h| above 1.01 × 20 at no more than 1 % of held-out plan points
-(hion-evaluate's `u_h beyond 1.01 x bound`; in results/vdp-compare-u20.txt). Without the control
-term the bounded optimum is bang–singular (a jump to the bound, a switch, a singular arc),
-which no training run learned (docs/development.md).
+(u − u_eq)²/100 measured from the input that holds the plant on its reference (u_eq = x_r on
+Van der Pol; `control_origin` in docs/formats.md), with |u| ≤ 20 in training
+(`control_bounds`), on the states |q| ≤ 3 (0.2 % of the distribution's references are out of
+reach there under the bound, 1.9 % on vdp-compare's |q| ≤ 5:
+`weights/experiments/reachability.py 20 3 1 2000`), its residuals relative to the distance from
+rest (`relative_to_rest`). Its J* is the bounded direct-transcription optimum, no closed-form
+limit exists, and the bound's own bar is the plan's |u_h| above 1.01 × 20 at no more than 1 % of
+held-out plan points (hion-evaluate's `u_h beyond 1.01 x bound`; in results/vdp-compare-u20.txt).
+vdp-compare-u10 is the same problem with |u| ≤ 10, on |q| ≤ 2 (no sampled reference out of reach
+by the two-bang estimate). Without a control term the bounded optimum is bang–singular (a jump to
+the bound, a switch, a singular arc), which no training run learned (docs/development.md).
+
+vdp-tracker-u20 is the bounded tracker of Fig. 9's schedule (examples/experiments/SETTLING.md):
+L = (q − x_r)² + (u − u_eq)²/100, |u| ≤ 20, t_f 5 s, |q| ≤ 3, fine-tuned from
+vdp-tracker-u20-base (the same problem, residuals relative to the distance from rest) with half
+of each round's points moved toward rest on their reference (`toward_rest`, docs/formats.md):
+observed every tick, a loop spends its time re-planning from near rest, where the base's plans
+open with a control error that leaves the plant 8e-3 off its reference.
 
 vdp-velocity-k* are vdp-velocity fine-tuned (`--init`) to L = κ q'² with κ = 0.1, 0.5, 2 for the
 paper's Fig. 10; only the terminal bars apply to them.

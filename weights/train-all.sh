@@ -16,7 +16,10 @@ run() {  # name [--init parent.json]
 run double-integrator
 run vdp-velocity
 run vdp-compare                                 # the controller of the comparison (Table 1)
-run vdp-compare-u20                             # the same with |u| <= 20 and u^2/100 (bounded Table 1)
+run vdp-compare-u20                             # the same with |u| <= 20 and a control term (bounded Table 1)
+run vdp-compare-u10                             # and with |u| <= 10
+run vdp-tracker-u20-base                        # the bounded tracker of Fig. 9's schedule, then
+run vdp-tracker-u20 --init vdp-tracker-u20-base.json  # fine-tuned on points near rest (SETTLING.md)
 run vdp-tracker --init vdp-velocity.json
 # Fig. 10 (paper §4.5): vdp-velocity fine-tuned to other transient weights κ in L = κ q'².
 for kappa in 0.1 0.5 2; do run vdp-velocity-k$kappa --init vdp-velocity.json; done

@@ -16,6 +16,8 @@
 #   --cores LIST       default "m4f m7"
 #   --levels LIST      default "O3 O2 Os"
 #   --evaluations N    evaluations timed per image (default 1000)
+#   --weights FILE     the controller measured (default weights/vdp-compare.json; any Van der
+#                      Pol controller of width 20, depth 2, 1 block, e.g. a bounded one)
 #   --jobs N           parallel build jobs (default 2)
 #   --output FILE      also write the table there (default <build root>/results.md)
 # Raw figures: <build root>/results.txt (`core level variant key value` lines), and each image's
@@ -29,7 +31,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 me=bench/cortex-m/run.sh
 
-host_build= codegen= flop_count= build_root= output=
+host_build= codegen= flop_count= build_root= output= weights=
 cores="m4f m7" levels="O3 O2 Os" evaluations=1000 jobs=2
 
 usage() {  # usage [STATUS]: the comment above, on stderr for an error
@@ -42,7 +44,7 @@ usage() {  # usage [STATUS]: the comment above, on stderr for an error
 }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --host-build|--codegen|--flop-count|--build-root|--cores|--levels|--evaluations|--jobs|--output)
+    --host-build|--codegen|--flop-count|--build-root|--cores|--levels|--evaluations|--jobs|--output|--weights)
       [ $# -ge 2 ] || { echo "$me: $1 needs a value" >&2; usage; } ;;&
     --host-build) host_build=$2; shift 2 ;;
     --codegen) codegen=$2; shift 2 ;;
@@ -53,6 +55,7 @@ while [ $# -gt 0 ]; do
     --evaluations) evaluations=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
     --output) output=$2; shift 2 ;;
+    --weights) weights=$(cd "$(dirname "$2")" && pwd)/$(basename "$2"); shift 2 ;;
     -h|--help) usage 0 ;;
     *) echo "$me: unknown argument '$1'" >&2; usage ;;
   esac
@@ -91,6 +94,8 @@ codegen=$(cd "$(dirname "$codegen")" && pwd)/$(basename "$codegen")
 mkdir -p "$build_root"
 build_root=$(cd "$build_root" && pwd)
 [ -n "$output" ] || output=$build_root/results.md
+[ -n "$weights" ] || weights=$root/weights/vdp-compare.json
+[ -f "$weights" ] || { echo "$me: no weights file $weights" >&2; exit 2; }
 
 variants="none generated_tick generated_full template_tick template_full"
 raw=$build_root/results.txt
@@ -108,7 +113,7 @@ build_type() {
 # ---- FLOP counts (host) --------------------------------------------------------------------------
 declare -A flops=() flops_exp_call=()
 if [ -n "$flop_count" ] && [ -x "$flop_count" ]; then
-  flop_out=$("$flop_count" --weights "$root/weights/vdp-compare.json")
+  flop_out=$("$flop_count" --weights "$weights")
   echo "$flop_out" > "$build_root/flop-count.txt"
   get_flops() { echo "$flop_out" | awk -v k="$1.flops" '$1 == k { print $2 }'; }
   # Counted on the code as it is: the float header's own exp (ExpOfNegative) is arithmetic too.
@@ -136,7 +141,8 @@ for core in $cores; do
     cmake -S "$here" -B "$dir" -G Ninja \
       -DCMAKE_TOOLCHAIN_FILE="$root/toolchains/arm-cortex-$core.cmake" \
       -DCMAKE_BUILD_TYPE="$type" -DHION_CODEGEN_EXECUTABLE="$codegen" \
-      -DHION_BENCH_EVALUATIONS="$evaluations" > "$dir.configure.log" 2>&1 ||
+      -DHION_BENCH_EVALUATIONS="$evaluations" -DHION_BENCH_WEIGHTS="$weights" \
+      > "$dir.configure.log" 2>&1 ||
       { echo "$me: configure failed: $dir.configure.log" >&2; status=1; continue; }
     cmake --build "$dir" -j "$jobs" > "$dir.build.log" 2>&1 ||
       { echo "$me: build failed: $dir.build.log" >&2; status=1; continue; }
@@ -187,7 +193,7 @@ label() {
 }
 core_name() { case "$1" in m4f) echo "M4F" ;; m7) echo "M7" ;; esac; }
 {
-  echo "vdp-compare in float; $compiler; $qemu, -icount shift=0 (instructions, not cycles);"
+  echo "$(basename "$weights" .json) in float; $compiler; $qemu, -icount shift=0 (instructions, not cycles);"
   echo "$evaluations evaluations per image. Controller = image − the same harness without it (\`none\`)."
   echo "FLOPs: hion-flop-count, add + sub + mul + div of one evaluation; \"FLOPs\" counts the code as it"
   echo "is (the generated float header's exp is its own arithmetic), \"exp = 1 call\" counts exp as a call"

@@ -109,7 +109,7 @@ def main():
         "`*-remedied` of the combined table) Hion stays within ×2 of its fault-free J at the fault "
         "levels of the combined scenario. The saturation table also has the bounded controller "
         "(rows Hion bounded, `weights/vdp-compare-u20.json`: trained with |u| ≤ 20 and a control term "
-        "u²/100 in L, judged here on this scenario's L like the others): its plans have no opening "
+        "(u − u_eq)²/100 in L, judged here on this scenario's L like the others): its plans have no opening "
         "jump to lose, so limits below its own commands cost it what the lost authority costs, "
         "told or not.",
         "",

@@ -9,8 +9,9 @@
 # from $BUILD_DIR/experiments/hion-sim (BUILD_DIR default: build), which is built if missing. Without
 # gnuplot the simulations still run and the plots are skipped with a message. The fault scenarios
 # (faults-*.json) give OUTDIR/FAULTS.md (faults_table.py) and are plotted only with PLOT_FAULTS=1;
-# the comparison scenario gives OUTDIR/TABLE1.md (table1.py), also printed, and the bounded
-# comparison OUTDIR/TABLE1-bounded.md.
+# the comparison scenario gives OUTDIR/TABLE1.md (table1.py), also printed, the bounded
+# comparison OUTDIR/TABLE1-bounded.md, and the bounded tracker on Fig. 9's schedule
+# OUTDIR/SETTLING.md (settling.py).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
@@ -47,10 +48,11 @@ mv "$summary.tmp" "$summary"
 cat "$summary"
 echo "run-all.sh: simulations took $((simulated - start)) s; outputs in $out"
 
-# write_table OUT SCRIPT ARG: python3 SCRIPT ARG into OUTDIR/OUT, atomically (nothing on failure).
+# write_table OUT SCRIPT ARG...: python3 SCRIPT ARG... into OUTDIR/OUT, atomically (nothing on
+# failure).
 write_table() {
   local name=$1 script=$2 input=$3
-  if python3 "$here/$script" "$input" > "$out/$name.tmp"; then
+  if python3 "$here/$script" "${@:3}" > "$out/$name.tmp"; then
     mv "$out/$name.tmp" "$out/$name"
     echo "run-all.sh: wrote $out/$name"
   else
@@ -63,13 +65,27 @@ write_table() {
 
 # Table 1 from the comparison scenario, printed (examples/experiments/TABLE1.md is this file,
 # committed: python3 examples/experiments/table1.py OUTDIR/fig11-comparison/metrics.json), and
-# the bounded Table 1 of issue #16 from the bounded comparison (TABLE1-bounded.md).
-for table in fig11-comparison:TABLE1.md fig11-comparison-bounded:TABLE1-bounded.md; do
+# the bounded Tables 1 of issue #16 from the bounded comparisons (TABLE1-bounded.md at
+# |u| <= 20, TABLE1-bounded-u10.md at |u| <= 10).
+for table in fig11-comparison:TABLE1.md fig11-comparison-bounded:TABLE1-bounded.md \
+             fig11-comparison-bounded-u10:TABLE1-bounded-u10.md; do
   scenario=${table%%:*} name=${table#*:}
   if [ -f "$out/$scenario/metrics.json" ]; then
     if write_table "$name" table1.py "$out/$scenario/metrics.json"; then cat "$out/$name"; fi
   fi
 done
+
+# The every-tick settling table (issue #16, part 3): the bounded tracker on Fig. 9's schedule
+# against the bounded ideal NMPC, the unbounded tracker of Fig. 9 beside it (SETTLING.md).
+bounded_tracker=$out/fig09-vdp-tracker-bounded/metrics.json
+if [ -f "$bounded_tracker" ]; then
+  unbounded_tracker=()
+  [ -f "$out/fig09-vdp-tracker-sampling/metrics.json" ] &&
+    unbounded_tracker=("$out/fig09-vdp-tracker-sampling/metrics.json")
+  if write_table SETTLING.md settling.py "$bounded_tracker" "${unbounded_tracker[@]}"; then
+    cat "$out/SETTLING.md"
+  fi
+fi
 
 # The degradation table of the faults-*.json scenarios (examples/experiments/FAULTS.md is this
 # file, committed: python3 examples/experiments/faults_table.py OUTDIR > examples/experiments/FAULTS.md).

@@ -1,5 +1,6 @@
 # Hion firmware example: the comparison scenario as a firmware loop (main.cpp), with the
-# generated float controller for weights/vdp-compare.json (or HION_FIRMWARE_WEIGHTS).
+# generated float controller for weights/vdp-compare.json (or HION_FIRMWARE_WEIGHTS), and the
+# same loop with the bounded weights/vdp-compare-u20.json (the "bounded" programs and tests).
 #
 # Two roles, like examples/firmware-smoke:
 #  - cross build (a project of its own), given the generated header's folder:
@@ -43,22 +44,44 @@ else()
                       NAMESPACE vdp_compare HEADER vdp_compare_controller.hpp TARGET_FORM cortex-m)
   add_custom_target(vdp_compare_controller_cortex_m_header ALL)
   add_dependencies(vdp_compare_controller_cortex_m_header vdp_compare_controller_cortex_m_generate)
+  # The bounded comparison controller (|u| <= 20 in its header, which RecedingController takes
+  # as its limits) in the same loop: the Cortex-M runs of issue #16.
+  hion_add_controller(vdp_compare_u20_firmware_controller
+                      WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare-u20.json SCALAR float
+                      NAMESPACE vdp_compare HEADER vdp_compare_controller.hpp)
+  hion_add_controller(vdp_compare_u20_controller_cortex_m
+                      WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare-u20.json SCALAR float
+                      NAMESPACE vdp_compare HEADER vdp_compare_controller.hpp TARGET_FORM cortex-m)
+  add_dependencies(vdp_compare_controller_cortex_m_header vdp_compare_u20_controller_cortex_m_generate)
   foreach(period 500 2500)
-    add_executable(hion-firmware-host-${period} main.cpp)
-    target_link_libraries(hion-firmware-host-${period} PRIVATE hion::runtime hion::target_headers
-                          vdp_compare_controller hion::cli)
-    target_compile_definitions(hion-firmware-host-${period} PRIVATE HION_SAMPLE_TICKS=${period})
-    target_compile_options(hion-firmware-host-${period} PRIVATE -Wall -Wextra -Werror)
+    foreach(variant "" bounded-)
+      set(_exe hion-firmware-host-${variant}${period})
+      add_executable(${_exe} main.cpp)
+      if(variant STREQUAL "")
+        set(_controller vdp_compare_controller)
+      else()
+        set(_controller vdp_compare_u20_firmware_controller)
+      endif()
+      target_link_libraries(${_exe} PRIVATE hion::runtime hion::target_headers ${_controller}
+                            hion::cli)
+      target_compile_definitions(${_exe} PRIVATE HION_SAMPLE_TICKS=${period}
+                                 HION_PROGRAM_NAME="${_exe}")
+      target_compile_options(${_exe} PRIVATE -Wall -Wextra -Werror)
+    endforeach()
   endforeach()
   if(HION_BUILD_TESTS AND HION_BUILD_FIRMWARE_TESTS)
     foreach(period 500 2500)
       add_test(NAME firmware_loop_host_${period} COMMAND hion-firmware-host-${period})
+      add_test(NAME firmware_loop_host_bounded_${period} COMMAND hion-firmware-host-bounded-${period})
     endforeach()
     hion_add_cross_build(control_loop SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
       CMAKE_ARGS -DHION_CONTROLLER_INCLUDE_DIR=${CMAKE_CURRENT_BINARY_DIR}/hion_generated/vdp_compare_controller_cortex_m)
+    hion_add_cross_build(control_loop_bounded SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
+      CMAKE_ARGS -DHION_CONTROLLER_INCLUDE_DIR=${CMAKE_CURRENT_BINARY_DIR}/hion_generated/vdp_compare_u20_controller_cortex_m)
     foreach(t m4f m7)
       if(TARGET firmware-control_loop-${t})
         add_dependencies(firmware-control_loop-${t} vdp_compare_controller_cortex_m_generate)
+        add_dependencies(firmware-control_loop_bounded-${t} vdp_compare_u20_controller_cortex_m_generate)
       endif()
     endforeach()
     # Host and target round differently (the target fuses multiply-adds; float throughout). The
@@ -69,6 +92,10 @@ else()
       hion_add_firmware_test(firmware_loop_${period} BUILD control_loop
                              FIRMWARE hion_firmware_${period}
                              HOST_COMMAND hion-firmware-host-${period} RTOL 1e-4 ATOL 1e-3
+                             TIMEOUT 300)
+      hion_add_firmware_test(firmware_loop_bounded_${period} BUILD control_loop_bounded
+                             FIRMWARE hion_firmware_${period}
+                             HOST_COMMAND hion-firmware-host-bounded-${period} RTOL 1e-4 ATOL 1e-3
                              TIMEOUT 300)
     endforeach()
   endif()

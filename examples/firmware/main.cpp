@@ -26,6 +26,9 @@
 #ifndef HION_SAMPLE_TICKS
 #define HION_SAMPLE_TICKS 500
 #endif
+#ifndef HION_PROGRAM_NAME  // the host program's name in --help and --version
+#define HION_PROGRAM_NAME "hion-firmware-host"
+#endif
 
 namespace {
 
@@ -63,7 +66,7 @@ constexpr int kDiverged = 3, kStepMissed = 4;  // exit statuses; 2 is a usage er
 /// loop, else the exit status.
 int HostCommandLine(int argc, char** argv) {
   const std::string period = std::to_string(HION_SAMPLE_TICKS);
-  hion::cli::ToolInfo info("hion-firmware-host-" + period,
+  hion::cli::ToolInfo info(HION_PROGRAM_NAME,
       "Runs the firmware loop of the comparison scenario on the host, sampling every " + period +
           " ms.", R"(
 Van der Pol from x = (1, 0), 20 s at a 1 kHz tick, references 0 -> -0.5 (5 s) -> 0.75 (10 s)
@@ -73,7 +76,7 @@ The same source is the Cortex-M firmware (examples/firmware/). Prints the trajec
 (t, x, the plan's x_h, u, x_r per tick), then J, the tracking integral and the worst error at
 the end of each step.)");
   info.synopsis = {"[--help | --version]"};
-  info.examples = {"hion-firmware-host-" + period + " > trajectory.txt"};
+  info.examples = {std::string(HION_PROGRAM_NAME) + " > trajectory.txt"};
   info.success = "every reference step was tracked to 0.02";
   info.failure = "not used (a failed run is 3 or 4)";
   // What it reads is compiled in: the generated header of the weights.

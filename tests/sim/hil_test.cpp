@@ -171,9 +171,10 @@ TEST(GeneratedControllerHilTest, MatchesTheTemplateModelInClosedLoop) {
 }
 
 // Issue #16: the bounded comparison controller (weights/vdp-compare-u20.json: the comparison's L
-// plus u²/100, |u| ≤ 20), the actuator limited to the bound its weights carry, on the comparison
-// scenario from one tick to t_f. Beside it, today's remedy on the same cost: the unbounded
-// vdp-compare told the same limits, clamping and re-planning from its model.
+// plus (u − u_eq)²/100, u_eq = x_r the input that holds Van der Pol on its reference, |u| ≤ 20),
+// the actuator limited to the bound its weights carry, on the comparison scenario from one tick
+// to t_f. Beside it, today's remedy on the same cost: the unbounded vdp-compare told the same
+// limits, clamping and re-planning from its model.
 struct BoundedRun {
   sim::LoopResult<2, 1, 1> bounded, remedy;
 };
@@ -197,18 +198,21 @@ TEST_P(BoundedComparisonTest, TracksWithinTheBoundAheadOfTheClampedController) {
   ASSERT_TRUE(r.bounded.finite && r.remedy.finite);
   EXPECT_LE(r.bounded.max_abs_u, 20.0);
   // Settled over the last second before each step, at every sampling period: a bounded plan's
-  // opening move lasts long enough for re-planning every tick to converge. Not to zero: holding
-  // q = x_r takes u = x_r, which u²/100 charges for, so each plan keeps a small offset until
-  // its end and each re-plan postpones that end (the bounded ideal NMPC's own final error at
-  // Δ = 0.5 s is 0.010; this controller's just before the steps, measured: up to 0.025 at
-  // 0.5 s, 0.013 every tick, 6e-4 at t_f).
+  // opening move lasts long enough for re-planning every tick to converge, and with the control
+  // measured from u_eq holding the reference costs nothing, so no plan keeps an offset (with
+  // u²/100 the exact optimum itself stayed 0.010 off x_r = 1 at Δ = 0.5 s). Measured just
+  // before the steps: up to 3.3e-3 every tick, 3.6e-3 at 0.5 s, 1.9e-4 at t_f.
   for (double next : {5.0, 10.0, 15.0, 20.0 + 1e-3})
-    EXPECT_LE(MaxErrorBetween(r.bounded, next - 1.0, next), 0.03) << "before t = " << next;
+    EXPECT_LE(MaxErrorBetween(r.bounded, next - 1.0, next), 0.01) << "before t = " << next;
   // The clamped unbounded controller tracks as fast as the bound lets it and pays for it in
   // u²/100: the bounded optimum is cheaper on the problem both run.
   EXPECT_LT(r.bounded.cost, r.remedy.cost);
+  // Part 2 of issue #16: at an observation that keeps the reference the command moves by at most
+  // 1 % of the bound, at every period (measured: 0.069 every tick, 0.111 at 0.5 s, 0.19 at t_f).
   double max_jump = 0.0;
   for (double j : r.bounded.observation_jumps) max_jump = std::max(max_jump, j);
+  EXPECT_FALSE(r.bounded.observation_jumps.empty());
+  EXPECT_LE(max_jump, 0.01 * 20.0);
   RecordProperty("J", std::to_string(r.bounded.cost));
   RecordProperty("max_observation_jump", std::to_string(max_jump));
   std::printf("Δ = %d ticks: bounded J = %.5f (clamped vdp-compare %.5f), max|u| = %.3g, "
@@ -218,7 +222,7 @@ TEST_P(BoundedComparisonTest, TracksWithinTheBoundAheadOfTheClampedController) {
   std::printf("\n");
 }
 
-// Part 2 of issue #16 where it holds: observed every tick, a new plan continues the last one,
+// Part 2 of issue #16 observed every tick: a new plan continues the last one,
 // so the command moves by less than 1 % of the bound at every observation.
 TEST(BoundedComparisonRealTimeTest, CommandsAreSmoothAcrossObservations) {
   const BoundedRun r = RunBounded(1);
@@ -248,6 +252,36 @@ TEST(GeneratedControllerHilTest, BoundedHeaderMatchesTheTemplateModelInClosedLoo
   EXPECT_NEAR(b.cost, a.cost, 1e-4 * a.cost);
   std::printf("bounded header, generated float vs template double: max |Δx| = %.2e, J %.6f vs %.6f\n",
               worst, b.cost, a.cost);
+}
+
+// Issue #16, part 3: the bounded tracker (weights/vdp-tracker-u20.json: L = (q − x_r)² +
+// (u − u_eq)²/100 with u_eq = x_r the input that holds Van der Pol on its reference, |u| ≤ 20,
+// t_f = 5 s) on Fig. 9's schedule, observed every tick: it settles on each reference, which
+// the unbounded tracker of the paper does not (final error 0.127 there).
+TEST(BoundedTrackerHilTest, SettlesWhenObservedEveryTick) {
+  ShippedController<VanDerPol> tracker("vdp-tracker-u20");
+  ASSERT_TRUE(tracker.m.setup.box.Bounded(0));
+  ASSERT_FALSE(tracker.m.setup.cost.control_origin.empty());
+  sim::LoopOptions<1> options;
+  options.duration = 30.0;
+  options.sample_ticks = 1;
+  options.references = {{0.0, {1.0}}, {10.0, {-0.5}}, {20.0, {0.5}}};
+  const auto r = sim::SimulateLoop(VanDerPol{}, tracker.m.setup.cost, tracker.controller,
+                                   {0.0, 0.0}, options);
+  ASSERT_TRUE(r.finite);
+  EXPECT_LE(r.max_abs_u, 20.0);
+  // The issue's bar: final error <= 1e-3 at the end of the schedule (10 s after the last step).
+  EXPECT_LE(ErrorJustBefore(r, 30.0 + 1e-3), 1e-3);
+  // Settled to the same over the last second before each step: re-planning every tick, the loop
+  // rests where the plan's opening control equals the plant's equilibrium input, which the
+  // fine-tune on points near rest made the reference itself (measured: 2.6e-4, 4.6e-6, 2.9e-4
+  // just before the steps; the base weights, trained without those points: 6e-3, 8e-4, 8e-3).
+  for (double next : {10.0, 20.0, 30.0 + 1e-3})
+    EXPECT_LE(MaxErrorBetween(r, next - 1.0, next), 1e-3) << "before t = " << next;
+  std::printf("bounded tracker every tick: J = %.5f, max|u| = %.3g, error before steps:", r.cost,
+              r.max_abs_u);
+  for (double next : {10.0, 20.0, 30.0 + 1e-3}) std::printf(" %.2e", ErrorJustBefore(r, next));
+  std::printf("\n");
 }
 
 INSTANTIATE_TEST_SUITE_P(SamplingPeriods, BoundedComparisonTest,

@@ -50,8 +50,10 @@ TEST_P(ShippedWeightsTest, MeetsItsBars) {
 
 INSTANTIATE_TEST_SUITE_P(
     Weights, ShippedWeightsTest,
-    ::testing::Values("double-integrator", "vdp-velocity", "vdp-compare", "vdp-compare-u20", "vdp-tracker",
-                      "vdp-velocity-k0.1", "vdp-velocity-k0.5", "vdp-velocity-k2"),
+    ::testing::Values("double-integrator", "vdp-velocity", "vdp-compare", "vdp-compare-u20",
+                      "vdp-compare-u10", "vdp-tracker", "vdp-tracker-u20-base", "vdp-tracker-u20",
+                      "vdp-velocity-k0.1",
+                      "vdp-velocity-k0.5", "vdp-velocity-k2"),
     [](const auto& info) {
       std::string n = info.param;
       for (char& c : n) if (c == '-' || c == '.') c = '_';
