@@ -102,7 +102,7 @@ struct StageSpec {
   struct TowardRest {
     double fraction = 0.0;
     double down_to = 1e-3;
-  } toward_rest;
+  } toward_rest{};
 };
 
 /// The solver's name in configs: "lbfgs", "lm" or "lm_blas".
