@@ -69,11 +69,28 @@ double CompareJacobians(const Model& model, const Cost& cost, const std::vector<
   return worst;
 }
 
+// The fast path's residuals of one point (no Jacobian).
+template <class Model, class Cost, class Point>
+std::vector<double> PointResiduals(const Model& model, const Cost& cost, const PmpScales& scales,
+                                   double horizon, const Point& point,
+                                   const std::vector<double>& params) {
+  std::vector<double> r(PmpLayout<Model>::kResiduals);
+  PmpCostFunction<Model, Cost> f(&model, &cost, scales, horizon, {point});
+  EXPECT_TRUE(f.EvaluatePoint(point, params.data(), r.data(), nullptr));
+  return r;
+}
+
+// Width 8 and a second block keep the oracle quick while exercising every tape operation.
+template <class System>
+TMano<System, 1, Eigen::Dynamic> SmallModel() {
+  using Model = TMano<System, 1, Eigen::Dynamic>;
+  return Model(System{}, {0}, typename Model::StateGenerator(8, 2, 2),
+               typename Model::CostateGenerator(6, 1, 1));
+}
+
 TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracle) {
-  // Width 8 and a second block keep the oracle quick while exercising every tape operation.
   using Model = TMano<TypeParam, 1, Eigen::Dynamic>;
-  const Model model(TypeParam{}, {0}, typename Model::StateGenerator(8, 2, 2),
-                    typename Model::CostateGenerator(6, 1, 1));
+  const Model model = SmallModel<TypeParam>();
   const auto params = testing::RandomParams(model, 21);
   const SecondOrderCost cost = TrackingAndSpeedCost();
   const model::ProblemSpec problem = PaperProblem(TypeParam::kName, 2.5);
@@ -90,8 +107,7 @@ TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracle) {
 // half inside (that of ∂H/∂u); both paths must agree on both.
 TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracleWithABoundedControl) {
   using Model = TMano<TypeParam, 1, Eigen::Dynamic>;
-  const Model model(TypeParam{}, {0}, typename Model::StateGenerator(8, 2, 2),
-                    typename Model::CostateGenerator(6, 1, 1));
+  const Model model = SmallModel<TypeParam>();
   const auto params = testing::RandomParams(model, 22);
   SecondOrderCost cost = TrackingAndSpeedCost();
   cost.control_weight = {0.05};
@@ -125,8 +141,7 @@ TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracleWithABoundedControl) {
 // u_eq is not 0 — so the origin reaches the residuals at all.
 TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracleWithAnEquilibriumOrigin) {
   using Model = TMano<TypeParam, 1, Eigen::Dynamic>;
-  const Model model(TypeParam{}, {0}, typename Model::StateGenerator(8, 2, 2),
-                    typename Model::CostateGenerator(6, 1, 1));
+  const Model model = SmallModel<TypeParam>();
   const auto params = testing::RandomParams(model, 23);
   SecondOrderCost cost = TrackingAndSpeedCost();
   cost.control_weight = {0.05};
@@ -139,16 +154,11 @@ TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracleWithAnEquilibriumOrigin) {
   const double worst = CompareJacobians(model, cost, params, scales, problem.horizon, points, {});
   this->RecordProperty("worst_relative_jacobian_error", std::to_string(worst));
 
-  constexpr int S = PmpLayout<Model>::kResiduals;
   double moved = 0.0, largest_origin = 0.0;
   for (const auto& point : points) {
-    PmpCostFunction<Model, SecondOrderCost> with(&model, &cost, scales, problem.horizon, {point});
-    PmpCostFunction<Model, SecondOrderCost> without(&model, &from_zero, scales, problem.horizon,
-                                                    {point});
-    std::vector<double> a(S), b(S);
-    ASSERT_TRUE(with.EvaluatePoint(point, params.data(), a.data(), nullptr));
-    ASSERT_TRUE(without.EvaluatePoint(point, params.data(), b.data(), nullptr));
-    for (int s = 0; s < S; ++s) moved = std::max(moved, std::abs(a[s] - b[s]));
+    const auto a = PointResiduals(model, cost, scales, problem.horizon, point, params);
+    const auto b = PointResiduals(model, from_zero, scales, problem.horizon, point, params);
+    for (std::size_t s = 0; s < a.size(); ++s) moved = std::max(moved, std::abs(a[s] - b[s]));
     largest_origin = std::max(largest_origin, std::abs(cost.ControlOrigin(point.x_r)[0]));
   }
   if (largest_origin > 1e-3) {
@@ -163,8 +173,7 @@ TYPED_TEST(PmpCostTest, FastJacobianMatchesJetOracleWithAnEquilibriumOrigin) {
 // and x_r (rest: x_r on the referenced state, 0 on the speed).
 TYPED_TEST(PmpCostTest, RelativeToRestScalesEachPointByItsDistanceFromRest) {
   using Model = TMano<TypeParam, 1, Eigen::Dynamic>;
-  const Model model(TypeParam{}, {0}, typename Model::StateGenerator(8, 2, 2),
-                    typename Model::CostateGenerator(6, 1, 1));
+  const Model model = SmallModel<TypeParam>();
   const auto params = testing::RandomParams(model, 24);
   const SecondOrderCost cost = TrackingAndSpeedCost();
   const model::ProblemSpec problem = PaperProblem(TypeParam::kName, 2.5);
@@ -176,16 +185,13 @@ TYPED_TEST(PmpCostTest, RelativeToRestScalesEachPointByItsDistanceFromRest) {
   const PmpScales relative = PmpScales::For<Model>(weights, 8);
   const double worst = CompareJacobians(model, cost, params, relative, problem.horizon, points, {});
   this->RecordProperty("worst_relative_jacobian_error", std::to_string(worst));
-  constexpr int S = PmpLayout<Model>::kResiduals;
   for (const auto& point : points) {
-    PmpCostFunction<Model, SecondOrderCost> a(&model, &cost, absolute, problem.horizon, {point});
-    PmpCostFunction<Model, SecondOrderCost> r(&model, &cost, relative, problem.horizon, {point});
-    std::vector<double> ra(S), rr(S);
-    ASSERT_TRUE(a.EvaluatePoint(point, params.data(), ra.data(), nullptr));
-    ASSERT_TRUE(r.EvaluatePoint(point, params.data(), rr.data(), nullptr));
+    const auto ra = PointResiduals(model, cost, absolute, problem.horizon, point, params);
+    const auto rr = PointResiduals(model, cost, relative, problem.horizon, point, params);
     const double e = point.x_o[0] - point.x_r[0], v = point.x_o[1];
     const double factor = std::sqrt((1.0 + 0.01) / (e * e + v * v + 0.01));
-    for (int s = 0; s < S; ++s) EXPECT_NEAR(rr[s], factor * ra[s], 1e-14 * (1 + std::abs(rr[s])));
+    for (std::size_t s = 0; s < rr.size(); ++s)
+      EXPECT_NEAR(rr[s], factor * ra[s], 1e-14 * (1 + std::abs(rr[s])));
   }
 }
 
