@@ -167,8 +167,7 @@ TEST(JsonIoRejectsWeights, SaveRefusesAnInvalidFile) {
 
 // Every ```json block of docs/formats.md is a complete document of its format and is valid.
 TEST(JsonIoDocumentation, ExamplesAreValid) {
-  const std::string source = __FILE__;
-  const std::string doc = source.substr(0, source.find_last_of('/')) + "/../../docs/formats.md";
+  const std::string doc = std::string(HION_SOURCE_DIR) + "/docs/formats.md";
   const std::string text = ReadText(doc);
   ASSERT_FALSE(text.empty()) << "cannot read " << doc;
   int examples = 0;
