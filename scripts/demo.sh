@@ -11,8 +11,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh --cross
 build=${BUILD_DIR:-build}
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
-cmake --build "$build" -j2 --target hion-plan hion-firmware-host-500 hion_compare_outputs
+# The shipped weights and the firmware tests, whatever an existing build folder was configured
+# with (the quick start points HION_FIRMWARE_WEIGHTS at its own controller).
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHION_BUILD_TESTS=ON \
+      -DHION_BUILD_FIRMWARE_TESTS=ON -DHION_FIRMWARE_WEIGHTS="$PWD/weights/vdp-compare.json"
+# Step 3's cross build includes the Cortex-M form of the header, which a host target generates.
+cmake --build "$build" -j2 --target hion-plan hion-firmware-host-500 hion_compare_outputs \
+      vdp_compare_controller_cortex_m_header
 
 echo "== 1. A trained plan (weights/double-integrator.json) against the direct-transcription optimum"
 "$build"/examples/plan/hion-plan --x0 0 --ref 1 --steps 8
@@ -26,7 +31,18 @@ echo "   ..."
 tail -n 3 "$build"/firmware-loop-host.txt
 
 echo
-echo "== 3. The same firmware on an emulated Cortex-M4F (QEMU mps2-an386)"
-ctest --test-dir "$build" -R '^firmware_loop_500_m4f$' --output-on-failure | grep -E 'Test|tests passed|Skipped|skipped' || true
-size_file=$(ls "$build"/firmware/control_loop-m4f/hion_firmware_500.size.txt 2>/dev/null || true)
-[ -n "$size_file" ] && head -n 1 "$size_file"
+echo "== 3. The same firmware on an emulated Cortex-M4F (QEMU mps2-an386), compared with the host"
+# The cross build, the QEMU run and the comparison are CTest's firmware_loop_500_m4f (with its
+# fixture firmware_build_control_loop_m4f). A skip (no cross compiler or QEMU) is a failure
+# here: the script installed them.
+log="$build"/demo-cortex-m4f.log
+if ! ctest --test-dir "$build" -R '^firmware_loop_500_m4f$' --output-on-failure > "$log" 2>&1 ||
+   grep -qE 'Not Run|\*\*\*Skipped|No tests were found' "$log"; then
+  cat "$log" >&2
+  echo "demo.sh: the Cortex-M4F firmware did not build, run or match the host (log: $log)" >&2
+  exit 1
+fi
+grep -E 'Test +#|tests passed' "$log"
+size_file="$build"/firmware/control_loop-m4f/hion_firmware_500.size.txt
+[ -f "$size_file" ] || { echo "demo.sh: no size report $size_file" >&2; exit 1; }
+head -n 1 "$size_file"

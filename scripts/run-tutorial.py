@@ -70,7 +70,9 @@ def main():
         os.remove(link)
     os.symlink(os.path.abspath(args.hion), link)
     in_hion = m.group(1) == "hion"
-    project = os.path.join(workdir, m.group(1))
+    # Hion's own tree by its real path, so that a build folder its commands configure is the
+    # one that later commands (and other scripts) configure again.
+    project = os.path.realpath(args.hion) if in_hion else os.path.join(workdir, m.group(1))
     os.makedirs(project, exist_ok=True)
     ran = 0
 

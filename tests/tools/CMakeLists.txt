@@ -39,3 +39,10 @@ if(TARGET hion-sim AND TARGET hion-plan)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/moved_tree.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE:hion-sim> $<TARGET_FILE:hion-plan> ${_scanned})
 endif()
+# Every ```sh block of the README is run by CI as written (.ci/run, scripts/run-tutorial.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME readme_commands_run_by_ci
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py
+                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/.ci/run)
+endif()
