@@ -30,6 +30,11 @@
 //   - SetReference rejects non-finite references and times and leaves the reference as it was;
 //     an accepted one is the reference, flagged kStatusReferenceOutOfRange exactly when outside
 //     the range in use; a stale or time-reversed change does not move the plan's origin;
+//   - a plan from an observation outside the box says kStatusOutOfDistribution, and one toward a
+//     reference outside the range kStatusReferenceOutOfRange, on every Command and Predict that
+//     plays it; Predict changes neither the plan's origin nor its time;
+//   - kStatusCoarseClock on a call with a finite time exactly when the spacing of times there
+//     (the next float after |t|) exceeds a sixteenth of the hold (of t_f / 1024 with none);
 //   - every status has only the bits its call can give, and kStatusStale implies
 //     kStatusBeyondHorizon.
 #include <array>
@@ -298,6 +303,7 @@ class Run {
                           std::to_string(fallback));
     }
     has_observation_ = has_reference_ = false;
+    origin_out_ = reference_out_ = false;
   }
 
   Controller MakeController(const Options& o) {
@@ -341,10 +347,10 @@ class Run {
                       "a non-finite observation: " + std::to_string(s));
       return;
     }
-    std::uint32_t expected = kStatusOk;
+    std::uint32_t expected = CoarseAt(t);
     if (has_observation_ && t < last_observation_) {
       if (last_observation_ - t <= StaleGap()) {
-        HION_FUZZ_CHECK(s == (kStatusRejectedObservation | kStatusTimeReversed),
+        HION_FUZZ_CHECK(s == (kStatusRejectedObservation | kStatusTimeReversed | CoarseAt(t)),
                         "an older observation was not rejected: " + std::to_string(s));
         return;
       }
@@ -359,6 +365,7 @@ class Run {
                     "an accepted observation is not the plan's origin");
     has_observation_ = true;
     last_observation_ = t;
+    origin_out_ = (expected & kStatusOutOfDistribution) != 0;
   }
 
   void SetReference() {
@@ -386,15 +393,29 @@ class Run {
     HION_FUZZ_CHECK(controller_->reference() == r, "an accepted reference is not in use");
     constexpr std::uint32_t kCanSay = kStatusReferenceOutOfRange | kStatusReplanned |
                                       kStatusBeyondHorizon | kStatusStale | kStatusTimeReversed |
-                                      kStatusFallback | kStatusLateObservation;
+                                      kStatusFallback | kStatusLateObservation |
+                                      kStatusOutOfDistribution | kStatusCoarseClock;
     HION_FUZZ_CHECK((s & ~kCanSay) == 0, "SetReference: status " + std::to_string(s));
+    HION_FUZZ_CHECK((s & kStatusCoarseClock) == CoarseAt(t), "SetReference: kStatusCoarseClock");
     if (!(has_observation_ && has_reference_) || r == before_reference)
-      HION_FUZZ_CHECK((s & ~kStatusReferenceOutOfRange) == 0,
+      HION_FUZZ_CHECK((s & ~(kStatusReferenceOutOfRange | kStatusCoarseClock)) == 0,
                       "no re-plan to do, yet status " + std::to_string(s));
     if (s & (kStatusStale | kStatusTimeReversed))
       HION_FUZZ_CHECK(Identical(controller_->plan_time(), before_origin),
                       "a stale or time-reversed reference change moved the plan");
     has_reference_ = true;
+    reference_out_ = out;
+  }
+
+  /// kStatusCoarseClock if a controller call at t must say it (the rule of
+  /// kClockResolutionsPerHold, computed here from the spacing of floats), else kStatusOk.
+  std::uint32_t CoarseAt(S t) const {
+    if (!std::isfinite(t)) return kStatusOk;
+    const S hold = controller_->options().hold;
+    const S needed = (hold > S(0) ? hold : planner_.Horizon() / S(1024)) / S(16);
+    const S a = std::fabs(t);
+    return std::nextafter(a, std::numeric_limits<S>::infinity()) - a > needed ? kStatusCoarseClock
+                                                                              : kStatusOk;
   }
 
   /// What Command and Predict share: a finite control; the fallback without a plan.
@@ -414,14 +435,25 @@ class Run {
       HION_FUZZ_CHECK(s & kStatusNoPlan,
                       std::string(what) + " without a plan: " + std::to_string(s));
     if (s & kStatusNoPlan)
-      HION_FUZZ_CHECK((s & ~(kStatusNoPlan | kStatusLateObservation)) == 0,
+      HION_FUZZ_CHECK((s & ~(kStatusNoPlan | kStatusLateObservation | kStatusCoarseClock)) == 0,
                       std::string(what) + ": no plan, yet status " + std::to_string(s));
     if (s & (kStatusNoPlan | kStatusFallback))
       HION_FUZZ_CHECK(u == o.fallback, std::string(what) + ": no plan, but not the fallback");
     constexpr std::uint32_t kCanSay = kStatusNoPlan | kStatusBeyondHorizon | kStatusSaturated |
                                       kStatusFallback | kStatusTimeReversed | kStatusReplanned |
-                                      kStatusLateObservation | kStatusStale;
+                                      kStatusLateObservation | kStatusStale |
+                                      kStatusOutOfDistribution | kStatusReferenceOutOfRange |
+                                      kStatusCoarseClock;
     HION_FUZZ_CHECK((s & ~kCanSay) == 0, std::string(what) + ": status " + std::to_string(s));
+    HION_FUZZ_CHECK((s & kStatusCoarseClock) == CoarseAt(t),
+                    std::string(what) + ": kStatusCoarseClock is not the clock's spacing");
+    if (!(s & kStatusNoPlan)) {  // a plan is played: its lasting flags with it
+      if (origin_out_)
+        HION_FUZZ_CHECK(s & kStatusOutOfDistribution,
+                        std::string(what) + ": a plan from outside the box, not flagged");
+      HION_FUZZ_CHECK(((s & kStatusReferenceOutOfRange) != 0) == reference_out_,
+                      std::string(what) + ": kStatusReferenceOutOfRange is not the reference's");
+    }
   }
 
   void Command() {
@@ -449,8 +481,13 @@ class Run {
     State x;
     Control u;
     u.fill(std::numeric_limits<S>::quiet_NaN());
+    const State origin = controller_->plan_origin();
+    const S origin_time = controller_->plan_time();
     const std::uint32_t s = Bounded([&] { return controller_->Predict(t, &x, &u); }, "Predict");
     CheckControl(s, u, t, "Predict");
+    HION_FUZZ_CHECK(controller_->plan_origin() == origin &&
+                        Identical(controller_->plan_time(), origin_time),
+                    "Predict moved the plan");
     HION_FUZZ_CHECK(!(s & kStatusSaturated), "Predict does not limit, yet says saturated");
   }
 
@@ -460,6 +497,8 @@ class Run {
   std::optional<Controller> controller_;
   bool valid_ = false;
   bool has_observation_ = false, has_reference_ = false;
+  bool origin_out_ = false;     ///< the last accepted observation was outside the box
+  bool reference_out_ = false;  ///< the reference in use is outside the range
   S last_observation_ = S(0);
   S now_ = S(0);
 };

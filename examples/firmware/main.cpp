@@ -100,7 +100,9 @@ int main(int argc, char** argv) {
 #endif
   const double x0[2] = {1.0, 0.0};
   firmware::SimulatedBoard<HardwareTick> board(x0, kSchedule, 4);
-  using Controller = hion::RecedingController<vdp_compare::Model>;
+  // Time is the 1 kHz tick counter (hion::TickClock): exact at any uptime, wraps with the counter.
+  using Controller =
+      hion::RecedingController<vdp_compare::Model, hion::NoPlantModel, hion::TickClock<1000>>;
   const Controller::Options options(1e-3f);  // the actuator holds each command for one tick (1 ms)
   Controller controller(vdp_compare::Model{}, options);
   firmware::LoopConfig config;

@@ -6,6 +6,7 @@ hion_add_test(taylor_test Ceres::ceres)
 hion_add_test(tmano_test Ceres::ceres)
 hion_add_test(mlp_test Ceres::ceres)
 hion_add_test(receding_controller_test)
+hion_add_test(controller_clock_test)
 hion_add_test(rk4_test)
 hion_add_test(systems_test)
 hion_add_test(rate_limited_test)
@@ -80,3 +81,10 @@ foreach(_scalar float double)
 endforeach()
 target_compile_definitions(controller_adversarial_test PRIVATE
                            HION_WEIGHTS_DIR="${PROJECT_SOURCE_DIR}/weights")
+
+# The firmware example's loop after 1, 30 and 365 days of uptime (issue #27): the tick clock the
+# same as at boot, bit for bit; float seconds since boot flagged (kStatusCoarseClock).
+hion_add_controller(uptime_vdp_compare WEIGHTS ${PROJECT_SOURCE_DIR}/weights/vdp-compare.json
+                    SCALAR float)
+hion_add_test(firmware_uptime_test uptime_vdp_compare)
+target_include_directories(firmware_uptime_test PRIVATE ${PROJECT_SOURCE_DIR}/examples/firmware)

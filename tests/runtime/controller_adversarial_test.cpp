@@ -94,6 +94,9 @@ class ControllerAdversarialTest : public ::testing::Test {
   static constexpr S kMax = std::numeric_limits<S>::max();
   static constexpr S kInf = std::numeric_limits<S>::infinity();
   static S NaN() { return std::numeric_limits<S>::quiet_NaN(); }
+  /// A status without kStatusCoarseClock: absurd times are also too coarse for any hold, which
+  /// CoarseClockFlagFollowsTheSpacingOfTimes checks on its own.
+  static std::uint32_t NotClock(std::uint32_t status) { return status & ~std::uint32_t{kStatusCoarseClock}; }
 
   void SetUp() override { alarm(30); }  // a hang fails in 30 s, not at ctest's timeout
   void TearDown() override { alarm(0); }
@@ -214,7 +217,7 @@ TYPED_TEST(ControllerAdversarialTest, GapsBeyondTheStaleLimitHoldThePlansEnd) {
     const auto u_end = this->Plan(t_f, {S(1), S(-0.2)}, {S(0.5)});
     for (const S t : {S(C::kStaleHorizons) * t_f * S(1.01), S(1e6), S(1e30), TestFixture::kMax}) {
       typename TestFixture::Control u;
-      EXPECT_EQ(this->Command(c, t, &u), kStatusBeyondHorizon | kStatusStale) << t;
+      EXPECT_EQ(TestFixture::NotClock(this->Command(c, t, &u)), kStatusBeyondHorizon | kStatusStale) << t;
       EXPECT_EQ(u, u_end) << t;
       EXPECT_EQ(c.plan_time(), S(0)) << "a stale plan is not rolled forward";
     }
@@ -240,14 +243,35 @@ TYPED_TEST(ControllerAdversarialTest, TimeNearTheLargestScalar) {
   auto c = this->Make(typename TestFixture::Options(S(1e-3)));
   typename TestFixture::Control u;
   this->SetReference(c, {S(0)}, max);
-  EXPECT_EQ(this->Observe(c, {S(1), S(0)}, max), kStatusOk);
-  EXPECT_EQ(this->Command(c, max, &u), kStatusOk);
+  EXPECT_EQ(TestFixture::NotClock(this->Observe(c, {S(1), S(0)}, max)), kStatusOk);
+  EXPECT_EQ(TestFixture::NotClock(this->Command(c, max, &u)), kStatusOk);
   EXPECT_TRUE(this->Command(c, -max, &u) & kStatusTimeReversed);
   // -max after max: older by ∞, a restart of the clock.
-  EXPECT_EQ(this->Observe(c, {S(1), S(0)}, -max), kStatusTimeReversed);
-  EXPECT_EQ(this->Command(c, max, &u), kStatusBeyondHorizon | kStatusStale);  // t̂ = ∞
+  EXPECT_EQ(TestFixture::NotClock(this->Observe(c, {S(1), S(0)}, -max)), kStatusTimeReversed);
+  EXPECT_EQ(TestFixture::NotClock(this->Command(c, max, &u)), kStatusBeyondHorizon | kStatusStale);  // t̂ = ∞
   EXPECT_EQ(this->Command(c, TestFixture::kInf, &u), kStatusNoPlan);
   EXPECT_EQ(this->Predict(c, TestFixture::NaN()), kStatusNoPlan);
+}
+
+// kStatusCoarseClock on exactly the times whose spacing (the next float after |t|, computed
+// here) exceeds a sixteenth of the hold, or of t_f / 1024 without one.
+TYPED_TEST(ControllerAdversarialTest, CoarseClockFlagFollowsTheSpacingOfTimes) {
+  using S = typename TestFixture::S;
+  const S t_f = this->Oracle().Horizon();
+  for (const S hold : {S(0), S(1e-3)}) {
+    const S needed = (hold > S(0) ? hold : t_f / S(1024)) / S(16);
+    for (const S t : {S(0), S(1), S(500), S(1024), S(1e6), S(1e30), -S(1e30), TestFixture::kMax,
+                      -TestFixture::kMax}) {
+      auto c = this->Make(typename TestFixture::Options(hold));
+      const S a = std::fabs(t);
+      const bool coarse = std::nextafter(a, TestFixture::kInf) - a > needed;
+      const std::uint32_t expected = coarse ? kStatusCoarseClock : kStatusOk;
+      EXPECT_EQ(this->SetReference(c, {S(0)}, t) & kStatusCoarseClock, expected) << t << " " << hold;
+      EXPECT_EQ(this->Observe(c, {S(1), S(0)}, t) & kStatusCoarseClock, expected) << t << " " << hold;
+      typename TestFixture::Control u;
+      EXPECT_EQ(this->Command(c, t, &u) & kStatusCoarseClock, expected) << t << " " << hold;
+    }
+  }
 }
 
 TYPED_TEST(ControllerAdversarialTest, ObservationsThatGoBackwards) {
@@ -263,8 +287,8 @@ TYPED_TEST(ControllerAdversarialTest, ObservationsThatGoBackwards) {
   const S restart = S(10) - S(TestFixture::Controller::kStaleHorizons + 1) * t_f;
   EXPECT_EQ(this->Observe(c, {S(0.3), S(0)}, restart), kStatusTimeReversed);
   EXPECT_EQ(c.plan_time(), restart);
-  EXPECT_EQ(this->Observe(c, {S(0.3), S(0)}, S(-1e30)), kStatusTimeReversed);
-  EXPECT_EQ(this->Observe(c, {S(0.3), S(0)}, S(-1e30) + S(1e24)), kStatusOk);
+  EXPECT_EQ(TestFixture::NotClock(this->Observe(c, {S(0.3), S(0)}, S(-1e30))), kStatusTimeReversed);
+  EXPECT_EQ(TestFixture::NotClock(this->Observe(c, {S(0.3), S(0)}, S(-1e30) + S(1e24))), kStatusOk);
 }
 
 TYPED_TEST(ControllerAdversarialTest, CommandsBeforeThePlanPlayItsStart) {
@@ -274,7 +298,7 @@ TYPED_TEST(ControllerAdversarialTest, CommandsBeforeThePlanPlayItsStart) {
   this->Observe(c, {S(1), S(-0.2)}, S(10));
   typename TestFixture::Control u;
   for (const S t : {S(9), S(-1e30), -TestFixture::kMax}) {
-    EXPECT_EQ(this->Command(c, t, &u), kStatusTimeReversed) << t;
+    EXPECT_EQ(TestFixture::NotClock(this->Command(c, t, &u)), kStatusTimeReversed) << t;
     EXPECT_EQ(u, this->Plan(S(0), {S(1), S(-0.2)}, {S(0.5)})) << t;
   }
 }
@@ -284,10 +308,10 @@ TYPED_TEST(ControllerAdversarialTest, ReferencesFarInTheFutureOrPastDoNotReplan)
   auto c = this->Make(typename TestFixture::Options(S(0)));
   this->SetReference(c, {S(0.5)}, S(0));
   this->Observe(c, {S(1), S(-0.2)}, S(10));
-  EXPECT_EQ(this->SetReference(c, {S(0)}, S(1e30)), kStatusBeyondHorizon | kStatusStale);
+  EXPECT_EQ(TestFixture::NotClock(this->SetReference(c, {S(0)}, S(1e30))), kStatusBeyondHorizon | kStatusStale);
   EXPECT_EQ(c.plan_time(), S(10));
   EXPECT_EQ(c.reference()[0], S(0));
-  EXPECT_EQ(this->SetReference(c, {S(0.25)}, S(-1e30)), kStatusTimeReversed);
+  EXPECT_EQ(TestFixture::NotClock(this->SetReference(c, {S(0.25)}, S(-1e30))), kStatusTimeReversed);
   EXPECT_EQ(c.plan_time(), S(10));
   EXPECT_EQ(c.reference()[0], S(0.25));
   EXPECT_EQ(this->SetReference(c, {S(0.3)}, S(11)), kStatusReplanned);  // on the plan: as before

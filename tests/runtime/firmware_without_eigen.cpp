@@ -19,7 +19,9 @@
 #error "Eigen was included: firmware with a generated header must not need it"
 #endif
 
-using Controller = hion::RecedingController<fw_vdp_compare::Model, hion::VanDerPol>;
+// On the 1 kHz tick counter, as firmware keeps time (hion/clock.h).
+using Controller =
+    hion::RecedingController<fw_vdp_compare::Model, hion::VanDerPol, hion::TickClock<1000>>;
 
 /// A 1 kHz loop over a crude Euler plant: every call path of the controller (observations,
 /// reference changes, saturation re-plans through Rk4Step) is instantiated.
@@ -32,12 +34,12 @@ float RunFirmwareLoop(std::uint32_t* status_union) {
   std::array<float, 2> x_h;
   std::array<float, 1> u{0.0f};
   float sum = 0.0f;
-  for (int tick = 0; tick < 2000; ++tick) {
+  for (std::uint32_t tick = 0; tick < 2000; ++tick) {
     const float t = 1e-3f * static_cast<float>(tick);
-    if (tick % 1000 == 0) *status_union |= controller.SetReference({tick == 0 ? -0.5f : 0.5f}, t);
-    if (tick % 500 == 0) *status_union |= controller.Observe(x, t);
-    *status_union |= controller.Command(t, &u);
-    *status_union |= controller.Predict(t, &x_h, &u);
+    if (tick % 1000 == 0) *status_union |= controller.SetReference({tick == 0 ? -0.5f : 0.5f}, tick);
+    if (tick % 500 == 0) *status_union |= controller.Observe(x, tick);
+    *status_union |= controller.Command(tick, &u);
+    *status_union |= controller.Predict(tick, &x_h, &u);
     const auto dx = hion::VanDerPol{}.Dynamics(t, x, u);
     x = {x[0] + 1e-3f * dx[0], x[1] + 1e-3f * dx[1]};
     sum += u[0] + x_h[0];

@@ -101,6 +101,66 @@ TEST_F(RecedingControllerTest, LimitsTheCommandAndFlagsOutOfDistribution) {
   EXPECT_LE(std::abs(u[0]), 0.01);
 }
 
+// Predict is a query: a look-ahead past the horizon must not roll the plan that later commands
+// play. Oracle: a twin controller given the same calls but the Predict, and the planner itself.
+TEST_F(RecedingControllerTest, PredictChangesNothing) {
+  RecedingController<TManoPlanner<Model, double>> asked(planner_, NoHold()), twin(planner_, NoHold());
+  for (auto* c : {&asked, &twin}) {
+    c->SetReference({0.5}, 0.0);
+    c->Observe({1.0, -0.2}, 0.0);
+  }
+  std::array<double, 2> x;
+  std::array<double, 1> u, u_twin, u_expected;
+  // 7.6 s: three horizons ahead, within the stale limit, so the plan would be rolled forward.
+  EXPECT_EQ(asked.Predict(7.6, &x, &u), kStatusBeyondHorizon | kStatusReplanned);
+  EXPECT_EQ(asked.plan_time(), 0.0);
+  EXPECT_EQ(asked.plan_origin(), (std::array<double, 2>{1.0, -0.2}));
+  for (double t : {0.1, 1.0, 2.4}) {
+    EXPECT_EQ(asked.Command(t, &u), kStatusOk) << t;
+    EXPECT_EQ(twin.Command(t, &u_twin), kStatusOk) << t;
+    planner_.Plan(t, {1.0, -0.2}, {0.5}, &x, &u_expected);
+    EXPECT_EQ(u[0], u_expected[0]) << t;
+    EXPECT_EQ(u[0], u_twin[0]) << t;
+  }
+  // And Predict shows what a command at that time plays, before and after the command.
+  std::array<double, 1> u_predicted;
+  EXPECT_EQ(asked.Predict(3.1, &x, &u_predicted), kStatusBeyondHorizon | kStatusReplanned);
+  EXPECT_EQ(asked.Command(3.1, &u), kStatusBeyondHorizon | kStatusReplanned);
+  EXPECT_EQ(u[0], u_predicted[0]);
+  EXPECT_EQ(asked.plan_time(), 2.5);  // the command, not the query, moved the plan on
+}
+
+// An observation outside the training box is flagged on every call that plays its plan, not
+// only on Observe: a controller without limits may command anything from there.
+TEST_F(RecedingControllerTest, FlagsOutsideTheBoxLastAsLongAsThePlan) {
+  ControllerOptions<double, 2, 1> options(0.0);
+  options.x_min = {-5.0, -3.0};
+  options.x_max = {5.0, 3.0};
+  options.r_min = {-2.0};
+  options.r_max = {2.0};
+  RecedingController<TManoPlanner<Model, double>> c(planner_, options);
+  EXPECT_EQ(c.SetReference({0.0}, 0.0), kStatusOk);
+  EXPECT_EQ(c.Observe({70.0, 0.0}, 0.0), kStatusOutOfDistribution);
+  std::array<double, 2> x;
+  std::array<double, 1> u;
+  for (double t : {0.0, 0.3, 1.2, 2.4}) {
+    EXPECT_EQ(c.Command(t, &u), kStatusOutOfDistribution) << t;
+    EXPECT_EQ(c.Predict(t, &x, &u), kStatusOutOfDistribution) << t;
+  }
+  // A re-plan from the plan's own prediction still comes from that observation.
+  EXPECT_TRUE(c.SetReference({1.0}, 1.5) & kStatusReplanned);
+  EXPECT_EQ(c.Command(1.6, &u), kStatusOutOfDistribution);
+  // An observation inside the box ends it.
+  EXPECT_EQ(c.Observe({1.0, 0.0}, 2.0), kStatusOk);
+  EXPECT_EQ(c.Command(2.1, &u), kStatusOk);
+  // A reference outside the trained range: flagged while it is the reference.
+  EXPECT_EQ(c.SetReference({3.0}, 2.2) & kStatusReferenceOutOfRange, kStatusReferenceOutOfRange);
+  EXPECT_EQ(c.Command(2.3, &u), kStatusReferenceOutOfRange);
+  EXPECT_EQ(c.Predict(2.4, &x, &u), kStatusReferenceOutOfRange);
+  EXPECT_EQ(c.SetReference({1.0}, 2.5), kStatusReplanned);
+  EXPECT_EQ(c.Command(2.6, &u), kStatusOk);
+}
+
 TEST_F(RecedingControllerTest, BeyondTheHorizonPolicies) {
   ControllerOptions<double, 2, 1> options(0.0);
   options.beyond_horizon = BeyondHorizon::kHoldEnd;

@@ -3,6 +3,7 @@
 #include "hion/cost.h"
 #include "hion/initialization.h"
 #include "hion/mlp.h"
+#include "hion/clock.h"
 #include "hion/controller.h"
 #include "hion/finite.h"
 #include "hion/random.h"
@@ -38,6 +39,17 @@ T Exercise(const T* params) {
   controller.Observe({T(1), T(0)}, T(0));
   std::array<T, 1> u;
   if (controller.Command(T(3), &u) & hion::kStatusBeyondHorizon) sum += u[0];
+  // The tick clock of firmware, and double seconds for a float planner (a moving epoch).
+  hion::RecedingController<hion::TManoPlanner<Model, T>, System, hion::TickClock<1000>> ticked(
+      planner, System{}, options);
+  ticked.SetReference({T(0)}, 4294967290u);
+  ticked.Observe({T(1), T(0)}, 4294967290u);
+  if (ticked.Command(7u, &u) == hion::kStatusOk) sum += u[0];  // across the counter's wrap
+  hion::RecedingController<hion::TManoPlanner<Model, T>, System, hion::SecondsClock<double>> timed(
+      planner, System{}, options);
+  timed.SetReference({T(0)}, 1e6);
+  timed.Observe({T(1), T(0)}, 1e6);
+  if (timed.Command(1e6 + 0.25, &u) == hion::kStatusOk) sum += u[0];
   return sum;
 }
 

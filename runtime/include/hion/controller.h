@@ -3,15 +3,18 @@
 // runs any of them.
 //
 //   using Scalar;                                   float or double
+//   using Time;                                     what times are: Scalar seconds, or a
+//                                                   clock's (hion/clock.h)
 //   static constexpr int kStates, kControls, kReferenced;
 //   using State = std::array<Scalar, kStates>;      likewise Control (kControls) and
 //                                                   Reference (kReferenced): ControllerTypes
-//   std::uint32_t Observe(const State& x, Scalar t);              a measured state at t
-//   std::uint32_t SetReference(const Reference& x_r, Scalar t);   a new reference from t
-//   std::uint32_t Command(Scalar t, Control* u);                  the command to apply from t
-//   std::uint32_t Predict(Scalar t, State* x, Control* u);        the predicted state and
-//                                                                 control at t, for the record
-//   void PredictCostate(Scalar t, State* costate);   optional (HasPredictCostate): λ(t)
+//   std::uint32_t Observe(const State& x, Time t);              a measured state at t
+//   std::uint32_t SetReference(const Reference& x_r, Time t);   a new reference from t
+//   std::uint32_t Command(Time t, Control* u);                  the command to apply from t
+//   std::uint32_t Predict(Time t, State* x, Control* u);        the predicted state and
+//                                                               control at t, for the record
+//                                                               (a query: changes nothing)
+//   void PredictCostate(Time t, State* costate);   optional (HasPredictCostate): λ(t)
 //
 // Every call returns ControllerStatus flags (no exceptions) and never hands a non-finite
 // command to the actuator. A class states that it models this with
@@ -42,7 +45,9 @@ enum ControllerStatus : std::uint32_t {
   kStatusBeyondHorizon = 1u << 3,        ///< t̂ > t_f: the BeyondHorizon policy applied
   kStatusSaturated = 1u << 4,            ///< command clamped to the actuator limits
   kStatusFallback = 1u << 5,             ///< the plan was not finite: fallback command
-  kStatusOutOfDistribution = 1u << 6,    ///< observation outside the training box (still used)
+  /// The plan in use comes from a state outside the training box (an observation, or a
+  /// prediction re-planned from): still used, and said on every call that plays it.
+  kStatusOutOfDistribution = 1u << 6,
   /// A command before the plan's origin (t̂ = 0 used), an observation older than the previous
   /// one (rejected, or accepted as a restart of the clock; RecedingController::Observe), or a
   /// reference change before the plan's origin (no re-plan).
@@ -56,14 +61,20 @@ enum ControllerStatus : std::uint32_t {
   /// longer than the horizon, a non-finite fallback; ControllerOptions::Valid()): no plan, on
   /// every call; the command is the fallback made finite and clamped to what limits there are.
   kStatusInvalidOptions = 1u << 11,
-  kStatusReferenceOutOfRange = 1u << 12,  ///< reference outside the trained range (still used)
+  /// The reference in use is outside the trained range: still used, said on every call.
+  kStatusReferenceOutOfRange = 1u << 12,
+  /// The call's time is too coarse for the hold (kClockResolutionsPerHold): float seconds that
+  /// have run too long (at a 1 ms hold, from 2^10 s, 17 minutes, on), or a tick longer than the
+  /// hold. The command is still given; a TickClock (hion/clock.h) never runs out.
+  kStatusCoarseClock = 1u << 13,
 };
 
 /// The types of the controller interface, once: a controller derives from this (and, being a
 /// template, brings the names it uses into scope with `using typename Types::State;` etc.).
-template <class S, int N, int M, int R>
+template <class S, int N, int M, int R, class T = S>
 struct ControllerTypes {
   using Scalar = S;
+  using Time = T;
   static constexpr int kStates = N;
   static constexpr int kControls = M;
   static constexpr int kReferenced = R;
@@ -75,7 +86,7 @@ struct ControllerTypes {
 namespace internal {
 template <class C>
 using ControllerTypesOf =
-    ControllerTypes<typename C::Scalar, C::kStates, C::kControls, C::kReferenced>;
+    ControllerTypes<typename C::Scalar, C::kStates, C::kControls, C::kReferenced, typename C::Time>;
 
 template <class C, class = void>
 struct HasControllerTypes : std::false_type {};
@@ -89,16 +100,16 @@ struct HasControllerTypes<C, std::void_t<ControllerTypesOf<C>, typename C::State
 
 template <class C>
 using ObserveResult = decltype(std::declval<C&>().Observe(
-    std::declval<const typename C::State&>(), std::declval<typename C::Scalar>()));
+    std::declval<const typename C::State&>(), std::declval<typename C::Time>()));
 template <class C>
 using SetReferenceResult = decltype(std::declval<C&>().SetReference(
-    std::declval<const typename C::Reference&>(), std::declval<typename C::Scalar>()));
+    std::declval<const typename C::Reference&>(), std::declval<typename C::Time>()));
 template <class C>
-using CommandResult = decltype(std::declval<C&>().Command(std::declval<typename C::Scalar>(),
+using CommandResult = decltype(std::declval<C&>().Command(std::declval<typename C::Time>(),
                                                           std::declval<typename C::Control*>()));
 template <class C>
 using PredictResult = decltype(std::declval<C&>().Predict(
-    std::declval<typename C::Scalar>(), std::declval<typename C::State*>(),
+    std::declval<typename C::Time>(), std::declval<typename C::State*>(),
     std::declval<typename C::Control*>()));
 
 template <class C, class = void>
@@ -126,7 +137,7 @@ struct HasPredictCostate : std::false_type {};
 template <class C>
 struct HasPredictCostate<
     C, std::void_t<decltype(std::declval<C&>().PredictCostate(
-           std::declval<typename C::Scalar>(),
+           std::declval<typename C::Time>(),
            static_cast<std::array<typename C::Scalar, C::kStates>*>(nullptr)))>>
     : std::true_type {};
 

@@ -15,7 +15,12 @@
 //             const std::array<Scalar, kReferenced>& x_r,
 //             std::array<Scalar, kStates>* x_h, std::array<Scalar, kControls>* u_h) const;
 //
-// RecedingController models the controller interface of hion/controller.h.
+// RecedingController models the controller interface of hion/controller.h. Its times are those of
+// a clock (hion/clock.h, the third template argument): seconds of the planner's Scalar by default
+// (double on a host), or a free-running tick counter, TickClock<Hz>, which firmware should use —
+// float seconds since boot run out of resolution within the hour (kStatusCoarseClock says when),
+// a tick count never does. The controller keeps its own times relative to the last observation,
+// so only differences of the clock's times reach the Scalar.
 //
 // Guards, reported as Status flags (no exceptions): non-finite observations and references are
 // rejected and the last valid plan continues; a non-finite plan never reaches the actuator (a
@@ -30,6 +35,11 @@
 //     kMaxPlanEvaluationsPerCall Plan evaluations (and Command one RK4 step of the plant model);
 //     no loop depends on the inputs. A gap of more than kStaleHorizons horizons since the plan's
 //     origin is not rolled forward: kStatusStale, and the plan's end point is held;
+//   - queries: Predict changes nothing; only Command moves the plan on (re-bases a late
+//     observation, rolls the plan past its horizon);
+//   - flags that last: a plan from a state outside the training box says
+//     kStatusOutOfDistribution on every Command and Predict that plays it, and a reference
+//     outside the trained range kStatusReferenceOutOfRange, not only on the call that gave it;
 //   - the command: with valid options (Options::Valid(), checked at construction: valid()) it
 //     is finite and within [u_min, u_max], the fallback included (clamped at construction);
 //     with invalid options every call says kStatusInvalidOptions and commands the fallback made
@@ -59,6 +69,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "hion/clock.h"
 #include "hion/controller.h"
 #include "hion/finite.h"
 #include "hion/rk4.h"
@@ -173,17 +184,26 @@ struct HasControlBox<P, std::void_t<decltype(std::declval<const P&>().ControlMin
 /// The default plant model of a RecedingController: none (clamped commands are only clamped).
 struct NoPlantModel {};
 
+/// A clock must tell apart times a sixteenth of the hold apart (with no hold: 1/16384 of the
+/// horizon); a tick clock, whose times are exact, only needs ticks no longer than the hold.
+/// Coarser, and every call says kStatusCoarseClock.
+inline constexpr int kClockResolutionsPerHold = 16;
+
 /// Receding-horizon control with a Hion planner (see file comment). PlantModel: a system (see
-/// hion/system.h) used to predict the plant under clamped commands, or NoPlantModel.
-template <class Planner, class PlantModel = NoPlantModel>
+/// hion/system.h) used to predict the plant under clamped commands, or NoPlantModel. Clock: what
+/// the calls' times are (hion/clock.h): seconds of the planner's Scalar by default, or a tick
+/// counter (TickClock) for firmware that runs for days.
+template <class Planner, class PlantModel = NoPlantModel,
+          class Clock = SecondsClock<typename Planner::Scalar>>
 class RecedingController
     : public ControllerTypes<typename Planner::Scalar, Planner::kStates, Planner::kControls,
-                             Planner::kReferenced> {
+                             Planner::kReferenced, typename Clock::Time> {
   using Types = ControllerTypes<typename Planner::Scalar, Planner::kStates, Planner::kControls,
-                                Planner::kReferenced>;
+                                Planner::kReferenced, typename Clock::Time>;
 
  public:
   using typename Types::Scalar;
+  using typename Types::Time;
   using typename Types::State;
   using typename Types::Control;
   using typename Types::Reference;
@@ -225,17 +245,19 @@ class RecedingController
 
   /// A measured state at time t: the plan restarts from it. Rejected when not finite, or older
   /// than the previous observation by up to kStaleHorizons horizons (kStatusTimeReversed);
-  /// older by more is a restart of the clock: accepted, flagged kStatusTimeReversed.
-  std::uint32_t Observe(const State& x, Scalar t) {
+  /// older by more is a restart of the clock: accepted, flagged kStatusTimeReversed. Outside the
+  /// training box: used, and every call that plays the plan from it says
+  /// kStatusOutOfDistribution, until an observation inside the box.
+  std::uint32_t Observe(const State& x, Time t) {
     if (!valid_) return kStatusInvalidOptions | kStatusRejectedObservation;
-    if (!AllFinite(x) || !std::isfinite(t)) return kStatusRejectedObservation;
-    std::uint32_t status = kStatusOk;
-    if (has_observation_ && t < last_observation_t_) {
-      if (last_observation_t_ - t <= StaleGap()) return kStatusRejectedObservation | kStatusTimeReversed;
+    if (!AllFinite(x) || !Clock::IsFinite(t)) return kStatusRejectedObservation;
+    std::uint32_t status = ClockStatus(t);
+    const Scalar now = Local(t);
+    if (has_observation_ && now < last_observation_t_) {
+      if (last_observation_t_ - now <= StaleGap())
+        return status | kStatusRejectedObservation | kStatusTimeReversed;
       status |= kStatusTimeReversed;
     }
-    for (int i = 0; i < kStates; ++i)
-      if (x[i] < options_.x_min[i] || x[i] > options_.x_max[i]) status |= kStatusOutOfDistribution;
     if (has_observation_ && has_reference_) {  // the plan that drives the plant until now
       previous_x_o_ = x_o_;
       previous_t_o_ = t_o_;
@@ -244,49 +266,81 @@ class RecedingController
       has_previous_ = false;
     }
     x_o_ = x;
-    t_o_ = t;
-    last_observation_t_ = t;
+    t_o_ = now;
+    last_observation_t_ = now;
     has_observation_ = true;
     observation_pending_ = true;
     saturation_replan_ = false;
-    return status;
+    origin_flags_ = OutsideTrainingBox(x);
+    MoveEpochTo(t);  // this observation is the clock's new zero
+    return status | origin_flags_;
   }
 
   /// A new reference at time t. With a plan under way, re-plans from the predicted state, unless
   /// t is before the plan's origin or stale (then the plan under way takes the new reference).
-  std::uint32_t SetReference(const Reference& x_r, Scalar t) {
+  /// Outside the trained range: used, and every call that plays a plan toward it says
+  /// kStatusReferenceOutOfRange.
+  std::uint32_t SetReference(const Reference& x_r, Time t) {
     if (!valid_) return kStatusInvalidOptions | kStatusRejectedReference;
-    if (!AllFinite(x_r) || !std::isfinite(t)) return kStatusRejectedReference;
-    std::uint32_t status = kStatusOk;
+    if (!AllFinite(x_r) || !Clock::IsFinite(t)) return kStatusRejectedReference;
+    std::uint32_t status = ClockStatus(t);
+    KeepEpochNear(t);
+    std::uint32_t range = kStatusOk;
     for (int j = 0; j < kReferenced; ++j)
-      if (x_r[j] < options_.r_min[j] || x_r[j] > options_.r_max[j]) status |= kStatusReferenceOutOfRange;
+      if (x_r[j] < options_.r_min[j] || x_r[j] > options_.r_max[j]) range = kStatusReferenceOutOfRange;
     if (has_observation_ && has_reference_ && x_r != x_r_) {
+      const Scalar now = Local(t);
+      Playback p;
+      const std::uint32_t resolved = Resolve(now, now, &p);
       State x;
       Control u;
-      const std::uint32_t predicted = Predict(t, &x, &u);
-      status |= predicted;
-      if (AllFinite(x) && !(predicted & (kStatusStale | kStatusTimeReversed))) {
+      planner_.Plan(p.t_hat, p.x_o, x_r_, &x, &u);
+      status |= resolved | origin_flags_;
+      if (AllFinite(x) && !(resolved & (kStatusStale | kStatusTimeReversed))) {
         x_o_ = x;
-        t_o_ = t;
+        t_o_ = now;
+        observation_pending_ = false;  // the prediction replaces the observation's origin
+        saturation_replan_ = false;
+        origin_flags_ |= OutsideTrainingBox(x);
         status |= kStatusReplanned;
       }
     }
     x_r_ = x_r;
     has_reference_ = true;
-    return status;
+    reference_flags_ = range;
+    return status | range;
   }
 
   /// The command at time t (the plan's u_h at t̂ = t - t_o, or at its middle t̂ + hold/2 when
-  /// the options set a hold), guarded and limited.
-  std::uint32_t Command(Scalar t, Control* u) {
+  /// the options set a hold), guarded and limited. The one call that moves the plan on: a late
+  /// observation is re-based here, and a plan past its horizon rolled forward.
+  std::uint32_t Command(Time t, Control* u) {
     if (!valid_) {
       *u = options_.fallback;
       return kStatusInvalidOptions | kStatusNoPlan;
     }
+    if (!has_plan() || !Clock::IsFinite(t)) {
+      *u = options_.fallback;
+      return kStatusNoPlan | (Clock::IsFinite(t) ? ClockStatus(t) : kStatusOk);
+    }
+    std::uint32_t status = ClockStatus(t);
+    KeepEpochNear(t);
+    const Scalar now = Local(t);
+    Playback p;
+    // A late observation re-based to now; the plan's time at the middle of the hold.
+    status |= Resolve(now, now + options_.hold / Scalar(2), &p);
+    // What this call moved on stays moved: the re-based observation, the rolled plan.
+    x_o_ = p.x_o;
+    t_o_ = p.t_o;
+    observation_pending_ = false;
+    if (status & kStatusReplanned) origin_flags_ |= OutsideTrainingBox(x_o_);
+    status |= origin_flags_ | reference_flags_;
     State x;
-    std::uint32_t status = RebaseLateObservation(t);
-    status |= Predict(t + options_.hold / Scalar(2), &x, u);
-    if (status & (kStatusNoPlan | kStatusFallback)) return status;  // the fallback is in limits
+    planner_.Plan(p.t_hat, p.x_o, x_r_, &x, u);
+    if (!AllFinite(*u)) {
+      *u = options_.fallback;
+      return status | kStatusFallback;  // the fallback is in limits
+    }
     for (int c = 0; c < kControls; ++c) {
       if ((*u)[c] < options_.u_min[c]) {
         (*u)[c] = options_.u_min[c];
@@ -296,39 +350,109 @@ class RecedingController
         status |= kStatusSaturated;
       }
     }
-    if (status & kStatusSaturated) status |= ReplanAfterClampedCommand(t, *u);
+    if (status & kStatusSaturated) status |= ReplanAfterClampedCommand(now, *u);
     return status;
   }
 
   /// The predicted state and (unlimited) control at time t, with the same guards as Command().
-  std::uint32_t Predict(Scalar t, State* x, Control* u) {
+  /// A query: it changes nothing, so a look-ahead (any t, past the horizon too) leaves the plan
+  /// that later commands play as it was.
+  std::uint32_t Predict(Time t, State* x, Control* u) const {
     if (!valid_) {
       *u = options_.fallback;
       x->fill(std::numeric_limits<Scalar>::quiet_NaN());
       return kStatusInvalidOptions | kStatusNoPlan;
     }
-    std::uint32_t rebased = RebaseLateObservation(t);
-    if (!has_observation_ || !has_reference_ || !std::isfinite(t)) {
+    if (!has_plan() || !Clock::IsFinite(t)) {
       *u = options_.fallback;
       x->fill(std::numeric_limits<Scalar>::quiet_NaN());
-      return kStatusNoPlan;
+      return kStatusNoPlan | (Clock::IsFinite(t) ? ClockStatus(t) : kStatusOk);
     }
-    Scalar t_hat;
-    const std::uint32_t status = PlanTime(t, &t_hat);
-    planner_.Plan(t_hat, x_o_, x_r_, x, u);
+    const Scalar now = Local(t);
+    Playback p;
+    std::uint32_t status = ClockStatus(t) | Resolve(now, now, &p) | origin_flags_ | reference_flags_;
+    if (status & kStatusReplanned) status |= OutsideTrainingBox(p.x_o);
+    planner_.Plan(p.t_hat, p.x_o, x_r_, x, u);
     if (!AllFinite(*u)) {
       *u = options_.fallback;
-      return status | rebased | kStatusFallback;
+      return status | kStatusFallback;
     }
-    return status | rebased;
+    return status;
   }
 
   bool has_plan() const { return has_observation_ && has_reference_; }
   const State& plan_origin() const { return x_o_; }  ///< x_o of the plan under way
-  Scalar plan_time() const { return t_o_; }          ///< t_o of the plan under way
+  /// t_o of the plan under way, in seconds on the controller's own scale: the clock's time for
+  /// a SecondsClock of the planner's Scalar; for other clocks, seconds since the last
+  /// observation's time (which is 0).
+  Scalar plan_time() const { return t_o_; }
   const Reference& reference() const { return x_r_; }
 
  private:
+  /// Where a call plays the plan: its origin (the observation, re-based or rolled forward as
+  /// this call would) and the t̂ of the call's time, after the BeyondHorizon policy.
+  struct Playback {
+    State x_o;
+    Scalar t_o;
+    Scalar t_hat;
+  };
+
+  /// Whether the controller keeps its times relative to a moving epoch: when the clock's Time
+  /// is not the Scalar (ticks, or double seconds for a float planner), so that differences are
+  /// taken in the clock's own type and only small numbers reach the Scalar. A SecondsClock of
+  /// the Scalar itself keeps its zero (the arithmetic is that of the clock's own times).
+  static constexpr bool kMovingEpoch = !std::is_same<Time, Scalar>::value;
+
+  /// The time t on the controller's scale: seconds since the epoch.
+  Scalar Local(Time t) const { return Clock::template Seconds<Scalar>(t, epoch_); }
+
+  /// Makes t the epoch (kMovingEpoch only): every time kept moves with it. Times more than
+  /// twice the stale gap back are kept at that: anything older behaves the same (stale).
+  void MoveEpochTo(Time t) {
+    if constexpr (kMovingEpoch) {
+      const Scalar shift = Local(t);
+      epoch_ = t;
+      const Scalar oldest = Scalar(-2) * StaleGap();
+      const auto move = [&](Scalar* time) {
+        *time -= shift;
+        if (*time < oldest) *time = oldest;
+      };
+      move(&t_o_);
+      move(&last_observation_t_);
+      move(&previous_t_o_);
+    } else {
+      (void)t;
+    }
+  }
+
+  /// Moves the epoch to t when t is more than twice the stale gap past it, so that a loop that
+  /// runs for weeks without an observation still compares small numbers (and a tick counter's
+  /// differences stay far inside its 2^31 ticks).
+  void KeepEpochNear(Time t) {
+    if constexpr (kMovingEpoch) {
+      if (Local(t) > Scalar(2) * StaleGap()) MoveEpochTo(t);
+    } else {
+      (void)t;
+    }
+  }
+
+  /// kStatusCoarseClock when the clock cannot resolve time at t finely enough for the hold
+  /// (kClockResolutionsPerHold), else kStatusOk.
+  std::uint32_t ClockStatus(Time t) const {
+    const Scalar resolution = Clock::template Resolution<Scalar>(t);
+    if (Clock::kExact) return options_.hold > Scalar(0) && resolution > options_.hold ? kStatusCoarseClock : kStatusOk;
+    const Scalar needed = (options_.hold > Scalar(0) ? options_.hold : planner_.Horizon() / Scalar(1024)) /
+                          Scalar(kClockResolutionsPerHold);
+    return resolution > needed ? kStatusCoarseClock : kStatusOk;
+  }
+
+  /// kStatusOutOfDistribution when x is outside the training box, else kStatusOk.
+  std::uint32_t OutsideTrainingBox(const State& x) const {
+    for (int i = 0; i < kStates; ++i)
+      if (x[i] < options_.x_min[i] || x[i] > options_.x_max[i]) return kStatusOutOfDistribution;
+    return kStatusOk;
+  }
+
   /// Merges the planner's training box and control bounds into the options, checks them and
   /// clamps the fallback.
   void Configure() {
@@ -368,11 +492,15 @@ class RecedingController
   /// kStaleHorizons horizons, in seconds.
   Scalar StaleGap() const { return Scalar(kStaleHorizons) * planner_.Horizon(); }
 
-  /// The t̂ at which to evaluate the plan for time t, after the BeyondHorizon policy (which may
-  /// roll the plan forward, at most kStaleHorizons times); its status flags.
-  std::uint32_t PlanTime(Scalar t, Scalar* t_hat_out) {
-    std::uint32_t status = kStatusOk;
-    Scalar t_hat = t - t_o_;  // finite t and t_o: ±∞ at worst, never NaN
+  /// The plan a call at `now` plays at `when` (Command: the middle of the hold; else now), see
+  /// Playback, without changing anything: the late observation re-based to now (the first
+  /// command after it; at most 2 plans), then t̂ of `when` after the BeyondHorizon policy, which
+  /// may roll the origin forward (at most kStaleHorizons plans).
+  std::uint32_t Resolve(Scalar now, Scalar when, Playback* p) const {
+    p->x_o = x_o_;
+    p->t_o = t_o_;
+    std::uint32_t status = RebaseLateObservation(now, p);
+    Scalar t_hat = when - p->t_o;  // finite: ±∞ at worst, never NaN
     if (t_hat < Scalar(0)) {
       // A saturation re-plan starts at t + hold; the next tick's t may round to just below it.
       if (!(saturation_replan_ && t_hat > -options_.hold / Scalar(2))) status |= kStatusTimeReversed;
@@ -392,10 +520,10 @@ class RecedingController
             for (int k = 0; k < kStaleHorizons && t_hat > horizon; ++k) {
               State end;
               Control u_end;
-              planner_.Plan(horizon, x_o_, x_r_, &end, &u_end);
+              planner_.Plan(horizon, p->x_o, x_r_, &end, &u_end);
               if (!AllFinite(end)) break;
-              x_o_ = end;
-              t_o_ += horizon;
+              p->x_o = end;
+              p->t_o += horizon;
               t_hat -= horizon;
               status |= kStatusReplanned;
             }
@@ -409,57 +537,59 @@ class RecedingController
         }
       }
     }
-    *t_hat_out = t_hat;
+    p->t_hat = t_hat;
     return status;
   }
 
   /// ControllerOptions::replan_when_saturated: the plant model's state after holding the clamped
-  /// command u from t for one hold becomes the origin of a new plan at t + hold.
-  std::uint32_t ReplanAfterClampedCommand(Scalar t, const Control& u) {
+  /// command u from `now` for one hold becomes the origin of a new plan at now + hold.
+  std::uint32_t ReplanAfterClampedCommand(Scalar now, const Control& u) {
     if constexpr (std::is_same<PlantModel, NoPlantModel>::value) {
+      (void)now;
+      (void)u;
       return kStatusOk;
     } else {
       const Scalar h = options_.hold;
       if (!options_.replan_when_saturated || !(h > Scalar(0))) return kStatusOk;
-      Scalar t_hat = t - t_o_ > Scalar(0) ? t - t_o_ : Scalar(0);
+      Scalar t_hat = now - t_o_ > Scalar(0) ? now - t_o_ : Scalar(0);
       const Scalar horizon = planner_.Horizon();
-      // Where Predict evaluated the plan: the end point beyond t_f unless extrapolating.
+      // Where Command evaluated the plan: the end point beyond t_f unless extrapolating.
       if (t_hat > horizon && (options_.beyond_horizon != BeyondHorizon::kExtrapolate ||
                               !(t_hat <= StaleGap())))
         t_hat = horizon;
       State x;
       Control unused;
       planner_.Plan(t_hat, x_o_, x_r_, &x, &unused);
-      x = Rk4Step(plant_, u, t, h, x);
+      x = Rk4Step(plant_, u, now, h, x);
       if (!AllFinite(x)) return kStatusOk;
       x_o_ = x;
-      t_o_ = t + h;
+      t_o_ = now + h;
       saturation_replan_ = true;
+      origin_flags_ |= OutsideTrainingBox(x);
       return kStatusReplanned;
     }
   }
 
-  /// The first call at time t after an observation stamped t_o < t re-bases it to t (see
-  /// ControllerOptions::rebase_late_observations). Later calls do nothing. At most 2 plans.
-  std::uint32_t RebaseLateObservation(Scalar t) {
-    if (!observation_pending_ || !has_reference_ || !std::isfinite(t)) return kStatusOk;
-    observation_pending_ = false;
-    if (!options_.rebase_late_observations || !(t > t_o_)) return kStatusOk;
+  /// The first command at `now` after an observation stamped t_o < now re-bases it to now (see
+  /// ControllerOptions::rebase_late_observations), into p; Resolve() for Predict shows what
+  /// that command would play. At most 2 plans.
+  std::uint32_t RebaseLateObservation(Scalar now, Playback* p) const {
+    if (!observation_pending_ || !options_.rebase_late_observations || !(now > t_o_)) return kStatusOk;
     State x_now = x_o_;
     if (has_previous_) {
       const Scalar horizon = planner_.Horizon();
-      const Scalar then = t_o_ - previous_t_o_, now = t - previous_t_o_;
-      if (then >= Scalar(0) && now <= horizon) {
+      const Scalar then = t_o_ - previous_t_o_, elapsed = now - previous_t_o_;
+      if (then >= Scalar(0) && elapsed <= horizon) {
         State a, b;
         Control unused;
-        planner_.Plan(now, previous_x_o_, x_r_, &a, &unused);
+        planner_.Plan(elapsed, previous_x_o_, x_r_, &a, &unused);
         planner_.Plan(then, previous_x_o_, x_r_, &b, &unused);
         for (int i = 0; i < kStates; ++i) x_now[i] += a[i] - b[i];
       }
     }
     if (!AllFinite(x_now)) return kStatusOk;  // keep the observation as it came
-    x_o_ = x_now;
-    t_o_ = t;
+    p->x_o = x_now;
+    p->t_o = now;
     return kStatusLateObservation;
   }
 
@@ -467,17 +597,22 @@ class RecedingController
   PlantModel plant_{};
   Options options_;
   bool valid_ = false;
+  Time epoch_{};  ///< the time kept times are measured from (kMovingEpoch: the last observation)
   State x_o_{};
   Reference x_r_{};
   Scalar t_o_ = Scalar(0);
-  Scalar last_observation_t_ = Scalar(0);  ///< the stamp of the last accepted observation
+  Scalar last_observation_t_ = Scalar(0);  ///< the time of the last accepted observation
   bool has_observation_ = false;
   bool has_reference_ = false;
-  bool observation_pending_ = false;  ///< no Command/Predict since the last Observe
+  bool observation_pending_ = false;  ///< no Command since the last Observe
   State previous_x_o_{};              ///< origin of the plan before the last observation
   Scalar previous_t_o_ = Scalar(0);
   bool has_previous_ = false;
   bool saturation_replan_ = false;  ///< the plan under way was started by a clamped command
+  /// kStatusOutOfDistribution while the plan under way comes from a state outside the training
+  /// box (the observation, or a prediction re-planned from).
+  std::uint32_t origin_flags_ = kStatusOk;
+  std::uint32_t reference_flags_ = kStatusOk;  ///< kStatusReferenceOutOfRange for x_r_
 };
 
 }  // namespace hion

@@ -74,7 +74,8 @@ class HionController
 
   /// λ_h at t of the plan under way: at t̂ = t − t_o, clamped to [0, t_f] where the
   /// RecedingController clamps (kHoldEnd), beyond t_f with kExtrapolate. Call it after
-  /// Predict(t) or Command(t), which roll the plan forward past the horizon. NaN without a plan.
+  /// Command(t), which rolls the plan forward past the horizon (Predict, a query, does not).
+  /// NaN without a plan.
   void PredictCostate(double t, State* costate) const {
     if (!controller_.has_plan() || !std::isfinite(t)) {
       costate->fill(std::numeric_limits<double>::quiet_NaN());
