@@ -300,7 +300,6 @@ class RecedingController
         x_o_ = x;
         t_o_ = now;
         observation_pending_ = false;  // the prediction replaces the observation's origin
-        saturation_replan_ = false;
         origin_flags_ |= OutsideTrainingBox(x);
         status |= kStatusReplanned;
       }
