@@ -35,10 +35,23 @@ std::string SizeText(std::size_t bytes) {
   return std::to_string(bytes) + " bytes";
 }
 
+// A path with a NUL byte names another file to the system than to the program (the system
+// stops at the NUL): refused wherever a path is opened. "" when `path` has none.
+std::string NulInPath(const std::string& path) {
+  const std::size_t nul = path.find('\0');
+  if (nul == std::string::npos) return "";
+  return path.substr(0, nul) + "\\0...: a path with a NUL byte (byte " + std::to_string(nul + 1) +
+         ") names no file";
+}
+
 }  // namespace
 
 bool ReadFile(const std::string& path, std::string* contents, std::string* error,
               std::size_t max_bytes, const char* what) {
+  if (const std::string nul = NulInPath(path); !nul.empty()) {
+    SetError(error, nul);
+    return false;
+  }
   // O_NONBLOCK: opening a FIFO without a writer must not block before fstat can refuse it.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
@@ -99,6 +112,10 @@ namespace {
 // work), a device, FIFO or socket (as root, `-o /dev/null` would replace /dev/null).
 bool SplitOutputPath(const std::string& path, std::string* prefix, std::string* base,
                      std::string* directory, std::string* error) {
+  if (const std::string nul = NulInPath(path); !nul.empty()) {
+    SetError(error, nul);
+    return false;
+  }
   const std::size_t slash = path.find_last_of('/');
   *prefix = slash == std::string::npos ? "" : path.substr(0, slash + 1);
   *base = path.substr(prefix->size());
@@ -229,10 +246,12 @@ bool WriteTemporary(const std::string& path, const std::string& contents, Pendin
     ::unlink(p.temp.c_str());
     return fail(what, saved);
   };
-  // The replacement keeps the permissions the user gave the file (not set-id bits: a tool's
-  // output is no program); a new file has 0666 minus the umask, as open() made it.
+  // A file of this user's keeps the permissions they gave it (not set-id bits: a tool's output
+  // is no program). Anything else at the name — a link (lstat: never followed), another user's
+  // file planted in a shared directory — lends nothing: the new file has 0666 minus the umask,
+  // as open() made it, and this process's owner.
   struct stat old {};
-  if (::stat(path.c_str(), &old) == 0 && S_ISREG(old.st_mode) &&
+  if (::lstat(path.c_str(), &old) == 0 && S_ISREG(old.st_mode) && old.st_uid == ::geteuid() &&
       ::fchmod(fd, old.st_mode & 0777) != 0)
     return discard("cannot set the mode of " + p.temp);
   const char* data = contents.data();

@@ -1,5 +1,6 @@
 // Issue #14 class 5, the writer every tool uses (hion/model/files.h): temporary files created
-// exclusively, never through a planted link; the replaced file's permissions kept; a set of
+// exclusively, never through a planted link; the permissions of the user's own replaced file
+// kept, nothing taken from a planted file or link; a set of
 // outputs written all or none. (hion_sim_outputs.cmake checks hion-sim, which wrote its own
 // temporary files with std::ofstream, through whatever link was planted under their names.)
 #include <sys/stat.h>
@@ -72,6 +73,44 @@ TEST(AtomicOutputs, AReplacedFileKeepsItsPermissions) {
   ::umask(mask);
   ASSERT_TRUE(WriteFileAtomically((dir / "fresh").string(), "x", nullptr));
   EXPECT_EQ(Mode(dir / "fresh"), 0666u & ~static_cast<unsigned>(mask));
+}
+
+unsigned Owner(const fs::path& path) {
+  struct stat s {};
+  EXPECT_EQ(::lstat(path.c_str(), &s), 0) << path;
+  return s.st_uid;
+}
+
+// Issue #27: what is found at the output's name lends nothing but a mode the user gave their own
+// file. A link (to a file of this user's, mode 0666) is replaced by a new file with the umask's
+// mode; a file of another user's planted there (root can make one) gives neither its mode nor
+// its owner — root's saved weights once became world-writable that way.
+TEST(AtomicOutputs, APlantedFileOrLinkLendsNoMode) {
+  const fs::path dir = FreshDirectory("planted-mode");
+  const mode_t mask = ::umask(022);
+  ::umask(mask);
+  const unsigned fresh = 0666u & ~static_cast<unsigned>(mask);
+  ASSERT_NE(fresh, 0666u) << "the test needs a umask that removes a write bit";
+  const fs::path target = dir / "target";
+  std::ofstream(target) << "the link's target";
+  ASSERT_EQ(::chmod(target.c_str(), 0666), 0);
+  fs::create_symlink("target", dir / "linked.json");
+  ASSERT_TRUE(WriteFileAtomically((dir / "linked.json").string(), "new", nullptr));
+  EXPECT_FALSE(fs::is_symlink(dir / "linked.json"));
+  EXPECT_EQ(Slurp(dir / "linked.json"), "new");
+  EXPECT_EQ(Mode(dir / "linked.json"), fresh);
+  EXPECT_EQ(Slurp(target), "the link's target");
+  EXPECT_EQ(Mode(target), 0666u);
+
+  if (::geteuid() != 0) GTEST_SKIP() << "planting another user's file needs root";
+  const fs::path planted = dir / "weights.json";
+  std::ofstream(planted) << "planted";
+  ASSERT_EQ(::chown(planted.c_str(), 65534, 65534), 0);
+  ASSERT_EQ(::chmod(planted.c_str(), 0666), 0);
+  ASSERT_TRUE(WriteFileAtomically(planted.string(), "root's weights", nullptr));
+  EXPECT_EQ(Slurp(planted), "root's weights");
+  EXPECT_EQ(Mode(planted), fresh);
+  EXPECT_EQ(Owner(planted), 0u);
 }
 
 TEST(AtomicOutputs, LinksPlantedUnderTheTemporaryNamesAreNeverFollowed) {

@@ -5,7 +5,7 @@
 # the top of each tool's source (trainer/tools/, baselines/tools/, experiments/tools/, examples/plan/).
 set_property(DIRECTORY PROPERTY LABELS tools)  # ctest -L tools (tests/README.md)
 hion_add_test(cli_test hion::cli)
-hion_add_test(save_elsewhere_test hion::cli)
+hion_add_test(save_elsewhere_test hion::cli hion::model)
 target_compile_definitions(cli_test PRIVATE HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 function(hion_cli_tool_test tool no_arguments_exit)
   if(NOT TARGET ${tool})

@@ -30,8 +30,9 @@ bool ReadFile(const std::string& path, std::string* contents, std::string* error
 /// existing file there is untouched and the temporary file is removed. The temporary file is
 /// created exclusively (O_EXCL | O_NOFOLLOW: a file or symbolic link planted under its name makes
 /// the next name be tried, never followed or reused). The new file gets the permission bits
-/// (0777) of the regular file it replaces, else 0666 minus the umask; a symbolic link at `path`
-/// is replaced, not followed. Refuses a `path` that is a directory, device, FIFO or socket. The
+/// (0777) of the regular file it replaces when that file is this user's (lstat, st_uid ==
+/// geteuid()), else 0666 minus the umask: a symbolic link at `path` is replaced, not followed,
+/// and another user's file planted there lends neither its mode nor its owner. Refuses a `path` that is a directory, device, FIFO or socket. The
 /// temporary file is ".NAME.tmp-PID-N"; one left by a killed writer is removed by the next
 /// successful write of the same file.
 bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error);
