@@ -28,6 +28,7 @@ option(HION_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz
 set(CMAKE_FIND_PACKAGE_TARGETS_GLOBAL ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
+include(HionLocations)  # hion_record_locations(): where each tool finds what Hion ships
 
 if(HION_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "HION_FUZZ needs clang++ (libFuzzer, -fsanitize=fuzzer); this is "

@@ -6,8 +6,8 @@ find_package(benchmark REQUIRED)
 
 add_library(hion_bench_support INTERFACE)
 target_include_directories(hion_bench_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# The tools find weights/vdp-compare.json above their executable (no path built in) and parse
-# their command lines with hion::cli (--help, --version).
+# The tools find weights/vdp-compare.json in the source tree they were built from (below) and
+# parse their command lines with hion::cli (--help, --version).
 target_link_libraries(hion_bench_support INTERFACE hion::trainer hion::cli)
 
 # ---- generated headers of vdp-compare: every variant of bench/include/hion/bench/variants.h ----
@@ -91,6 +91,13 @@ target_link_libraries(hion-lm-iteration PRIVATE hion_bench_support)
 # The largest input each reader accepts, its peak memory and time (docs/rejected-inputs.md).
 add_executable(hion-reader-limits EXCLUDE_FROM_ALL reader_limits.cpp)
 target_link_libraries(hion-reader-limits PRIVATE hion::experiments hion::trainer hion::cli)
+
+# Their default weights and config: weights/ of the source tree they are built from, recorded
+# relative to each executable (no path built in, no directory above them searched).
+foreach(_tool hion-flop-count hion-flop-count-cortex-m inference_bench hion-eval-loop
+              hion-normal-equations hion-lm-iteration)
+  hion_record_locations(${_tool})
+endforeach()
 
 add_custom_target(hion_bench)
 add_dependencies(hion_bench jacobian_bench hion-flop-count hion-flop-count-cortex-m inference_bench hion-eval-loop

@@ -8,7 +8,7 @@
 //
 // Runs one LM stage (one round, --iterations iterations, uniform t̂) with each of --solvers
 // (Ceres' "lm"; the trainer's own "lm_blas", ":mixed" for its mixed precision) of FILE's problem (default
-// weights/vdp-compare.config.json above the executable) from fresh initial weights, for every width in --widths at
+// weights/vdp-compare.config.json of the source tree it was built from) from fresh initial weights, for every width in --widths at
 // --width-points points, and for every point count in --points at width --points-width (both
 // generators get the width; depth and blocks stay the config's). Prints one JSON object per
 // line: solver, width, points, params, iterations, seconds per iteration (wall, whole Train()
@@ -26,15 +26,16 @@
 #include <vector>
 
 #include "hion/bench/arguments.h"
-#include "hion/model/files.h"
+#include "hion/model/shipped_files.h"
 #include "hion/model/formats.h"
 #include "hion/train/trainer.h"
 
 namespace {
 
 std::string DefaultConfig() {
-  return hion::model::FindFileAbove(hion::model::ExecutableDirectory(),
-                                    {"weights/vdp-compare.config.json"});
+  std::string why;
+  return hion::model::FindShippedFile(hion::model::RecordedLocationsOfThisExecutable(),
+                                      "weights/vdp-compare.config.json", "", &why);
 }
 
 }  // namespace

@@ -8,8 +8,8 @@
 #   <name>-train, <name>-evaluate, <name>-sim, <name>-codegen, <name>-train-pinc
 #       Hion's tools, knowing these systems besides the shipped ones (a config, weights file or
 #       scenario names a system by its kName). Those that need Ceres only when Hion was
-#       configured with HION_WITH_CERES=ON; <name>-codegen always. <name>-sim finds plot.sh in
-#       share/hion/ beside it.
+#       configured with HION_WITH_CERES=ON; <name>-codegen always. <name>-sim --plot runs
+#       plot.py of the Hion tree it is built from (recorded relative to it).
 #   <name>-system-checks
 #       the checks every system gets (hion/checks/system_checks.h: the control definition
 #       against the dynamics, declared invariances, T-mano's plan against the ODE, Taylor series
@@ -28,6 +28,7 @@
 # does nothing: there, hion_add_controller runs the host's <name>-codegen named by
 # HION_CODEGEN_EXECUTABLE.
 include_guard(GLOBAL)
+include(${CMAKE_CURRENT_LIST_DIR}/HionLocations.cmake)  # hion_record_locations()
 
 # The real name of a target (through an ALIAS).
 function(_hion_real_target item out)
@@ -63,12 +64,16 @@ function(_hion_copy_target name original clone extras_header)
   get_target_property(type ${original} TYPE)
   get_target_property(source_dir ${original} SOURCE_DIR)
   get_target_property(sources ${original} SOURCES)
+  # The original's recorded locations are relative to its own directory: the clone records its own.
+  get_target_property(locations ${original} HION_RECORDED_LOCATIONS_SOURCE)
   set(absolute)
   foreach(source IN LISTS sources)
     if(NOT IS_ABSOLUTE "${source}")
       set(source "${source_dir}/${source}")
     endif()
-    list(APPEND absolute "${source}")
+    if(NOT "${source}" STREQUAL "${locations}")
+      list(APPEND absolute "${source}")
+    endif()
   endforeach()
   if(type STREQUAL "EXECUTABLE")
     add_executable(${clone} ${absolute})
@@ -92,6 +97,9 @@ function(_hion_copy_target name original clone extras_header)
     endif()
   endforeach()
   target_compile_definitions(${clone} PUBLIC "HION_EXTRA_SYSTEMS_HEADER=\"${extras_header}\"")
+  if(locations)
+    hion_record_locations(${clone})
+  endif()
 endfunction()
 
 function(hion_add_system name)
@@ -169,17 +177,6 @@ ${includes}#define HION_EXTRA_SYSTEMS ${types}
       _hion_copy_target(${name} ${original} ${clone} "${extras_header}")
     endif()
   endforeach()
-  # <name>-sim --plot runs share/hion/plot.sh found above the executable.
-  if(TARGET ${name}-sim)
-    get_target_property(hion_source hion_model SOURCE_DIR)
-    add_custom_command(TARGET ${name}-sim POST_BUILD
-      COMMAND "${CMAKE_COMMAND}" -E make_directory "$<TARGET_FILE_DIR:${name}-sim>/share/hion"
-      COMMAND "${CMAKE_COMMAND}" -E copy "${hion_source}/../examples/experiments/plot.sh"
-              "${hion_source}/../examples/experiments/labels.py"
-              "$<TARGET_FILE_DIR:${name}-sim>/share/hion/"
-      VERBATIM)
-  endif()
-
   if(arg_NO_CHECKS)
     return()
   endif()

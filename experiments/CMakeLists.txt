@@ -10,9 +10,12 @@ target_compile_options(hion_experiments PRIVATE -Wall -Wextra)
 add_executable(hion-sim tools/hion_sim.cpp)
 target_link_libraries(hion-sim PRIVATE hion::experiments hion::cli)
 target_compile_options(hion-sim PRIVATE -Wall -Wextra)
+# --plot runs plot.py of the source tree it was built from, or the install's share/hion/plot.py;
+# a scenario's relative paths are tried in that tree last (hion/model/shipped_files.h).
+hion_record_locations(hion-sim)
 
 install(TARGETS hion-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# hion-sim --plot finds it as share/hion/plot.sh above the installed executable.
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/examples/experiments/plot.sh
-                 ${PROJECT_SOURCE_DIR}/examples/experiments/labels.py
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/examples/experiments/plot.py
+                 ${PROJECT_SOURCE_DIR}/examples/experiments/plot.sh
+                 ${PROJECT_SOURCE_DIR}/examples/experiments/atomic_write.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/hion)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduces the paper's §4 experiments with the shipped weights: runs every scenario in
-# examples/experiments/scenarios/ with hion-sim, then plots them (plot.sh).
+# examples/experiments/scenarios/ with hion-sim, then plots them (plot.py).
 #
 #   examples/experiments/run-all.sh [OUTDIR]        default OUTDIR: out/experiments
 #
@@ -11,7 +11,8 @@
 # (faults-*.json) give OUTDIR/FAULTS.md (faults_table.py) and are plotted only with PLOT_FAULTS=1;
 # the comparison scenario gives OUTDIR/TABLE1.md (table1.py), also printed, the bounded
 # comparison OUTDIR/TABLE1-bounded.md, and the bounded tracker on Fig. 9's schedule
-# OUTDIR/SETTLING.md (settling.py).
+# OUTDIR/SETTLING.md (settling.py). Every file it writes goes through atomic_write.py (an exclusive
+# temporary file renamed over the name: a link planted in OUTDIR is replaced, never followed).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
@@ -29,34 +30,35 @@ if [ -z "$sim" ]; then
 fi
 [ -x "$sim" ] || { echo "run-all.sh: no hion-sim at $sim" >&2; exit 1; }
 
+# write_file FILE: standard input into FILE, atomically (atomic_write.py).
+write_file() { python3 "$here/atomic_write.py" "$1"; }
+
 mkdir -p "$out"
 summary=$out/summary.txt
-: > "$summary.tmp"
+summary_text=""
 start=$(date +%s)
 status=0
 for scenario in "$here"/scenarios/*.json; do
   name=$(basename "$scenario" .json)
-  if "$sim" "$scenario" -o "$out/$name" --repo "$repo" >> "$summary.tmp"; then
-    echo >> "$summary.tmp"
+  if lines=$("$sim" "$scenario" -o "$out/$name" --repo "$repo"); then
+    summary_text+="$lines"$'\n\n'
   else
     echo "run-all.sh: $name failed" >&2
     status=1
   fi
 done
 simulated=$(date +%s)
-mv "$summary.tmp" "$summary"
+printf '%s' "$summary_text" | write_file "$summary"
 cat "$summary"
 echo "run-all.sh: simulations took $((simulated - start)) s; outputs in $out"
 
 # write_table OUT SCRIPT ARG...: python3 SCRIPT ARG... into OUTDIR/OUT, atomically (nothing on
 # failure).
 write_table() {
-  local name=$1 script=$2 input=$3
-  if python3 "$here/$script" "${@:3}" > "$out/$name.tmp"; then
-    mv "$out/$name.tmp" "$out/$name"
+  local name=$1 script=$2 input=$3 text
+  if text=$(python3 "$here/$script" "${@:3}") && printf '%s\n' "$text" | write_file "$out/$name"; then
     echo "run-all.sh: wrote $out/$name"
   else
-    rm -f "$out/$name.tmp"
     echo "run-all.sh: $script failed on $input" >&2
     status=1
     return 1
@@ -102,9 +104,9 @@ if command -v gnuplot >/dev/null 2>&1; then
     d=$out/$name
     [ -d "$d" ] && dirs+=("$d")
   done
-  "$here/plot.sh" "${dirs[@]}" > /dev/null
+  python3 "$here/plot.py" "${dirs[@]}" > /dev/null
   echo "run-all.sh: plots took $(($(date +%s) - simulated)) s (PNG next to each CSV, overview.png per multi-run scenario)"
 else
-  echo "run-all.sh: gnuplot not found: no plots (install gnuplot-nox, e.g. scripts/install-deps.sh, then run plot.sh $out/*)" >&2
+  echo "run-all.sh: gnuplot not found: no plots (install gnuplot-nox, e.g. scripts/install-deps.sh, then run plot.py $out/*)" >&2
 fi
 exit $status

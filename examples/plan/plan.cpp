@@ -4,8 +4,8 @@
 //
 //   hion-plan [WEIGHTS.json] [--x0 Q] [--v0 V] [--ref R] [--steps N]
 //
-// Default weights: weights/double-integrator.json in the nearest directory at or above the
-// executable that has one (the source tree, for a build inside it); no path is built in.
+// Default weights: weights/double-integrator.json of the source tree the executable was built
+// from, recorded relative to it (no path is built in, no directory above it is searched).
 // `hion-plan --help` lists the flags.
 #include <array>
 #include <cmath>
@@ -16,17 +16,24 @@
 
 #include "hion/cli/cli.h"
 #include "hion/ocp/direct_transcription.h"
-#include "hion/model/files.h"
 #include "hion/model/formats.h"
 #include "hion/model/setup.h"
+#include "hion/model/shipped_files.h"
 
 namespace {
 
 constexpr char kDefaultWeights[] = "weights/double-integrator.json";
 
+// kDefaultWeights of the source tree this executable was built from (recorded relative to it),
+// or "" if there is none; `*why` says why one that is there was not taken.
+std::string DefaultWeights(std::string* why) {
+  return hion::model::FindShippedFile(hion::model::RecordedLocationsOfThisExecutable(),
+                                      kDefaultWeights, "", why);
+}
+
 struct Options {
-  // Found from where the executable is; "" if there is none.
-  std::string weights = hion::model::FindFileAbove(hion::model::ExecutableDirectory(), {kDefaultWeights});
+  std::string default_refused;  // why the default weights were not taken, or ""
+  std::string weights = DefaultWeights(&default_refused);
   double x0 = 1.0, v0 = 0.0, ref = -0.5;
   int steps = 10;
 };
@@ -57,9 +64,10 @@ hion::cli::Tool MakeTool(Options* opt) {
   };
   tool.Add(hion::cli::Positional("WEIGHTS.json", "the weights file", &opt->weights)
                .Default(opt->weights.empty()
-                            ? std::string("none: no ") + kDefaultWeights + " above this executable"
-                            : opt->weights + " (the nearest " + kDefaultWeights +
-                                  " above this executable)")
+                            ? std::string("none: no ") + kDefaultWeights +
+                                  " in the source tree this executable was built from"
+                            : opt->weights + " (" + kDefaultWeights +
+                                  " of the source tree this executable was built from)")
                .TooMany("more than one weights file given"));
   tool.Add(Value("--x0", "Q", "the observed position q", FiniteNumber(&opt->x0, bad_number))
                .Default(shown(opt->x0)));
@@ -142,7 +150,8 @@ int Main(int argc, char** argv) {
   if (!tool.ParseOrExit(argc, argv, &exit_status)) return exit_status;
   if (opt.weights.empty())
     return tool.UsageError(std::string("no weights file given, and no ") + kDefaultWeights +
-                           " in any directory above this executable");
+                           " in the source tree this executable was built from" +
+                           (opt.default_refused.empty() ? "" : ": " + opt.default_refused));
   hion::model::WeightsFile w;
   std::string error;
   if (!hion::model::LoadWeightsFile(opt.weights, &w, &error)) return tool.Fail(error);

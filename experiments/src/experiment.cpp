@@ -380,7 +380,7 @@ bool PrepareScenario(const Scenario& scenario, const ExperimentOptions& options,
         trajectory_bytes += rows * kRowValues * kBytesPerRowValue;
         model::ApplyConstants(run.plant_constants, &system);
         const ControllerContext<System> context{run, system, scenario.directory, options.repo_directory,
-                                                &prepared.inputs};
+                                                options.shipped_directory, &prepared.inputs};
         try {
           prepared.runs.push_back(run.mode == Mode::kClosedLoop ? PrepareClosedLoop(scenario, run, context)
                                                                 : PrepareOpenLoop(scenario, run, context));

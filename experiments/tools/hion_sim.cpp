@@ -9,7 +9,8 @@
 // controller built, every weights file loaded) before anything runs, and the outputs are
 // written all or none (hion::model::WriteFilesAtomically), never over an input, so a bad
 // scenario writes nothing. Relative paths in the scenario are tried from its directory, then
-// from --repo (default: none), then from each directory above the scenario's.
+// from --repo (default: none), then from the source tree hion-sim was built from (recorded
+// relative to the executable; an install has none); no other directory is searched.
 // Format: docs/experiments.md. Exit 0 on success, 1 on a bad scenario or a failed run, 2 on
 // usage. `hion-sim --help` lists the flags.
 #include <fcntl.h>
@@ -28,6 +29,7 @@
 #include "hion/experiments/experiment.h"
 #include "hion/experiments/scenario.h"
 #include "hion/model/files.h"
+#include "hion/model/shipped_files.h"
 
 namespace {
 
@@ -99,27 +101,29 @@ constexpr char kDescription[] = R"(
 Writes OUTDIR/trajectory.csv (or trajectory-LABEL.csv per run when the scenario has "runs") and
 OUTDIR/metrics.json, and prints one line per run. The scenario is validated completely before
 anything runs, and the outputs are written to temporary files and renamed, so a bad scenario
-writes nothing. Relative paths in the scenario are tried from its directory, then from --repo,
-then from each directory above the scenario's (a scenario in examples/experiments/scenarios/
-finds "weights/vdp-compare.json" at the top of the tree). PNG plots of the outputs: --plot, or
-examples/experiments/plot.sh OUTDIR afterwards (gnuplot with pngcairo). Format:
+writes nothing. Relative paths in the scenario are tried from its directory, then
+from --repo, then from the source tree this hion-sim was built from (where a shipped scenario
+finds "weights/vdp-compare.json"; an installed hion-sim has none), and nowhere else: no
+directory above the scenario or the executable is searched, and a file of that tree that
+another user owns or every user may write is refused. PNG plots of the outputs: --plot, or
+examples/experiments/plot.py OUTDIR afterwards (gnuplot with pngcairo). Format:
 docs/experiments.md.)";
 
-// The plot script in the nearest directory at or above this executable that has it:
-// examples/experiments/plot.sh (the source tree, for a build inside it) or share/hion/plot.sh
-// (an install), or "".
-std::string FindPlotScript() {
-  return hion::model::FindFileAbove(hion::model::ExecutableDirectory(),
-                                    {"examples/experiments/plot.sh", "share/hion/plot.sh"});
+// The plot script of the source tree this executable was built from
+// (examples/experiments/plot.py) or of its install (share/hion/plot.py), as recorded when it was
+// built; "" with `*why` saying why when one is there but another user controls it.
+std::string FindPlotScript(std::string* why) {
+  return hion::model::FindShippedFile(hion::model::RecordedLocationsOfThisExecutable(),
+                                      "examples/experiments/plot.py", "plot.py", why);
 }
 
-// Runs `bash SCRIPT DIR` (no shell between: the paths are passed as they are) and returns its
+// Runs `python3 SCRIPT DIR` (no shell between: the paths are passed as they are) and returns its
 // exit status, or -1 if it could not be started.
 int RunPlotScript(const std::string& script, const std::string& dir) {
-  std::string bash = "bash", script_arg = script, dir_arg = dir;
-  char* const args[] = {bash.data(), script_arg.data(), dir_arg.data(), nullptr};
+  std::string python = "python3", script_arg = script, dir_arg = dir;
+  char* const args[] = {python.data(), script_arg.data(), dir_arg.data(), nullptr};
   pid_t pid = 0;
-  if (posix_spawnp(&pid, "bash", nullptr, nullptr, args, environ) != 0) return -1;
+  if (posix_spawnp(&pid, "python3", nullptr, nullptr, args, environ) != 0) return -1;
   int status = 0;
   if (waitpid(pid, &status, 0) != pid) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -150,11 +154,13 @@ hion::cli::Tool MakeTool(Arguments* a) {
                .Alias("-o"));
   tool.Add(hion::cli::Value("--repo", "DIR", "where relative paths of the scenario are tried second",
                             &a->options.repo_directory)
-               .Default("none: the scenario's directory, then those above it"));
+               .Default("none: the scenario's directory, then the source tree hion-sim was "
+                        "built from"));
   tool.Add(hion::cli::Switch("--check", "validate only: build every run, run none", &a->check));
   tool.Add(hion::cli::Switch("--plot",
                              "then write PNG plots next to the CSVs with examples/experiments/"
-                             "plot.sh (found above this executable; needs gnuplot)",
+                             "plot.py of the source tree hion-sim was built from, or the "
+                             "install's share/hion/plot.py (python3 and gnuplot)",
                              &a->plot));
   tool.Add(hion::cli::Switch("--quiet", "no summary lines", &a->quiet));
   return tool;
@@ -169,6 +175,10 @@ int Main(int argc, char** argv) {
   const std::string& scenario_path = a.scenario_path;
   const std::string& out_dir = a.out_dir;
 
+  a.options.shipped_directory =
+      hion::model::FindShippedDirectory(hion::model::RecordedLocationsOfThisExecutable(),
+                                        hion::model::ExecutableDirectory())
+          .path;
   std::string error;
   hion::experiments::Scenario scenario;
   if (!hion::experiments::LoadScenario(scenario_path, &scenario, &error)) return tool.Fail(error);
@@ -198,11 +208,16 @@ int Main(int argc, char** argv) {
     for (const auto& o : outputs) PrintRun(o.metrics);
   }
   if (a.plot) {
-    const std::string script = FindPlotScript();
+    std::string why;
+    const std::string script = FindPlotScript(&why);
     if (script.empty())
-      return tool.Fail("--plot: no examples/experiments/plot.sh or share/hion/plot.sh above this "
-                       "executable (the outputs are written; plot them with plot.sh from a Hion "
-                       "source tree)");
+      return tool.Fail("--plot: " +
+                       (why.empty() ? std::string("no examples/experiments/plot.py in the source "
+                                                  "tree this hion-sim was built from, nor "
+                                                  "share/hion/plot.py in its install")
+                                    : why) +
+                       " (the outputs are written; plot them with plot.py of a Hion tree you "
+                       "trust)");
     std::fflush(stdout);
     const int status = RunPlotScript(script, out_dir);
     if (status != 0)

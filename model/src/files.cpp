@@ -356,34 +356,6 @@ bool WriteFileAtomically(const std::string& path, const std::string& contents, s
   return WriteFilesAtomically({FileToWrite{path, contents}}, error);
 }
 
-std::vector<std::string> ThisAndEnclosingDirectories(const std::string& start) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path dir = fs::absolute(fs::path(start.empty() ? "." : start), ec);
-  if (ec) return {};
-  dir = dir.lexically_normal();
-  // "a/b/" normalises to "a/b/" with an empty filename: drop it so that parent_path() climbs.
-  if (!dir.has_filename() && dir.has_relative_path()) dir = dir.parent_path();
-  std::vector<std::string> out;
-  for (;;) {
-    out.push_back(dir.string());
-    const fs::path parent = dir.parent_path();
-    if (parent == dir || parent.empty()) break;
-    dir = parent;
-  }
-  return out;
-}
-
-std::string FindFileAbove(const std::string& start, const std::vector<std::string>& relatives) {
-  std::error_code ec;
-  for (const std::string& dir : ThisAndEnclosingDirectories(start))
-    for (const std::string& relative : relatives) {
-      const std::filesystem::path candidate = std::filesystem::path(dir) / relative;
-      if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
-    }
-  return "";
-}
-
 std::string ExecutableDirectory() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);

@@ -94,13 +94,27 @@ elseif(MODE STREQUAL "package")
     endif()
     run("${prefix}/bin/${tool}" --version)
   endforeach()
-  foreach(file share/hion/plot.sh share/hion/toolchains/arm-cortex-m4f.cmake
+  foreach(file share/hion/plot.py share/hion/plot.sh share/hion/atomic_write.py
+               share/hion/toolchains/arm-cortex-m4f.cmake
                share/hion/toolchains/arm-cortex-m7.cmake share/hion/toolchains/HionFirmware.cmake
                share/hion/toolchains/qemu-run.sh share/hion/toolchains/cortex-m/startup.c)
     if(NOT EXISTS "${prefix}/${file}")
       message(FATAL_ERROR "cmake --install did not install ${file}")
     endif()
   endforeach()
+  # The installed hion-sim plots with the installed share/hion/plot.py (issue #27: it looks in
+  # its install, not in every directory above it).
+  find_program(gnuplot gnuplot)
+  if(gnuplot AND EXISTS "${prefix}/bin/hion-sim")
+    file(READ "${HION_SOURCE_DIR}/tests/rejected/inputs/good.scenario.json" scenario)
+    string(REPLACE "\"good.weights.json\"" "\"${HION_SOURCE_DIR}/tests/rejected/inputs/good.weights.json\""
+           scenario "${scenario}")
+    file(WRITE "${WORK_DIR}/plot-scenario.json" "${scenario}")
+    run("${prefix}/bin/hion-sim" "${WORK_DIR}/plot-scenario.json" -o "${WORK_DIR}/plot-out" --quiet --plot)
+    if(NOT EXISTS "${WORK_DIR}/plot-out/trajectory.png")
+      message(FATAL_ERROR "the installed hion-sim --plot wrote no trajectory.png")
+    endif()
+  endif()
   # A firmware project against the install alone, cross-built and run under QEMU.
   find_program(arm_gxx arm-none-eabi-g++)
   if(arm_gxx)

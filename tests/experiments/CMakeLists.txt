@@ -12,6 +12,18 @@ if(TARGET hion-sim)
     HION_SIM_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/hion_sim_test_out")
 endif()
 
+# Issue #27: a scenario's relative paths tried next to it, in --repo and in the tool's shipped
+# directory only (files no other user controls), NUL refused; a run that is not finite fails
+# hion-sim.
+if(TARGET hion-sim)
+  hion_add_test(input_lookup_test hion::experiments GTest::gmock)
+  add_dependencies(input_lookup_test hion-sim)
+  target_compile_definitions(input_lookup_test PRIVATE
+    HION_SIM_EXE="$<TARGET_FILE:hion-sim>"
+    HION_REJECTED_INPUTS="${PROJECT_SOURCE_DIR}/tests/rejected/inputs"
+    HION_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+endif()
+
 # The comparison of Table 1, shortened (tests/data/scenarios/comparison-short.json).
 if(TARGET hion::experiments)
   hion_add_test(comparison_test hion::experiments)
@@ -52,18 +64,20 @@ if(TARGET hion-sim)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/hion_sim_outputs.cmake)
 endif()
 
-# examples/experiments/plot.sh on a short comparison run (skipped without gnuplot's pngcairo).
-if(TARGET hion-sim)
+# examples/experiments/table1.py (Table 1 and the bounded Table 1) and settling.py (the
+# every-tick settling table) on made-up metrics; plot.py on a short comparison run, on hostile
+# names and planted links (skipped without gnuplot's pngcairo); run-all.sh's own writes.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND AND TARGET hion-sim)
   add_test(NAME experiments_plot
-           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh $<TARGET_FILE:hion-sim>
-                   ${PROJECT_SOURCE_DIR} ${HION_TEST_DATA_DIR}/scenarios/comparison-short.json)
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py
+                   $<TARGET_FILE:hion-sim> ${PROJECT_SOURCE_DIR}
+                   ${HION_TEST_DATA_DIR}/scenarios/comparison-short.json)
   set_tests_properties(experiments_plot PROPERTIES SKIP_RETURN_CODE 77)
 endif()
-
-# examples/experiments/table1.py (Table 1 and the bounded Table 1) and settling.py (the
-# every-tick settling table) on made-up metrics.
-find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
+  add_test(NAME experiments_run_all_writes
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_all_test.py ${PROJECT_SOURCE_DIR})
   add_test(NAME experiments_table1
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/table1_test.py ${PROJECT_SOURCE_DIR})
   add_test(NAME experiments_settling

@@ -79,7 +79,7 @@ const RunSpec& ComparisonRun() {
 
 /// The "hion" kind of hion-sim, built from the shipped weights as hion-sim builds it.
 ControllerBuild<VanDerPol> BuildHion(const RunSpec& run = ComparisonRun()) {
-  const ControllerContext<VanDerPol> context{run, VanDerPol{}, ".", HION_SOURCE_DIR};
+  const ControllerContext<VanDerPol> context{run, VanDerPol{}, ".", HION_SOURCE_DIR, ""};
   return MakeHion<VanDerPol>(context);
 }
 

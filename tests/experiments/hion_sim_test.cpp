@@ -152,7 +152,9 @@ TEST(ScenarioReaderTest, SkipsAMissingWeightsFileOnlyWhenAsked) {
   std::string error;
   ASSERT_TRUE(ParseScenario(j, "test", ".", &scenario, &error)) << error;
   PreparedScenario prepared;
-  ASSERT_TRUE(PrepareScenario(scenario, {HION_SOURCE_DIR}, &prepared, &error)) << error;
+  ExperimentOptions options;
+  options.repo_directory = HION_SOURCE_DIR;
+  ASSERT_TRUE(PrepareScenario(scenario, options, &prepared, &error)) << error;
   std::vector<RunOutput> outputs;
   ASSERT_TRUE(RunScenario(prepared, &outputs, &error)) << error;
   ASSERT_EQ(outputs.size(), 2u);
@@ -428,7 +430,9 @@ std::vector<Json> RunInProcess(const Json& j) {
   std::string error;
   EXPECT_TRUE(ParseScenario(j, "test", ".", &scenario, &error)) << error;
   PreparedScenario prepared;
-  EXPECT_TRUE(PrepareScenario(scenario, {HION_SOURCE_DIR}, &prepared, &error)) << error;
+  ExperimentOptions options;
+  options.repo_directory = HION_SOURCE_DIR;
+  EXPECT_TRUE(PrepareScenario(scenario, options, &prepared, &error)) << error;
   std::vector<RunOutput> outputs;
   EXPECT_TRUE(RunScenario(prepared, &outputs, &error)) << error;
   std::vector<Json> metrics;

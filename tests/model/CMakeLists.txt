@@ -5,9 +5,15 @@ foreach(t json_reader_test config_format_test weights_format_test files_test)
   hion_add_test(${t} hion::model GTest::gmock)
 endforeach()
 
-# Outputs written all or none, without following planted links, permissions kept (issue #14).
+# Outputs written all or none, without following planted links, permissions kept (issue #14)
+# and taken from nothing planted (issue #27).
 hion_add_test(atomic_outputs_test hion::model GTest::gmock)
 target_compile_definitions(atomic_outputs_test PRIVATE HION_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+
+# Where tools find what Hion ships: the recorded directory only, files no other user controls;
+# paths with a NUL byte refused (issue #27).
+hion_add_test(shipped_files_test hion::model GTest::gmock)
+target_compile_definitions(shipped_files_test PRIVATE HION_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 
 # Resources checked before work: the memory limit and documents too large to parse (issue #14).
 hion_add_test(resources_test hion::model)

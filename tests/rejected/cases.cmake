@@ -606,7 +606,11 @@ rejected_case(hion-sim.initial-state-length MAKE s.json FROM good.scenario.json
   SET initial_state=[0,0,0] RUN "${sim}" EXPECT "${simerr}initial_state: expected 2 numbers")
 rejected_case(hion-sim.weights-missing MAKE s.json FROM good.scenario.json
   SET [[controller.weights="missing.json"]] RUN "${sim} --repo ."
-  EXPECT "${simerr}controller\\.weights: file not found: \"missing\\.json\"")
+  EXPECT "${simerr}controller\\.weights: file not found: \"missing\\.json\" \\(tried missing\\.json, missing\\.json, /.*/missing\\.json\\)$"
+  NORMALIZE ", /[^,]*/missing\\.json\\)" ", SOURCE_TREE/missing.json)")
+rejected_case(hion-sim.weights-path-nul MAKE s.json FROM good.scenario.json FILES good.weights.json
+  SET [[controller.weights="good.weights.json\u0000.other"]] RUN "${sim}"
+  EXPECT "${simerr}controller\\.weights: a path with a NUL byte \\(byte 18\\) names no file$")
 rejected_case(hion-sim.weights-invalid FILES not-json.txt MAKE s.json FROM good.scenario.json
   SET [[controller.weights="not-json.txt"]] RUN "${sim}"
   EXPECT "${simerr}controller\\.weights: not-json\\.txt: \\(top level\\): not valid JSON")

@@ -1,8 +1,9 @@
 #!/bin/sh
 # A built tree that moves keeps working: no tool has the source tree's path built in, and the
-# tools that find files by default find them from where they and their inputs are now —
-# hion-plan its default weights above the executable, hion-sim a scenario's relative paths
-# above the scenario.
+# tools that find files by default find them in the tree they were built in, as recorded
+# relative to the executable — hion-plan its default weights, hion-sim a scenario's relative
+# paths and its plot script — and nowhere else: files planted in the directories above the
+# tree, the executable or the scenario (issue #27) are never taken, nor run.
 #
 #   moved_tree.sh SOURCE_DIR HION_SIM HION_PLAN [TOOL...]   (TOOL: more binaries to scan)
 set -eu
@@ -45,14 +46,30 @@ echo "$out" | head -n 1 | grep -q -F "# $tree/weights/double-integrator.json:" |
 grep -q -F "$tree/weights/double-integrator.json" "$tmp/out/metrics.json" ||
   fail "hion-sim's metrics do not name the moved tree's weights"
 
-# --plot needs examples/experiments/plot.sh above hion-sim, which the moved tree does not have:
-# the outputs are written, and it says why there are no plots.
+# Files planted above: a plot script above the tree (where a search upward from the executable
+# found one first), weights above the scenario nearer than the tree's own. Neither is taken.
+mkdir -p "$tmp/examples/experiments" "$tree/examples/weights"
+for script in plot.sh plot.py; do
+  printf '#!/bin/sh\ntouch "%s/planted-script-ran"\n' "$tmp" > "$tmp/examples/experiments/$script"
+  chmod +x "$tmp/examples/experiments/$script"
+done
+echo "not the weights" > "$tree/examples/weights/double-integrator.json"
+"$tree/build/experiments/hion-sim" "$tree/examples/experiments/scenarios/fig05-double-integrator.json" \
+  -o "$tmp/out-planted" --quiet || fail "hion-sim took the weights planted above the scenario"
+grep -q -F "$tree/weights/double-integrator.json" "$tmp/out-planted/metrics.json" ||
+  fail "hion-sim's metrics do not name the tree's weights"
+rm -r "$tree/examples/weights"
+
+# --plot needs examples/experiments/plot.py in the tree, which the moved tree does not have: the
+# outputs are written, it says why there are no plots, and nothing above the tree is run.
 status=0
 msg=$("$tree/build/experiments/hion-sim" "$tree/examples/experiments/scenarios/fig05-double-integrator.json" \
   -o "$tmp/out-plot" --quiet --plot 2>&1) || status=$?
-[ "$status" -eq 1 ] || fail "hion-sim --plot without plot.sh exited $status, not 1"
-echo "$msg" | grep -q "no examples/experiments/plot.sh or share/hion/plot.sh above this" || fail "hion-sim --plot: $msg"
-[ -f "$tmp/out-plot/metrics.json" ] || fail "hion-sim --plot without plot.sh did not write its outputs"
+[ "$status" -eq 1 ] || fail "hion-sim --plot without plot.py exited $status, not 1"
+echo "$msg" | grep -q "no examples/experiments/plot.py in the source tree this hion-sim was built from" ||
+  fail "hion-sim --plot: $msg"
+[ -f "$tmp/out-plot/metrics.json" ] || fail "hion-sim --plot without plot.py did not write its outputs"
+[ ! -e "$tmp/planted-script-ran" ] || fail "hion-sim --plot ran a script planted above the tree"
 
 # 3. Without the data: a clear error, no guessing from where the tools were built.
 rm -r "$tree/weights"

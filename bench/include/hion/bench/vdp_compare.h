@@ -14,8 +14,8 @@
 #include "hion/systems/van_der_pol.h"
 #include "hion/tmano.h"
 #include "hion/train/collocation.h"
-#include "hion/model/files.h"
 #include "hion/model/formats.h"
+#include "hion/model/shipped_files.h"
 #include "hion/model/spec.h"
 #include "hion/model/systems.h"
 
@@ -67,10 +67,13 @@ struct VdpCompare {
   }
 };
 
-/// weights/vdp-compare.json above the running executable (the source tree of a build inside
-/// it), or "" when there is none: no path is built into the bench tools.
+/// weights/vdp-compare.json of the source tree the running executable was built from (recorded
+/// relative to it: hion_record_locations() in bench/CMakeLists.txt), or "" when there is none
+/// or another user controls it: no path is built into the bench tools.
 inline std::string DefaultVdpCompareWeights() {
-  return model::FindFileAbove(model::ExecutableDirectory(), {"weights/vdp-compare.json"});
+  std::string why;
+  return model::FindShippedFile(model::RecordedLocationsOfThisExecutable(),
+                                "weights/vdp-compare.json", "", &why);
 }
 
 }  // namespace hion::bench

@@ -50,6 +50,7 @@
 #include "hion/model/json_reader.h"
 #include "hion/model/resources.h"
 #include "hion/model/setup.h"
+#include "hion/model/shipped_files.h"
 #include "hion/model/systems.h"
 #include "hion/model/training_box.h"
 
@@ -67,7 +68,7 @@ struct ControllerContext {
   System plant;                       ///< the plant as simulated (plant.constants applied)
   std::string scenario_directory;     ///< relative paths are tried from here first,
   std::string repo_directory;         ///< then from here (hion-sim --repo; may be empty),
-                                      ///< then from each directory above scenario_directory
+  std::string shipped_directory;      ///< then from here (ExperimentOptions; may be empty)
   std::vector<std::string>* inputs = nullptr;  ///< where ResolveInputPath() records what it found
 };
 
@@ -91,36 +92,43 @@ inline std::string CountText(double count) {
 }
 
 /// The file a scenario field names: absolute, else relative to the scenario's directory, else to
-/// `repo_directory`, else to the nearest directory above the scenario's that has it (a scenario
-/// in examples/experiments/scenarios/ finds "weights/x.json" at the top of the tree). Throws
-/// MissingInput (naming the field and the places tried) if none exists.
+/// `repo_directory`, else to `shipped_directory` (the source tree or install hion-sim was built
+/// for, where a shipped scenario finds "weights/x.json"; there only a file no other user
+/// controls, model::FindTrustedFile). Never any other directory: one above the scenario's may be
+/// shared, and a file planted there would replace the one meant. Throws MissingInput (naming the
+/// field and the places tried) if none exists, model::InvalidDocument for a name with a NUL byte
+/// (the system would open the part before it) or a refused shipped file.
 template <class System>
 std::string ResolveInputPath(const ControllerContext<System>& context, const std::string& field,
                              const std::string& name) {
   namespace fs = std::filesystem;
+  if (const std::size_t nul = name.find('\0'); nul != std::string::npos)
+    model::Fail(field, "a path with a NUL byte (byte " + std::to_string(nul + 1) + ") names no file");
   std::error_code ec;
   const fs::path p(name);
   std::vector<fs::path> tried;
-  std::size_t named = 0;  // the places the message lists; those above the scenario follow
   if (p.is_absolute()) {
     tried.push_back(p);
-    named = 1;
   } else {
     tried.push_back(fs::path(context.scenario_directory) / p);
     if (!context.repo_directory.empty()) tried.push_back(fs::path(context.repo_directory) / p);
-    named = tried.size();
-    const std::vector<std::string> above = model::ThisAndEnclosingDirectories(context.scenario_directory);
-    for (std::size_t i = 1; i < above.size(); ++i) tried.push_back(fs::path(above[i]) / p);
   }
-  for (const fs::path& t : tried) {
-    if (!fs::is_regular_file(t, ec)) continue;
-    if (context.inputs != nullptr) context.inputs->push_back(t.lexically_normal().string());
-    return t.lexically_normal().string();
+  const auto found = [&](const fs::path& t) {
+    const std::string path = t.lexically_normal().string();
+    if (context.inputs != nullptr) context.inputs->push_back(path);
+    return path;
+  };
+  for (const fs::path& t : tried)
+    if (fs::is_regular_file(t, ec)) return found(t);
+  if (!p.is_absolute() && !context.shipped_directory.empty()) {
+    std::string why;
+    const std::string shipped = model::FindTrustedFile(context.shipped_directory, name, &why);
+    if (!why.empty()) model::Fail(field, why);
+    if (!shipped.empty()) return found(shipped);
+    tried.push_back(fs::path(context.shipped_directory) / p);
   }
   std::string where;
-  for (std::size_t i = 0; i < named; ++i)
-    where += (where.empty() ? "" : ", ") + tried[i].lexically_normal().string();
-  if (tried.size() > named) where += ", then each directory above the scenario's";
+  for (const fs::path& t : tried) where += (where.empty() ? "" : ", ") + t.lexically_normal().string();
   throw MissingInput{field + ": file not found: \"" + name + "\" (tried " + where + ")"};
 }
 

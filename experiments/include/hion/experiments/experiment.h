@@ -34,9 +34,13 @@
 namespace hion::experiments {
 
 struct ExperimentOptions {
-  /// Relative paths not found from the scenario's directory are tried from here (the Hion source
-  /// tree by default, as configured).
+  /// Relative paths not found from the scenario's directory are tried from here (hion-sim
+  /// --repo; none when empty),
   std::string repo_directory;
+  /// then from here: the source tree or the install's data directory the tool was built for
+  /// (model::FindShippedDirectory; none when empty), where only files no other user controls
+  /// are taken. No other directory is searched.
+  std::string shipped_directory;
 };
 
 /// The result of one run, ready to be written.

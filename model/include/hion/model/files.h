@@ -59,19 +59,8 @@ bool CheckOutputPath(const std::string& path, std::string* error);
 /// path after resolving "." , ".." and symbolic links of the existing part.
 bool SamePath(const std::string& a, const std::string& b);
 
-/// `start` and every directory above it, nearest first, as absolute lexically normal paths
-/// (`start` relative to the working directory). Where a file a tool names by a relative path is
-/// looked for when it is not next to the file that names it — as git looks for `.git` — so that
-/// no tool needs the absolute path of a source tree baked in.
-std::vector<std::string> ThisAndEnclosingDirectories(const std::string& start);
-
 /// The directory of the running executable (from /proc/self/exe), or "" where it is unknown.
 std::string ExecutableDirectory();
-
-/// The first regular file `dir/relative` over ThisAndEnclosingDirectories(start), nearest
-/// directory first and, within one, `relatives` in their order; "" if there is none. How a tool
-/// finds its default files from where it is (ExecutableDirectory()), with no path built in.
-std::string FindFileAbove(const std::string& start, const std::vector<std::string>& relatives);
 
 }  // namespace hion::model
 
