@@ -212,6 +212,10 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
     const auto& last = r.trace.back();
     const double final_error = std::abs(last.x[cost.referenced[0]] - last.x_r[0]);
     const double operated = std::max(last.t, run.tick);
+    // A result only when everything it reports is a number: states and commands can stay finite
+    // while J overflows (an initial state or a reference of 1e300).
+    const bool finite = r.finite && std::isfinite(r.cost) && std::isfinite(r.tracking) &&
+                        std::isfinite(final_error) && std::isfinite(r.max_abs_u);
     out.metrics = {
         {"label", run.label},
         {"mode", "closed-loop"},
@@ -234,7 +238,7 @@ std::function<RunOutput()> PrepareClosedLoop(const Scenario& scenario, const Run
         {"max_replan_jump", r.max_replan_jump},
         {"observation_jump", ObservationJumpJson(r.observation_jumps, r.max_abs_u)},
         {"final_error", final_error},
-        {"finite", r.finite},
+        {"finite", finite},
         {"simulated_until", last.t},
         {"observations", observations},
         {"replans", replans},
@@ -328,9 +332,11 @@ std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSp
                            : train::CalculusOfVariationsLimit(SpecOf(cost), System::kPrimitives,
                                                               System::kOrder, x_o[0], x_r[0], horizon);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double terminal_error = std::abs(x_end[cost.referenced[0]] - x_r[0]);
     out.metrics = {
         {"label", run.label},
         {"mode", "open-loop"},
+        {"finite", std::isfinite(j_h) && std::isfinite(terminal_error) && std::isfinite(max_abs_u)},
         {"trajectory", csv_name},
         {"variables", VariablesJson<System>()},
         {"controller", {{"kind", "hion"}, {"weights", loaded->path}, {"horizon", horizon}}},
@@ -344,7 +350,7 @@ std::function<RunOutput()> PrepareOpenLoop(const Scenario& scenario, const RunSp
         {"J_star", j_star},
         {"J_h_over_J_star", j_h / j_star},
         {"J_lim", limit ? Json(*limit) : Json(nullptr)},
-        {"terminal_error", std::abs(x_end[cost.referenced[0]] - x_r[0])},
+        {"terminal_error", terminal_error},
         {"max_abs_u_h", max_abs_u},
         {"oracle",
          {{"intervals", run.oracle_intervals},

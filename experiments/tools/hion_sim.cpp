@@ -11,8 +11,9 @@
 // scenario writes nothing. Relative paths in the scenario are tried from its directory, then
 // from --repo (default: none), then from the source tree hion-sim was built from (recorded
 // relative to the executable; an install has none); no other directory is searched.
-// Format: docs/experiments.md. Exit 0 on success, 1 on a bad scenario or a failed run, 2 on
-// usage. `hion-sim --help` lists the flags.
+// Format: docs/experiments.md. Exit 0 on success, 1 on a bad scenario or a failed run (one that
+// is not finite or whose cost is not a number: its outputs are written), 2 on usage.
+// `hion-sim --help` lists the flags.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -101,7 +102,8 @@ constexpr char kDescription[] = R"(
 Writes OUTDIR/trajectory.csv (or trajectory-LABEL.csv per run when the scenario has "runs") and
 OUTDIR/metrics.json, and prints one line per run. The scenario is validated completely before
 anything runs, and the outputs are written to temporary files and renamed, so a bad scenario
-writes nothing. Relative paths in the scenario are tried from its directory, then
+writes nothing. A run that is not finite or whose cost is not a number fails the command (exit
+1; its outputs are written). Relative paths in the scenario are tried from its directory, then
 from --repo, then from the source tree this hion-sim was built from (where a shipped scenario
 finds "weights/vdp-compare.json"; an installed hion-sim has none), and nowhere else: no
 directory above the scenario or the executable is searched, and a file of that tree that
@@ -127,6 +129,16 @@ int RunPlotScript(const std::string& script, const std::string& dir) {
   int status = 0;
   if (waitpid(pid, &status, 0) != pid) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The runs whose outputs are not a result: not finite (a state or command, J, ∫e², the final
+// error; J_h or the terminal error in open loop). "" when every run has one.
+std::string UnfiniteRuns(const std::vector<hion::experiments::RunOutput>& outputs) {
+  std::string runs;
+  for (const auto& o : outputs)
+    if (!o.skipped && !o.metrics.value("finite", true))
+      runs += (runs.empty() ? "\"" : ", \"") + o.label + "\"";
+  return runs;
 }
 
 hion::cli::Tool MakeTool(Arguments* a) {
@@ -207,6 +219,10 @@ int Main(int argc, char** argv) {
     std::printf("%s (%s) -> %s\n", scenario.name.c_str(), scenario_path.c_str(), out_dir.c_str());
     for (const auto& o : outputs) PrintRun(o.metrics);
   }
+  if (const std::string runs = UnfiniteRuns(outputs); !runs.empty())
+    return tool.Fail(scenario_path + ": run " + runs + " did not stay finite (a state, a command "
+                     "or its cost; \"finite\": false in " + out_dir + "/metrics.json, where it "
+                     "stopped: simulated_until); the outputs are written");
   if (a.plot) {
     std::string why;
     const std::string script = FindPlotScript(&why);

@@ -2,12 +2,14 @@
 // in the directory the tool was built for (ExperimentOptions::shipped_directory) — and nowhere
 // else: a file planted in a directory above the scenario's (a shared one) must not replace the
 // one meant. A file of the shipped directory that another user controls is refused, and so is
-// a path with a NUL byte.
+// a path with a NUL byte. And the tool (hion-sim): a run that does not stay finite fails it.
 //
 // Oracle: the file system as laid out here, and the tool's own outputs.
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -116,6 +118,35 @@ TEST(InputLookup, APathWithANulByteIsRefused) {
   EXPECT_EQ(Prepare(ScenarioNaming("w.json"), dir, {}), "");
   EXPECT_THAT(Prepare(ScenarioNaming(std::string("w.json\0.other", 12)), dir, {}),
               HasSubstr("controller.weights: a path with a NUL byte (byte 7) names no file"));
+}
+
+int RunSim(const std::string& arguments) {
+  const std::string command = "'" + std::string(HION_SIM_EXE) + "' " + arguments + " > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// hion-sim exits 1, as its documentation says, when a run is not finite or its cost is not a
+// number: an initial state or a reference of 1e300 keeps the states finite while J overflows,
+// and once gave exit 0 with "finite": true and "J": null. The outputs are written and say so.
+TEST(InputLookup, ARunThatIsNotFiniteFailsTheTool) {
+  for (const char* field : {"initial_state", "references"}) {
+    const fs::path dir = FreshDirectory(std::string("unfinite-") + field);
+    CopyWeights(dir / "good.weights.json");
+    Json j = ScenarioNaming("good.weights.json");
+    if (std::string(field) == "initial_state") j["initial_state"] = {1e300, 0.0};
+    else j["references"] = Json::parse("[[0.0, 1e300]]");
+    std::ofstream(dir / "s.json") << j.dump();
+    EXPECT_EQ(RunSim("'" + (dir / "s.json").string() + "' -o '" + (dir / "out").string() + "'"), 1)
+        << field;
+    const Json metrics = Json::parse(std::ifstream(dir / "out" / "metrics.json"));
+    EXPECT_EQ(metrics["runs"][0]["finite"], false) << field;
+  }
+  // And a finite run still exits 0 (the bound is not what fails).
+  const fs::path dir = FreshDirectory("finite");
+  CopyWeights(dir / "good.weights.json");
+  std::ofstream(dir / "s.json") << ScenarioNaming("good.weights.json").dump();
+  EXPECT_EQ(RunSim("'" + (dir / "s.json").string() + "' -o '" + (dir / "out").string() + "'"), 0);
 }
 
 }  // namespace
