@@ -26,7 +26,7 @@ add_custom_command(
 add_library(hion_codegen STATIC
   src/generator.cpp src/header_writer.cpp src/network_emitter.cpp src/system_emitter.cpp
   src/evaluate_emitter.cpp src/text.cpp src/sha256.cpp src/expression.cpp
-  src/namespace_name.cpp)
+  src/namespace_name.cpp src/global_names.cpp)
 add_library(hion::codegen_library ALIAS hion_codegen)
 target_include_directories(hion_codegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -3,15 +3,20 @@
 // The generated header opens `namespace NAME {` after including <array>, <cmath>, <cstddef>,
 // <cstdint> and <cstring>, and users include it next to the Hion runtime and any other header.
 // A component breaks it when it is a keyword, a reserved identifier, a macro of the C/C++
-// standard library or of POSIX (expanded before the compiler sees the namespace), a function or
-// type those headers declare at global scope (a namespace cannot share its name), `std`, or a
-// name of the runtime's namespace `hion`; tests/codegen/codegen_namespace_compile.cmake compiles a
-// header for every class of name accepted here.
+// standard library or of POSIX (expanded before the compiler sees the namespace). The first
+// component, which lives at global scope, must also not be a name every program or those headers
+// hold there: `main` (the program's own function), `std`, `std` and digits and `posix` (reserved
+// by the C++ standard), a function, object or type the C library declares at global scope
+// (global_names.cpp) or the runtime's namespace `hion`.
+// tests/codegen/codegen_namespace_compile.cmake compiles a header for every class of name
+// accepted here; tests/codegen/namespace_globals_test.py asks the compilers which names break a
+// header after its includes and checks that every one is refused.
 #include <algorithm>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "global_names.h"
 #include "hion/codegen/generator.h"
 #include "text.h"
 
@@ -67,6 +72,10 @@ const std::set<std::string>& StandardMacros() {
       "SHRT_MAX", "USHRT_MAX", "INT_MIN", "INT_MAX", "UINT_MAX", "LONG_MIN", "LONG_MAX",
       "ULONG_MAX", "LLONG_MIN", "LLONG_MAX", "ULLONG_MAX", "MB_LEN_MAX", "PTRDIFF_MIN",
       "PTRDIFF_MAX", "SIZE_MAX", "WCHAR_MIN", "WCHAR_MAX", "WINT_MIN", "WINT_MAX", "WEOF",
+      // <stdlib.h>'s wait macros and <endian.h>'s, <sys/select.h>'s (glibc), newlib's own
+      "WCONTINUED", "WEXITED", "WNOHANG", "WNOWAIT", "WSTOPPED", "WUNTRACED", "BIG_ENDIAN",
+      "LITTLE_ENDIAN", "PDP_ENDIAN", "BYTE_ORDER", "FD_SETSIZE", "NFDBITS",
+      "HAVE_INITFINI_ARRAY", "strtodf",
       // predefined by GCC and Clang outside strict ISO modes (-std=gnu++17, their default)
       "linux", "unix", "i386"};
   return macros;
@@ -92,44 +101,16 @@ std::string ReservedMacroFamily(const std::string& id) {
     }
   }
   if (starts("SIG") && id.size() > 3 && upper(id[3])) return "SIG and a capital (<csignal>)";
+  if (starts("FP_") && id.size() > 3 && upper(id[3])) return "FP_ and a capital (<cmath>)";
+  for (const char* p : {"HUGE_VAL", "SNAN"})
+    if (starts(p)) return std::string(p) + " and a type's suffix (<cmath>)";
+  if (ends("_WIDTH") && std::all_of(id.begin(), id.end(), [&](char c) { return upper(c) || digit(c) || c == '_'; }))
+    return "a capital name ending in _WIDTH (<cstdint>, <climits>)";
   if ((starts("PRI") || starts("SCN")) && id.size() > 3 && (id[3] == 'X' || (id[3] >= 'a' && id[3] <= 'z')))
     return "PRI or SCN and a lower-case letter (<cinttypes>)";
   if ((starts("INT") || starts("UINT")) && (ends("_MAX") || ends("_MIN") || ends("_C")))
     return "INT or UINT with _MAX, _MIN or _C (<cstdint>)";
   return "";
-}
-
-// Functions and types that <cmath>, <cstddef>, <cstdint> and <cstring> may declare at global
-// scope (C's <math.h>, <stddef.h>, <stdint.h>, <string.h>): a namespace there cannot share a
-// name with one. Only the first component lives at global scope.
-bool GlobalCName(const std::string& id) {
-  static const std::set<std::string> names = [] {
-    std::set<std::string> s = {
-        "size_t", "ptrdiff_t", "max_align_t", "nullptr_t", "float_t", "double_t",
-        "intmax_t", "uintmax_t", "intptr_t", "uintptr_t", "memchr", "memcmp", "memcpy",
-        "memmove", "memset", "strcat", "strchr", "strcmp", "strcoll", "strcpy", "strcspn",
-        "strerror", "strlen", "strncat", "strncmp", "strncpy", "strpbrk", "strrchr", "strspn",
-        "strstr", "strtok", "strxfrm", "strdup", "strndup", "strnlen", "strsignal", "stpcpy",
-        "memccpy", "mempcpy", "strcasecmp", "strncasecmp", "abs", "div", "signgam", "gamma",
-        "j0", "j1", "jn", "y0", "y1", "yn", "drem", "finite", "significand", "scalb"};
-    for (const char* f :
-         {"acos", "asin", "atan", "atan2", "cos", "sin", "tan", "acosh", "asinh", "atanh", "cosh",
-          "sinh", "tanh", "exp", "exp2", "expm1", "frexp", "ilogb", "ldexp", "log", "log10",
-          "log1p", "log2", "logb", "modf", "scalbn", "scalbln", "cbrt", "fabs", "hypot", "pow",
-          "sqrt", "erf", "erfc", "lgamma", "tgamma", "ceil", "floor", "nearbyint", "rint",
-          "lrint", "llrint", "round", "lround", "llround", "trunc", "fmod", "remainder",
-          "remquo", "copysign", "nan", "nextafter", "nexttoward", "fdim", "fmax", "fmin", "fma",
-          "exp10", "pow10", "sincos", "lgamma_r", "gamma_r"}) {
-      s.insert(f);
-      s.insert(std::string(f) + "f");
-      s.insert(std::string(f) + "l");
-    }
-    for (const char* w : {"8", "16", "32", "64"})
-      for (const char* k : {"int", "uint", "int_least", "uint_least", "int_fast", "uint_fast"})
-        s.insert(std::string(k) + w + "_t");
-    return s;
-  }();
-  return names.count(id) != 0;
 }
 
 // Names the generated header declares in its own namespace (and `detail`, its namespace of
@@ -220,14 +201,23 @@ bool ValidateNamespace(const std::string& name, std::string* error) {
   }
   for (const std::string& part : parts)
     if (!ValidIdentifier(part, name, error)) return false;
-  if (parts.front() == "posix") {
-    *error = "--namespace: '" + name + "' is reserved for the standard library";
+  const std::string& first = parts.front();
+  const bool std_digits = first.size() > 3 && first.compare(0, 3, "std") == 0 &&
+                          std::all_of(first.begin() + 3, first.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (first == "posix" || std_digits) {
+    *error = "--namespace: '" + name + "' is reserved for the standard library (posix, and std "
+             "followed by digits)";
     return false;
   }
-  if (GlobalCName(parts.front())) {
-    *error = "--namespace: '" + name + "' is not a valid namespace name: '" + parts.front() +
-             "' is a function or type the C library declares at global scope (<cmath>, "
-             "<cstring>, <cstdint>, <cstddef>)";
+  if (first == "main") {
+    *error = "--namespace: '" + name + "' is not a valid namespace name: 'main' is the program's "
+             "own function at global scope (a namespace of that name breaks every program that "
+             "includes the header)";
+    return false;
+  }
+  if (const std::string where = GlobalLibraryName(first); !where.empty()) {
+    *error = "--namespace: '" + name + "' is not a valid namespace name: '" + first +
+             "' is a function or type the C library declares at global scope (" + where + ")";
     return false;
   }
   if (parts.front() == "hion") {

@@ -297,3 +297,13 @@ add_test(NAME codegen_namespace_compile
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/codegen_namespace_compile
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/codegen_namespace_compile.cmake)
 set_tests_properties(codegen_namespace_compile PROPERTIES TIMEOUT 600)
+# Issue #27: every name the compilers show to break a header (its own includes and the runtime's,
+# glibc through g++ and clang++, newlib through arm-none-eabi-g++) is refused by --namespace.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME codegen_namespace_globals
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/namespace_globals_test.py
+                   $<TARGET_FILE:hion-codegen> ${PROJECT_SOURCE_DIR}/tests/rejected/inputs/good.weights.json
+                   ${PROJECT_SOURCE_DIR}/runtime/include ${CMAKE_CXX_COMPILER} clang++ arm-none-eabi-g++)
+  set_tests_properties(codegen_namespace_globals PROPERTIES TIMEOUT 600)
+endif()

@@ -35,6 +35,7 @@ set(accepted
   class_ int8 kalman          # near keywords, <cstdint> types and the k-constants
   a::std_ stdx                # near std
   E a_b a::b a_Nb             # one guard each: e/E, a_b/a::b/a_Nb once gave the same guard
+  mains systems state a::main # near main and the C library's global names (issue #27)
 )
 
 # A translation unit with every standard header whose macros a name could meet, then the runtime.

@@ -1,6 +1,7 @@
 // Issue #14 class 7: the names `hion-codegen --namespace` refuses, each class with a message
 // naming the problem (codegen_namespace_compile.cmake shows that the accepted classes compile
-// and that the names refused here break a header).
+// and that the names refused here break a header; namespace_globals_test.py that every name the
+// compilers show to break one is refused).
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,6 +54,28 @@ TEST(NamespaceName, RefusesCLibraryNamesAtGlobalScopeOnly) {
         << name;
   }
   for (const char* name : {"ctrl::exp", "a::size_t", "Exp", "memcpy_x"})
+    EXPECT_EQ(Refusal(name), "<accepted>") << name;
+}
+
+// Issue #27: `--namespace main` was accepted and broke every program including the header; so
+// did the C library's other global names (namespace_globals_test.py finds them all with the
+// compilers). Each rule here: main, std + digits, the C library's names with their variants.
+TEST(NamespaceName, RefusesWhatEveryProgramOrTheCLibraryHoldsAtGlobalScope) {
+  EXPECT_THAT(Refusal("main"), HasSubstr("'main' is the program's own function at global scope"));
+  EXPECT_THAT(Refusal("main::ctrl"), HasSubstr("'main' is the program's own function"));
+  EXPECT_THAT(Refusal("std2"), HasSubstr("reserved for the standard library"));
+  EXPECT_THAT(Refusal("std17"), HasSubstr("reserved for the standard library"));
+  for (const char* name : {"system", "exit", "random", "select", "index", "free", "malloc",
+                           "timespec", "uint", "strtok_r", "strcoll_l", "expf128", "lgammaf_r",
+                           "f32addf64", "daddl", "pid_t", "state_t", "pthread_x", "getenv"}) {
+    EXPECT_THAT(Refusal(name), HasSubstr("a function or type the C library declares at global"))
+        << name;
+  }
+  for (const char* name : {"WNOHANG", "BIG_ENDIAN", "FD_SETSIZE", "FP_INT_UPWARD", "SNANF",
+                           "HUGE_VAL_F32", "INT8_WIDTH", "SIZE_WIDTH"})
+    EXPECT_NE(Refusal(name), "<accepted>") << name;
+  for (const char* name : {"ctrl::main", "mains", "std_x", "stdx", "a::system", "systems",
+                           "randomised", "controller", "tools", "stream", "memory", "state"})
     EXPECT_EQ(Refusal(name), "<accepted>") << name;
 }
 

@@ -217,6 +217,16 @@ rejected_case(hion-codegen.namespace-generated-name FILES good.weights.json EXIT
 rejected_case(hion-codegen.namespace-runtime-name FILES good.weights.json EXIT 2
   RUN "${cgns} hion::RecedingController"
   EXPECT "${cgnserr}'hion::RecedingController' is not a valid namespace name: hion::RecedingController could be a name of the runtime")
+# Issue #27: names every program or the C library holds at global scope
+# (tests/codegen/namespace_globals_test.py asks the compilers for all of them).
+rejected_case(hion-codegen.namespace-main FILES good.weights.json EXIT 2 RUN "${cgns} main"
+  EXPECT "${cgnserr}'main' is not a valid namespace name: 'main' is the program's own function at global scope")
+rejected_case(hion-codegen.namespace-c-library-system FILES good.weights.json EXIT 2 RUN "${cgns} system::controller"
+  EXPECT "${cgnserr}'system::controller' is not a valid namespace name: 'system' is a function or type the C library declares at global scope")
+rejected_case(hion-codegen.namespace-posix-type FILES good.weights.json EXIT 2 RUN "${cgns} state_t"
+  EXPECT "${cgnserr}'state_t' is not a valid namespace name: 'state_t' is a function or type the C library declares at global scope \\(POSIX reserves the names ending in _t")
+rejected_case(hion-codegen.namespace-std-digits FILES good.weights.json EXIT 2 RUN "${cgns} std2"
+  EXPECT "${cgnserr}'std2' is reserved for the standard library")
 rejected_case(hion-codegen.namespace-too-deep FILES good.weights.json EXIT 2
   RUN "${cgns} a::a::a::a::a::a::a::a::a::a::a::a::a::a::a::a::a"
   EXPECT "${cgnserr}'a(::a)+' nests more than 16 namespaces")
