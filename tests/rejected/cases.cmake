@@ -469,6 +469,34 @@ rejected_case(hion-train.resume-radius-zero FILES good.config.json
   MAKE ck.json FROM good.checkpoint.json SET state.trust_region_radius=0
   RUN "hion-train good.config.json -o out.json --resume ck.json"
   EXPECT [=[^hion-train: error: ck\.json: state\.trust_region_radius: expected a number > 0]=])
+# Issue #27: a checkpoint's counters fit its schedule (the finished weights must be able to
+# record them), and a checkpoint has no field this build does not write.
+rejected_case(hion-train.resume-iterations-beyond-schedule FILES good.config.json
+  MAKE ck.json FROM good.checkpoint.json SET state.iterations=2147483600
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: state\.iterations: 2147483600 is more than the 0 the schedule runs before stage 0, round 0$]=])
+rejected_case(hion-train.resume-unknown-field FILES good.config.json
+  MAKE ck.json FROM good.checkpoint.json SET state.learning_rate=0.1
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: state\.learning_rate: unknown field \(known: stage, round, trust_region_radius, iterations, seconds\)$]=])
+rejected_case(hion-train.resume-unknown-top-level-field FILES good.config.json
+  MAKE ck.json FROM good.checkpoint.json SET [[comment="resume me"]]
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: comment: unknown field \(known: format, version, config, parent, state, params\)$]=])
+# The checkpoint path holds something else: it would be replaced by the first checkpoint and
+# deleted with the last. Left as it is (the harness checks the directory is unchanged).
+rejected_case(hion-train.checkpoint-path-holds-another-file FILES good.config.json
+  SETUP "echo 'my notes' > out.json.checkpoint" INPUT "`out.json.checkpoint` holding a line of text"
+  RUN "hion-train good.config.json -o out.json"
+  EXPECT [=[^hion-train: error: the checkpoint path out\.json\.checkpoint holds not a checkpoint \(out\.json\.checkpoint: .*\); it is left as it is: remove it, or give --checkpoint another path$]=])
+rejected_case(hion-train.checkpoint-path-holds-a-link FILES good.config.json
+  SETUP "ln -s elsewhere out.json.checkpoint" INPUT "`out.json.checkpoint` a symbolic link"
+  RUN "hion-train good.config.json -o out.json"
+  EXPECT [=[^hion-train: error: the checkpoint path out\.json\.checkpoint holds a symbolic link; it is left as it is]=])
+rejected_case(hion-train.checkpoint-path-holds-another-config FILES good.config.json
+  MAKE out.json.checkpoint FROM good.checkpoint.json SET config.seed=2
+  RUN "hion-train good.config.json -o out.json"
+  EXPECT [=[^hion-train: error: the checkpoint path out\.json\.checkpoint holds a checkpoint of another config; it is left as it is]=])
 # Misuse of the command line and of the outputs.
 rejected_case(hion-train.unknown-flag FILES good.config.json EXIT 2
   RUN "hion-train good.config.json -o out.json --seed 3"

@@ -1,7 +1,9 @@
 // Hion trainer — checkpoint files. See checkpoint.h.
 #include "hion/train/checkpoint.h"
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 
 #include <nlohmann/json.hpp>
@@ -52,6 +54,17 @@ bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error
                 (j.contains("format") ? j["format"].dump() : std::string("no format field")));
   if (!j.contains("version") || j["version"] != model::kFormatVersion)
     return fail("version: unsupported (this build reads version " + std::to_string(model::kFormatVersion) + ")");
+  // Nothing but the fields this build writes: a field it does not know is a checkpoint of
+  // another format, not one to resume bit for bit.
+  const auto unknown = [](const nlohmann::json& object, std::initializer_list<const char*> known) {
+    for (auto it = object.begin(); it != object.end(); ++it)
+      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return it.key() == k; }))
+        return it.key();
+    return std::string();
+  };
+  if (const std::string key = unknown(j, {"format", "version", "config", "parent", "state", "params"});
+      !key.empty())
+    return fail(key + ": unknown field (known: format, version, config, parent, state, params)");
   Checkpoint c;
   if (!j.contains("config") || !model::ParseTrainingConfig(j["config"], &c.config, error))
     return fail("config: " + (j.contains("config") ? *error : std::string("missing")));
@@ -59,6 +72,10 @@ bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error
   c.parent = j["parent"].get<std::string>();
   if (!j.contains("state") || !j["state"].is_object()) return fail("state: expected an object");
   const auto& s = j["state"];
+  if (const std::string key = unknown(s, {"stage", "round", "trust_region_radius", "iterations", "seconds"});
+      !key.empty())
+    return fail("state." + key + ": unknown field (known: stage, round, trust_region_radius, "
+                "iterations, seconds)");
   for (const char* key : {"stage", "round", "iterations"})
     if (!s.contains(key) || !s[key].is_number_integer() || s[key].get<long long>() < 0 ||
         s[key].get<long long>() > std::numeric_limits<int>::max())
@@ -82,6 +99,19 @@ bool LoadCheckpoint(const std::string& path, Checkpoint* out, std::string* error
     return fail("state.round: expected a round in [0, " + std::to_string(rounds - 1) +
                 "] of stage " + std::to_string(c.state.stage) + "; found " +
                 std::to_string(c.state.round));
+  // The iterations counted so far cannot exceed what the schedule runs before this stage and
+  // round (each round runs at most its stage's iterations), so that the count after the rest of
+  // the schedule stays within the schedule's total, which the config reader bounds by 2^31 - 1:
+  // the weights' provenance can always record it.
+  long long before = 0;
+  for (int stage = 0; stage < c.state.stage; ++stage)
+    before += static_cast<long long>(c.config.schedule[stage].rounds) * c.config.schedule[stage].iterations;
+  if (c.state.stage < static_cast<int>(c.config.schedule.size()))
+    before += static_cast<long long>(c.state.round) * c.config.schedule[c.state.stage].iterations;
+  if (c.state.iterations > before)
+    return fail("state.iterations: " + std::to_string(c.state.iterations) + " is more than the " +
+                std::to_string(before) + " the schedule runs before stage " +
+                std::to_string(c.state.stage) + ", round " + std::to_string(c.state.round));
   int state_params = 0, costate_params = 0;
   if (!CountParams(c.config.problem, c.config.state_network, c.config.costate_network,
                    &state_params, &costate_params, error))

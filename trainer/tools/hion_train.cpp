@@ -18,6 +18,7 @@
 #include <vector>
 
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "hion/cli/cli.h"
@@ -109,6 +110,30 @@ std::string CheckPaths(const Arguments& a) {
   if (hion::model::SamePath(a.out_path, a.checkpoint_path))
     return "-o and --checkpoint name the same file (" + a.out_path + ")";
   return "";
+}
+
+// Whether the checkpoint path may take this run's checkpoints: nothing is there, or a checkpoint
+// of this very config (an earlier run of the same training, replaced as it starts over), or the
+// one --resume continues. Anything else — another file, a link, a checkpoint of another config —
+// would be replaced by the first checkpoint and deleted with the last: refused before the work.
+bool CheckCheckpointPath(const Arguments& a, const hion::model::TrainingConfig& config,
+                         std::string* error) {
+  if (!a.resume_path.empty() && hion::model::SamePath(a.resume_path, a.checkpoint_path)) return true;
+  struct stat status {};
+  if (::lstat(a.checkpoint_path.c_str(), &status) != 0) return true;  // nothing there
+  std::string why;
+  Checkpoint found;
+  if (!S_ISREG(status.st_mode))
+    why = S_ISLNK(status.st_mode) ? "a symbolic link" : "not a regular file";
+  else if (!LoadCheckpoint(a.checkpoint_path, &found, &why))
+    why = "not a checkpoint (" + why + ")";
+  else if (hion::model::TrainingConfigToJson(found.config) != hion::model::TrainingConfigToJson(config))
+    why = "a checkpoint of another config";
+  else
+    return true;
+  *error = "the checkpoint path " + a.checkpoint_path + " holds " + why +
+           "; it is left as it is: remove it, or give --checkpoint another path";
+  return false;
 }
 
 // Where training starts: a checkpoint, weights to fine-tune, or the config's initial parameters.
@@ -209,10 +234,11 @@ void PrintRoundCheck(const RoundCheck& c, const hion::model::QualityBars& bars) 
                Duration(c.elapsed).c_str(), Duration(c.eta).c_str());
 }
 
-/// --snapshots: every round's weights and a line of rounds.tsv. False, with a message, when
-/// they cannot be written (training goes on; the curve is what is lost).
+/// --snapshots: every round's weights and a line of rounds.tsv (`*tsv`: its text so far; the
+/// file is rewritten whole, atomically, as every output is). False, with a message, when they
+/// cannot be written (training goes on; the curve is what is lost).
 bool WriteSnapshot(const std::string& dir, const hion::model::TrainingConfig& config,
-                   const std::string& parent, const RoundCheck& c, int index,
+                   const std::string& parent, const RoundCheck& c, int index, std::string* tsv,
                    std::string* error) {
   hion::model::WeightsFile w;
   if (!MakeWeightsFile(config, *c.params, parent, c.iterations, &w, error))
@@ -220,19 +246,15 @@ bool WriteSnapshot(const std::string& dir, const hion::model::TrainingConfig& co
   char name[32];
   std::snprintf(name, sizeof name, "round-%04d.json", index);
   if (!hion::model::SaveWeightsFile(dir + "/" + name, w, error)) return false;
-  const std::string tsv = dir + "/rounds.tsv";
-  FILE* f = std::fopen(tsv.c_str(), index == 0 ? "w" : "a");
-  if (!f) {
-    *error = tsv + ": cannot be written";
-    return false;
-  }
-  if (index == 0)
-    std::fprintf(f, "round\tstage\tstage_round\telapsed_s\tcheck_s\tsamples\tterminal_median\t"
-                    "terminal_p95\tlimit_ratio_median\tweights\n");
-  std::fprintf(f, "%d\t%d\t%d\t%.3f\t%.3f\t%d\t%.6g\t%.6g\t%.6g\t%s\n", index, c.stage + 1,
-               c.round + 1, c.elapsed, c.check_seconds, c.samples, c.terminal_error_median,
-               c.terminal_error_p95, c.limit_ratio_median, name);
-  return std::fclose(f) == 0;
+  if (tsv->empty())
+    *tsv = "round\tstage\tstage_round\telapsed_s\tcheck_s\tsamples\tterminal_median\t"
+           "terminal_p95\tlimit_ratio_median\tweights\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "%d\t%d\t%d\t%.3f\t%.3f\t%d\t%.6g\t%.6g\t%.6g\t%s\n", index,
+                c.stage + 1, c.round + 1, c.elapsed, c.check_seconds, c.samples,
+                c.terminal_error_median, c.terminal_error_p95, c.limit_ratio_median, name);
+  *tsv += line;
+  return hion::model::WriteFileAtomically(dir + "/rounds.tsv", *tsv, error);
 }
 
 // What a SIGINT or SIGTERM prints before the process dies of it: how to resume. The handler
@@ -279,9 +301,27 @@ std::string ResumeCommand(const Arguments& a) {
               : " --checkpoint " + ShellQuoted(a.checkpoint_path));
 }
 
-// Whether the checkpoints were written, for the message when training fails.
+// Whether the checkpoints were written, for the message when training fails, and the file
+// (device, inode) this run last wrote or resumed at the checkpoint path: the only one it removes.
 struct CheckpointLog {
   bool failed = false, written = false;
+  bool ours = false;
+  dev_t device = 0;
+  ino_t inode = 0;
+
+  void Remember(const std::string& path) {
+    struct stat status {};
+    ours = ::lstat(path.c_str(), &status) == 0 && S_ISREG(status.st_mode);
+    device = status.st_dev;
+    inode = status.st_ino;
+  }
+  /// Removes the checkpoint when what is at `path` is still the file this run wrote there.
+  void RemoveIfOurs(const std::string& path) const {
+    struct stat status {};
+    if (ours && ::lstat(path.c_str(), &status) == 0 && status.st_dev == device &&
+        status.st_ino == inode)
+      ::unlink(path.c_str());
+  }
 };
 
 // Trains from `state` and writes the weights; the checkpoint goes when they are written.
@@ -292,12 +332,13 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
   observer.held_out_samples = a.held_out;
   int snapshots = 0;
   bool snapshot_warned = false;
+  std::string rounds_tsv;
   if (!a.quiet || !a.snapshots_dir.empty()) {
     observer.on_round = [&](const RoundCheck& c) {
       if (!a.quiet) PrintRoundCheck(c, config.bars);
       if (a.snapshots_dir.empty()) return;
       std::string e;
-      if (!WriteSnapshot(a.snapshots_dir, config, parent, c, snapshots++, &e) &&
+      if (!WriteSnapshot(a.snapshots_dir, config, parent, c, snapshots++, &rounds_tsv, &e) &&
           !snapshot_warned) {
         tool.Warn("snapshot not written (no more warnings): " + e);
         snapshot_warned = true;
@@ -307,6 +348,7 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
   CheckpointLog log;
   const bool resuming_in_place =
       !a.resume_path.empty() && hion::model::SamePath(a.resume_path, a.checkpoint_path);
+  if (resuming_in_place) log.Remember(a.checkpoint_path);
   SetInterruptMessage(resuming_in_place
                           ? "\nhion-train: interrupted; the checkpoint " + a.checkpoint_path +
                                 " is intact: resume with\n  " + ResumeCommand(a) + "\n"
@@ -321,6 +363,7 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
       log.failed = true;
     } else {
       log.written = true;
+      log.Remember(a.checkpoint_path);
       const bool done = s.stage >= static_cast<int>(config.schedule.size());
       if (!a.quiet && !done)
         std::fprintf(stderr, "hion-train: checkpoint %s written (next: stage %d, round %d)\n",
@@ -357,7 +400,7 @@ int TrainAndWrite(const hion::cli::Tool& tool, const Arguments& a, const hion::m
                                 " of the last round is intact: --resume it to redo only what followed"
                           : std::string()));
   }
-  std::remove(a.checkpoint_path.c_str());
+  log.RemoveIfOurs(a.checkpoint_path);
   const auto& r = weights.provenance.residuals;
   std::fprintf(stderr,
                "hion-train: wrote %s after %d iterations; rms terminal %.2e costate %.2e "
@@ -384,6 +427,7 @@ int Main(int argc, char** argv) {
   // Before the work, not after it: a missing directory or a directory at -o fails now.
   if (!hion::cli::CheckOutputs({a.out_path, a.checkpoint_path}, hion::model::CheckOutputPath, &error))
     return tool.Fail(error);
+  if (!CheckCheckpointPath(a, config, &error)) return tool.Fail(error);
   if (!a.snapshots_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(a.snapshots_dir, ec);
