@@ -102,8 +102,8 @@ constexpr char kDescription[] = R"(
 Writes OUTDIR/trajectory.csv (or trajectory-LABEL.csv per run when the scenario has "runs") and
 OUTDIR/metrics.json, and prints one line per run. The scenario is validated completely before
 anything runs, and the outputs are written to temporary files and renamed, so a bad scenario
-writes nothing. A run that is not finite or whose cost is not a number fails the command (exit
-1; its outputs are written). Relative paths in the scenario are tried from its directory, then
+writes nothing. A run that does not stay finite (a state, a command or its cost) fails the
+command, its outputs written. Relative paths in the scenario are tried from its directory, then
 from --repo, then from the source tree this hion-sim was built from (where a shipped scenario
 finds "weights/vdp-compare.json"; an installed hion-sim has none), and nowhere else: no
 directory above the scenario or the executable is searched, and a file of that tree that
@@ -145,11 +145,13 @@ hion::cli::Tool MakeTool(Arguments* a) {
   hion::cli::ToolInfo info("hion-sim",
       "Runs a scenario file (closed loop or open loop) and writes its trajectories and metrics.",
       kDescription);
-  info.synopsis = {"SCENARIO.json -o OUTDIR [--repo DIR] [--quiet]", "--check SCENARIO.json [--repo DIR]"};
+  info.synopsis = {"SCENARIO.json -o OUTDIR [--repo DIR] [--plot] [--quiet]",
+                   "--check SCENARIO.json [--repo DIR]"};
   info.examples = {"hion-sim examples/experiments/scenarios/fig11-comparison.json -o out/fig11",
                    "hion-sim --check SCENARIO.json"};
   info.success = "the scenario ran and its outputs were written (--check: it is valid)";
-  info.failure = "a bad scenario, a failed run, or outputs that cannot be written (nothing written)";
+  info.failure = "a bad scenario, a failed run, or outputs that cannot be written (nothing "
+                 "written); a run that did not stay finite (its outputs written)";
   info.reads = {{hion::experiments::kScenarioFormat, 1, ""},
                 {"hion-weights", hion::model::kFormatVersion, "controllers"},
                 {hion::baselines::kPincWeightsFormat, hion::baselines::kPincFormatVersion, "controllers"}};
