@@ -108,7 +108,8 @@ std::string Text(const Json& j) {
 }
 
 void Write(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
+  std::string error;  // through the tools' writer: no link planted in OUTDIR is followed
+  if (!hion::model::WriteFileAtomically(path, text, &error)) Die(error);
 }
 
 }  // namespace

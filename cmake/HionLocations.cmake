@@ -6,12 +6,11 @@
 # hion::model::RecordedLocationsOfThisExecutable() to <target>. An executable found nowhere in
 # these places looks nowhere else: no directory above it is searched.
 include_guard(GLOBAL)
-include(GNUInstallDirs)
-
-# This file's tree: Hion's sources, also when a project includes Hion (hion_add_system()).
-get_filename_component(_HION_LOCATIONS_SOURCE_DIR "${CMAKE_CURRENT_LIST_DIR}/.." REALPATH)
 
 function(hion_record_locations target)
+  # This file's tree: Hion's sources, also when called from a project that includes Hion
+  # (hion_add_system()), whose directory does not see the variables of Hion's.
+  get_filename_component(hion_source "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/.." REALPATH)
   get_target_property(type ${target} TYPE)
   if(NOT type STREQUAL "EXECUTABLE")
     message(FATAL_ERROR "hion_record_locations(${target}): not an executable")
@@ -27,7 +26,7 @@ function(hion_record_locations target)
   endif()
   file(MAKE_DIRECTORY "${binary_dir}")
   get_filename_component(binary_dir "${binary_dir}" REALPATH)
-  file(RELATIVE_PATH source_tree "${binary_dir}" "${_HION_LOCATIONS_SOURCE_DIR}")
+  file(RELATIVE_PATH source_tree "${binary_dir}" "${hion_source}")
   get_property(multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
   if(multi_config)
     set(source_tree "../${source_tree}")
@@ -35,7 +34,9 @@ function(hion_record_locations target)
   if(source_tree STREQUAL "")
     set(source_tree ".")
   endif()
-  # bindir -> datadir/hion of the install (../share/hion for the usual relative GNU dirs).
+  # bindir -> datadir/hion of the install (../share/hion for the usual relative GNU dirs), as
+  # the calling directory installs (GNUInstallDirs there, maybe not included yet).
+  include(GNUInstallDirs)
   file(RELATIVE_PATH install_data "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/hion")
   set(generated "${CMAKE_CURRENT_BINARY_DIR}/hion_locations/${target}.cpp")
   file(CONFIGURE OUTPUT "${generated}" @ONLY CONTENT
