@@ -217,6 +217,16 @@ rejected_case(hion-codegen.namespace-generated-name FILES good.weights.json EXIT
 rejected_case(hion-codegen.namespace-runtime-name FILES good.weights.json EXIT 2
   RUN "${cgns} hion::RecedingController"
   EXPECT "${cgnserr}'hion::RecedingController' is not a valid namespace name: hion::RecedingController could be a name of the runtime")
+# Issue #27: names every program or the C library holds at global scope
+# (tests/codegen/namespace_globals_test.py asks the compilers for all of them).
+rejected_case(hion-codegen.namespace-main FILES good.weights.json EXIT 2 RUN "${cgns} main"
+  EXPECT "${cgnserr}'main' is not a valid namespace name: 'main' is the program's own function at global scope")
+rejected_case(hion-codegen.namespace-c-library-system FILES good.weights.json EXIT 2 RUN "${cgns} system::controller"
+  EXPECT "${cgnserr}'system::controller' is not a valid namespace name: 'system' is a function or type the C library declares at global scope")
+rejected_case(hion-codegen.namespace-posix-type FILES good.weights.json EXIT 2 RUN "${cgns} state_t"
+  EXPECT "${cgnserr}'state_t' is not a valid namespace name: 'state_t' is a function or type the C library declares at global scope \\(POSIX reserves the names ending in _t")
+rejected_case(hion-codegen.namespace-std-digits FILES good.weights.json EXIT 2 RUN "${cgns} std2"
+  EXPECT "${cgnserr}'std2' is reserved for the standard library")
 rejected_case(hion-codegen.namespace-too-deep FILES good.weights.json EXIT 2
   RUN "${cgns} a::a::a::a::a::a::a::a::a::a::a::a::a::a::a::a::a"
   EXPECT "${cgnserr}'a(::a)+' nests more than 16 namespaces")
@@ -459,6 +469,34 @@ rejected_case(hion-train.resume-radius-zero FILES good.config.json
   MAKE ck.json FROM good.checkpoint.json SET state.trust_region_radius=0
   RUN "hion-train good.config.json -o out.json --resume ck.json"
   EXPECT [=[^hion-train: error: ck\.json: state\.trust_region_radius: expected a number > 0]=])
+# Issue #27: a checkpoint's counters fit its schedule (the finished weights must be able to
+# record them), and a checkpoint has no field this build does not write.
+rejected_case(hion-train.resume-iterations-beyond-schedule FILES good.config.json
+  MAKE ck.json FROM good.checkpoint.json SET state.iterations=2147483600
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: state\.iterations: 2147483600 is more than the 0 the schedule runs before stage 0, round 0$]=])
+rejected_case(hion-train.resume-unknown-field FILES good.config.json
+  MAKE ck.json FROM good.checkpoint.json SET state.learning_rate=0.1
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: state\.learning_rate: unknown field \(known: stage, round, trust_region_radius, iterations, seconds\)$]=])
+rejected_case(hion-train.resume-unknown-top-level-field FILES good.config.json
+  MAKE ck.json FROM good.checkpoint.json SET [[comment="resume me"]]
+  RUN "hion-train good.config.json -o out.json --resume ck.json"
+  EXPECT [=[^hion-train: error: ck\.json: comment: unknown field \(known: format, version, config, parent, state, params\)$]=])
+# The checkpoint path holds something else: it would be replaced by the first checkpoint and
+# deleted with the last. Left as it is (the harness checks the directory is unchanged).
+rejected_case(hion-train.checkpoint-path-holds-another-file FILES good.config.json
+  SETUP "echo 'my notes' > out.json.checkpoint" INPUT "`out.json.checkpoint` holding a line of text"
+  RUN "hion-train good.config.json -o out.json"
+  EXPECT [=[^hion-train: error: the checkpoint path out\.json\.checkpoint holds not a checkpoint \(out\.json\.checkpoint: .*\); it is left as it is: remove it, or give --checkpoint another path$]=])
+rejected_case(hion-train.checkpoint-path-holds-a-link FILES good.config.json
+  SETUP "ln -s elsewhere out.json.checkpoint" INPUT "`out.json.checkpoint` a symbolic link"
+  RUN "hion-train good.config.json -o out.json"
+  EXPECT [=[^hion-train: error: the checkpoint path out\.json\.checkpoint holds a symbolic link; it is left as it is]=])
+rejected_case(hion-train.checkpoint-path-holds-another-config FILES good.config.json
+  MAKE out.json.checkpoint FROM good.checkpoint.json SET config.seed=2
+  RUN "hion-train good.config.json -o out.json"
+  EXPECT [=[^hion-train: error: the checkpoint path out\.json\.checkpoint holds a checkpoint of another config; it is left as it is]=])
 # Misuse of the command line and of the outputs.
 rejected_case(hion-train.unknown-flag FILES good.config.json EXIT 2
   RUN "hion-train good.config.json -o out.json --seed 3"
@@ -606,7 +644,11 @@ rejected_case(hion-sim.initial-state-length MAKE s.json FROM good.scenario.json
   SET initial_state=[0,0,0] RUN "${sim}" EXPECT "${simerr}initial_state: expected 2 numbers")
 rejected_case(hion-sim.weights-missing MAKE s.json FROM good.scenario.json
   SET [[controller.weights="missing.json"]] RUN "${sim} --repo ."
-  EXPECT "${simerr}controller\\.weights: file not found: \"missing\\.json\"")
+  EXPECT "${simerr}controller\\.weights: file not found: \"missing\\.json\" \\(tried missing\\.json, missing\\.json, /.*/missing\\.json\\)$"
+  NORMALIZE ", /[^,]*/missing\\.json\\)" ", SOURCE_TREE/missing.json)")
+rejected_case(hion-sim.weights-path-nul MAKE s.json FROM good.scenario.json FILES good.weights.json
+  SET [[controller.weights="good.weights.json\u0000.other"]] RUN "${sim}"
+  EXPECT "${simerr}controller\\.weights: a path with a NUL byte \\(byte 18\\) names no file$")
 rejected_case(hion-sim.weights-invalid FILES not-json.txt MAKE s.json FROM good.scenario.json
   SET [[controller.weights="not-json.txt"]] RUN "${sim}"
   EXPECT "${simerr}controller\\.weights: not-json\\.txt: \\(top level\\): not valid JSON")

@@ -30,8 +30,9 @@ bool ReadFile(const std::string& path, std::string* contents, std::string* error
 /// existing file there is untouched and the temporary file is removed. The temporary file is
 /// created exclusively (O_EXCL | O_NOFOLLOW: a file or symbolic link planted under its name makes
 /// the next name be tried, never followed or reused). The new file gets the permission bits
-/// (0777) of the regular file it replaces, else 0666 minus the umask; a symbolic link at `path`
-/// is replaced, not followed. Refuses a `path` that is a directory, device, FIFO or socket. The
+/// (0777) of the regular file it replaces when that file is this user's (lstat, st_uid ==
+/// geteuid()), else 0666 minus the umask: a symbolic link at `path` is replaced, not followed,
+/// and another user's file planted there lends neither its mode nor its owner. Refuses a `path` that is a directory, device, FIFO or socket. The
 /// temporary file is ".NAME.tmp-PID-N"; one left by a killed writer is removed by the next
 /// successful write of the same file.
 bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error);
@@ -58,19 +59,8 @@ bool CheckOutputPath(const std::string& path, std::string* error);
 /// path after resolving "." , ".." and symbolic links of the existing part.
 bool SamePath(const std::string& a, const std::string& b);
 
-/// `start` and every directory above it, nearest first, as absolute lexically normal paths
-/// (`start` relative to the working directory). Where a file a tool names by a relative path is
-/// looked for when it is not next to the file that names it — as git looks for `.git` — so that
-/// no tool needs the absolute path of a source tree baked in.
-std::vector<std::string> ThisAndEnclosingDirectories(const std::string& start);
-
 /// The directory of the running executable (from /proc/self/exe), or "" where it is unknown.
 std::string ExecutableDirectory();
-
-/// The first regular file `dir/relative` over ThisAndEnclosingDirectories(start), nearest
-/// directory first and, within one, `relatives` in their order; "" if there is none. How a tool
-/// finds its default files from where it is (ExecutableDirectory()), with no path built in.
-std::string FindFileAbove(const std::string& start, const std::vector<std::string>& relatives);
 
 }  // namespace hion::model
 
