@@ -1,11 +1,13 @@
 // Tests of the trainer's own Levenberg–Marquardt (trainer/include/hion/train/levenberg_marquardt.h)
 // against Ceres' LEVENBERG_MARQUARDT with DENSE_NORMAL_CHOLESKY, the iteration it re-implements:
 // on a nonlinear curve fit of several residual blocks, the same costs iteration by iteration
-// and the same weights at the end, to rounding. Mixed precision reaches the double solve's
+// and the same weights at the end, to rounding; on Rosenbrock's valley, where rejections follow
+// accepted steps, the same trust-region radius after every iteration. Mixed precision reaches the double solve's
 // minimum; the thread count does not change the bits; failures are reported, not hidden.
 #include "hion/train/levenberg_marquardt.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -72,14 +74,15 @@ const std::vector<double> kStart = {0.5, -0.3, 1.0, 2.0, 0.0, 0.0};
 struct CeresRun {
   std::vector<double> x, costs;  ///< Ceres reports a rejected trial's own cost
   std::vector<bool> accepted;
+  std::vector<double> radii;     ///< the trust-region radius after each iteration
   double radius = 0.0;
 };
 
 /// Ceres' LM with the options the trainer's "lm" stages use.
 CeresRun RunCeres(const std::vector<std::unique_ptr<ceres::CostFunction>>& blocks, int iterations,
-                  double radius) {
+                  double radius, const std::vector<double>& start = kStart) {
   CeresRun run;
-  run.x = kStart;
+  run.x = start;
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
@@ -89,6 +92,7 @@ CeresRun RunCeres(const std::vector<std::unique_ptr<ceres::CostFunction>>& block
     ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
       run->costs.push_back(it.cost);
       run->accepted.push_back(it.iteration > 0 && it.step_is_successful);
+      run->radii.push_back(it.trust_region_radius);
       run->radius = it.trust_region_radius;
       return ceres::SOLVER_CONTINUE;
     }
@@ -114,26 +118,53 @@ CeresRun RunCeres(const std::vector<std::unique_ptr<ceres::CostFunction>>& block
 struct OwnRun {
   std::vector<double> x, costs;
   std::vector<bool> accepted;
+  std::vector<double> radii;
   LevenbergMarquardtSummary summary;
 };
 
 OwnRun RunOwn(const std::vector<std::unique_ptr<ceres::CostFunction>>& blocks, int iterations,
               double radius, int threads,
               LevenbergMarquardtOptions::Precision precision =
-                  LevenbergMarquardtOptions::Precision::kDouble) {
+                  LevenbergMarquardtOptions::Precision::kDouble,
+              const std::vector<double>& start = kStart) {
   OwnRun run;
-  run.x = kStart;
+  run.x = start;
   LevenbergMarquardtOptions options;
   options.max_iterations = iterations;
   options.initial_radius = radius;
   options.threads = threads;
   options.precision = precision;
-  options.on_iteration = [&](int, double cost, double, bool accepted) {
+  options.on_iteration = [&](int, double cost, double radius, bool accepted) {
     run.costs.push_back(cost);
     run.accepted.push_back(accepted);
+    run.radii.push_back(radius);
   };
-  SolveLevenbergMarquardt(Pointers(blocks), kParams, run.x.data(), options, &run.summary);
+  SolveLevenbergMarquardt(Pointers(blocks), static_cast<int>(run.x.size()), run.x.data(), options,
+                          &run.summary);
   return run;
+}
+
+/// Rosenbrock's valley in pairs of weights: 10 (x_{2i+1} − x_{2i}²), 1 − x_{2i} for pair `pair`.
+struct Valley {
+  int pair = 0;
+  template <class T>
+  bool operator()(T const* const* p, T* r) const {
+    const T* w = p[0];
+    r[0] = T(10.0) * (w[2 * pair + 1] - w[2 * pair] * w[2 * pair]);
+    r[1] = T(1.0) - w[2 * pair];
+    return true;
+  }
+};
+
+std::vector<std::unique_ptr<ceres::CostFunction>> ValleyBlocks(int pairs) {
+  std::vector<std::unique_ptr<ceres::CostFunction>> out;
+  for (int i = 0; i < pairs; ++i) {
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<Valley, 4>(new Valley{i});
+    cost->AddParameterBlock(2 * pairs);
+    cost->SetNumResiduals(2);
+    out.emplace_back(cost);
+  }
+  return out;
 }
 
 TEST(LevenbergMarquardtTest, FollowsCeresIterationByIteration) {
@@ -163,6 +194,37 @@ TEST(LevenbergMarquardtTest, FollowsCeresIterationByIteration) {
     EXPECT_GT(own.summary.accepted, 15);
     EXPECT_LT(own.summary.final_cost, 0.01 * own.summary.initial_cost);
   }
+}
+
+// On Rosenbrock's valley the radius grows on good steps and shrinks on the rejections that come
+// after them, so the trust region's bookkeeping on that path (the decrease factor starts again at
+// 2 after every accepted step, and doubles with every rejection in a row) is exercised: the
+// radius after every iteration is Ceres' own, and so is every step's fate.
+TEST(LevenbergMarquardtTest, RadiusFollowsCeresWhenRejectionsFollowAcceptedSteps) {
+  const std::vector<double> start = {-1.2, 1.0, -1.5, 2.0};
+  const auto blocks = ValleyBlocks(2);
+  constexpr int kIterations = 30;
+  const CeresRun ceres_run = RunCeres(blocks, kIterations, 1e4, start);
+  const OwnRun own = RunOwn(blocks, kIterations, 1e4, 1,
+                            LevenbergMarquardtOptions::Precision::kDouble, start);
+  ASSERT_EQ(own.radii.size(), ceres_run.radii.size());
+  ASSERT_EQ(own.radii.size(), static_cast<std::size_t>(kIterations + 1));
+  int after_accepted = 0, second_after_accepted = 0;
+  for (std::size_t i = 0; i < own.radii.size(); ++i) {
+    EXPECT_EQ(own.accepted[i], ceres_run.accepted[i]) << "iteration " << i;
+    EXPECT_NEAR(own.radii[i], ceres_run.radii[i], 1e-9 * ceres_run.radii[i]) << "iteration " << i;
+    if (i == 0 || own.accepted[i]) {
+      EXPECT_NEAR(own.costs[i], ceres_run.costs[i], 1e-10 * ceres_run.costs[0]) << "iteration " << i;
+    }
+    if (i >= 2 && !own.accepted[i] && own.accepted[i - 1]) ++after_accepted;
+    if (i >= 3 && !own.accepted[i] && !own.accepted[i - 1] && own.accepted[i - 2])
+      ++second_after_accepted;
+  }
+  std::printf("%d rejections right after an accepted step, %d of them followed by another\n",
+              after_accepted, second_after_accepted);
+  // Measured: 7 rejections right after an accepted step, 4 of them followed by another.
+  EXPECT_GE(after_accepted, 5);
+  EXPECT_GE(second_after_accepted, 3);
 }
 
 TEST(LevenbergMarquardtTest, RejectedStepsAreCountedAndDoNotMoveTheWeights) {
