@@ -1,26 +1,99 @@
 // The direct transcription (ocp/include/hion/ocp/direct_transcription.h) against oracles that
-// share none of its code: the costs it reports of its own controls (`cost`, the plant's, and
-// `transcription_cost`, the discrete problem's) against a plain RK4 with Simpson's rule and an
-// augmented-state RK4 written in tests/support/zoh_rollout.h, with the dynamics and L written
-// out by hand, on Van der Pol with every term of L (state, error, control from the equilibrium
-// input) and a coarse grid on which the two costs differ: `transcription_cost == cost` goes
-// through the same interval integration on both sides and is exact only where RK4 is.
+// share none of its code:
+//
+//  * asymmetric and one-sided control boxes against the double integrator's bounded optimum in
+//    closed form (tests/support/saturated_optimum.h): the saturated arc on the upper bound, on
+//    the lower bound, and a one-sided box whose free side is not clamped;
+//  * the costs it reports of its own controls (`cost`, the plant's, and `transcription_cost`,
+//    the discrete problem's) against a plain RK4 with Simpson's rule and an augmented-state RK4
+//    written in tests/support/zoh_rollout.h, with the dynamics and L written out by hand, on Van
+//    der Pol with every term of L (state, error, control from the equilibrium input) and a
+//    coarse grid on which the two costs differ: `transcription_cost == cost` goes through the
+//    same interval integration on both sides and is exact only where RK4 is.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "hion/control_box.h"
 #include "hion/cost.h"
 #include "hion/ocp/direct_transcription.h"
+#include "hion/systems/double_integrator.h"
 #include "hion/systems/van_der_pol.h"
+#include "saturated_optimum.h"
 #include "zoh_rollout.h"
 
 namespace hion::ocp {
 namespace {
 
 using Result = TranscriptionResult<2, 1>;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+ControlBox<1> Box(double lo, double hi) {
+  ControlBox<1> b;
+  b.min = {lo};
+  b.max = {hi};
+  return b;
+}
+
+struct BoxCase {
+  const char* name;
+  double lo, hi, r;
+  bool saturates;
+};
+
+// From rest in 2 s with L = u²/2 (the unbounded optimum opens with u = 3 r / 4): the arc on the
+// upper bound of an asymmetric box, on its lower bound, on the one bound of a one-sided box, and
+// the side of a one-sided box that has no bound (the unbounded optimum, not clamped at −max).
+TEST(BoxedTranscriptionTest, AsymmetricAndOneSidedBoxesMatchTheClosedForm) {
+  const BoxCase cases[] = {
+      {"asymmetric, up to its upper bound", -0.8, 1.0, 1.6, true},
+      {"asymmetric, down to its lower bound", -0.8, 1.0, -1.2, true},
+      {"upper bound only, up to it", -kInf, 1.0, 1.6, true},
+      {"upper bound only, down: free", -kInf, 1.0, -1.9, false},
+      {"lower bound only, down to it", -1.0, kInf, -1.6, true},
+  };
+  SecondOrderCost cost;
+  cost.referenced = {0};
+  cost.control_weight = {0.5};
+  for (const BoxCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    const testing::SaturatedOptimum opt(0.0, 0.0, c.r, 2.0, c.lo, c.hi);
+    ASSERT_NEAR(opt.FinalPosition(opt.c), c.r, 1e-12);
+    ASSERT_EQ(opt.SwitchTime(opt.c) > 0.05, c.saturates);
+    const int n = 100;
+    TranscriptionOptions options;
+    options.intervals = n;
+    const Result r = DirectTranscription<DoubleIntegrator, SecondOrderCost>({}, cost, options,
+                                                                            Box(c.lo, c.hi))
+                         .Solve({0.0, 0.0}, {c.r}, 2.0);
+    ASSERT_TRUE(r.converged) << r.message;
+    double control_error = 0.0, lowest = kInf, highest = -kInf;
+    for (int k = 0; k < n; ++k) {
+      const double u = r.controls[k][0];
+      lowest = std::min(lowest, u);
+      highest = std::max(highest, u);
+      control_error = std::max(control_error, std::abs(u - opt.Q(2, (k + 0.5) * 2.0 / n)));
+    }
+    const double gap = r.cost - opt.Cost();
+    std::printf("%-36s J* = %.9f  gap %.2e  u in [%.6f, %.6f]  max|u - u*(mid)| %.1e\n", c.name,
+                opt.Cost(), gap, lowest, highest, control_error);
+    EXPECT_GE(lowest, c.lo);
+    EXPECT_LE(highest, c.hi);
+    // As for the symmetric box (direct_transcription_test): second order, the control within
+    // 0.01 / N of u* at the midpoints. Measured: gap N² 0.22–0.25 J*, control error N ≤ 0.004.
+    EXPECT_GT(gap, -1e-9);
+    EXPECT_LT(gap, 0.3 * opt.Cost() / (n * n));
+    EXPECT_LT(control_error, 0.01 / n);
+    if (c.saturates) {  // the plan uses its bound, and only its own
+      EXPECT_EQ(opt.Q(2, 0.0) > 0 ? highest : lowest, opt.Q(2, 0.0) > 0 ? c.hi : c.lo);
+    }
+  }
+}
 
 /// Van der Pol (μ = 1) and the L of the test below, written out by hand.
 std::array<double, 2> VanDerPolByHand(const std::array<double, 2>& x,

@@ -3,15 +3,24 @@
 // against the direct transcription on held-out problems, with the plant it drives landing on the
 // reference. Unlike "the loss fell", this fails when the residuals, the Hamiltonian or the
 // control definition are wrong in a way that still lets the loss fall (a co-state equation with
-// the wrong sign is minimised just as well, by the wrong controller).
+// the wrong sign is minimised just as well, by the wrong controller). Bounded configs: a
+// symmetric box against the bounded transcription, an asymmetric and a one-sided box against the
+// bounded optimum in closed form.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "hion/model/formats.h"
+#include "hion/model/setup.h"
+#include "hion/systems/double_integrator.h"
 #include "hion/train/evaluation.h"
 #include "hion/train/trainer.h"
+#include "saturated_optimum.h"
 
 namespace hion::train {
 namespace {
@@ -135,6 +144,100 @@ TEST(OptimalityTest, BoundedConfigTrainsToTheBoundedOptimumInsideTheBox) {
   // Measured: 4.7 % beyond the bound, J_h / J*_bounded median 0.99999 (max below 1).
   EXPECT_GE(f.fraction_beyond_bound, 0.02);
   EXPECT_GT(f.fraction_beyond_bound, 10 * e.fraction_beyond_bound);
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// Asymmetric and one-sided boxes, trained: the plan from rest to a reference near the edge of
+// the training distribution (|r| = 1.85, where the unbounded optimum opens with u = ±1.39)
+// against the bounded optimum in closed form (tests/support/saturated_optimum.h), on the Simpson
+// nodes of the plan itself: J_h within 1 % of J*, the reference reached, u inside the box (to
+// 2 %) and, where the box is wider than the symmetric box a −min = max projection would make of
+// it, using that width. An asymmetric box whose saturated arc lies on the upper bound alone, or
+// a bound on one side alone, would pass a symmetric test whatever happened to the other side.
+
+model::WeightsFile TrainConfig(const std::string& name) {
+  model::TrainingConfig config;
+  std::string error;
+  EXPECT_TRUE(model::LoadTrainingConfig(std::string(HION_TEST_DATA_DIR) + "/" + name, &config, &error))
+      << error;
+  TrainingState start;
+  EXPECT_TRUE(InitialParams(config, &start.params, &error)) << error;
+  model::WeightsFile weights;
+  EXPECT_TRUE(Train(config, start, "", TrainingObserver{}, &weights, &error)) << error;
+  return weights;
+}
+
+struct PlanFigures {
+  double cost = 0.0, optimum = 0.0, terminal_error = 0.0;
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+};
+
+/// The trained plan from rest to r, on 2000 Simpson nodes, against the closed form of its box.
+PlanFigures PlanFromRest(const model::WeightsFile& weights, double r) {
+  model::Setup<DoubleIntegrator> setup;
+  std::string error;
+  PlanFigures out;
+  if (!setup.Build(weights.problem, weights.state_network, weights.costate_network, &error)) {
+    ADD_FAILURE() << error;
+    return out;
+  }
+  const std::vector<double> params = model::FlatParams(weights);
+  const double horizon = weights.problem.horizon;
+  const int n = 2000;
+  for (int i = 0; i <= n; ++i) {
+    const double t = horizon * i / n;
+    const auto plan = setup.model->Evaluate<2, false>(params.data(), t, {0.0, 0.0}, {r});
+    const double u = plan.Control()[0];
+    out.lowest = std::min(out.lowest, u);
+    out.highest = std::max(out.highest, u);
+    out.cost += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * u * u / 2;  // L = u² / 2
+    if (i == n) out.terminal_error = std::abs(plan.State()[0] - r);
+  }
+  out.cost *= horizon / (3.0 * n);
+  out.optimum = testing::SaturatedOptimum(0.0, 0.0, r, horizon, weights.problem.control_min[0],
+                                          weights.problem.control_max[0])
+                    .Cost();
+  return out;
+}
+
+void ExpectClosedFormOptimum(const PlanFigures& p, double lo, double hi, const char* what) {
+  std::printf("%-40s J_h / J* = %.5f, terminal error %.1e, u in [%.4f, %.4f]\n", what,
+              p.cost / p.optimum, p.terminal_error, p.lowest, p.highest);
+  EXPECT_NEAR(p.cost / p.optimum, 1.0, 0.01) << what;
+  EXPECT_LE(p.terminal_error, 5e-3) << what;
+  // Measured when written: J_h / J* within 0.13 %, terminal error ≤ 6e-4, u beyond a bound by
+  // ≤ 1 % of it (a smooth plan rounds the corner of a saturated arc).
+  EXPECT_GE(p.lowest, lo - 0.02 * std::abs(lo)) << what;
+  EXPECT_LE(p.highest, hi + 0.02 * std::abs(hi)) << what;
+}
+
+// |u| box [−1.2, 1] (tests/data/small-double-integrator-asymmetric.config.json): up to 1.85 the
+// plan saturates on the upper bound 1; down to −1.85 on the lower bound −1.2, beyond −1 (where
+// [−max, max] would have held it: J 6 % above the optimum) — both bounds bind, each its own.
+TEST(OptimalityTest, AsymmetricBoxTrainsToTheClosedFormOnBothBounds) {
+  const model::WeightsFile weights = TrainConfig("small-double-integrator-asymmetric.config.json");
+  ASSERT_EQ(weights.problem.control_min, std::vector<double>{-1.2});
+  ASSERT_EQ(weights.problem.control_max, std::vector<double>{1.0});
+  const PlanFigures up = PlanFromRest(weights, 1.85), down = PlanFromRest(weights, -1.85);
+  ExpectClosedFormOptimum(up, -1.2, 1.0, "asymmetric box, up to 1.85");
+  ExpectClosedFormOptimum(down, -1.2, 1.0, "asymmetric box, down to -1.85");
+  EXPECT_GE(up.highest, 0.99);   // on the upper bound
+  EXPECT_LE(down.lowest, -1.18);  // on the lower bound, beyond −max
+}
+
+// u <= 1 and no lower bound (tests/data/small-double-integrator-one-sided.config.json): up to
+// 1.85 the plan saturates on its one bound; down to −1.85 it is the unbounded optimum, opening
+// with u = −1.39, beyond anything a symmetric or a dropped bound would give.
+TEST(OptimalityTest, OneSidedBoxTrainsToTheClosedFormOnItsBoundAndFreeOffIt) {
+  const model::WeightsFile weights = TrainConfig("small-double-integrator-one-sided.config.json");
+  const double inf = std::numeric_limits<double>::infinity();
+  ASSERT_EQ(weights.problem.control_min, std::vector<double>{-inf});
+  const PlanFigures up = PlanFromRest(weights, 1.85), down = PlanFromRest(weights, -1.85);
+  ExpectClosedFormOptimum(up, -inf, 1.0, "one-sided box, up to 1.85");
+  ExpectClosedFormOptimum(down, -inf, 1.0, "one-sided box, down to -1.85");
+  EXPECT_GE(up.highest, 0.99);
+  EXPECT_LE(down.lowest, -1.3);
 }
 
 }  // namespace

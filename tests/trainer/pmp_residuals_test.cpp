@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "hion/control_box.h"
 #include "hion/cost.h"
@@ -272,6 +274,135 @@ TEST_F(PmpResidualsAtABoundedOptimumTest, StepIsTheInverseCurvatureOfTheControlC
                     u - minimiser, 1e-12)
             << "w = " << w << ", t = " << t << ", u = " << u;
       }
+    }
+  }
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// Asymmetric and one-sided boxes: the closed form of saturated_optimum.h, checked on its own, and
+// the residuals at it. A projection that assumed -min = max, or a bound on one side only that
+// counted as none, would pass every symmetric case above.
+
+ControlBox<1> Box(double lo, double hi) {
+  ControlBox<1> b;
+  b.min = {lo};
+  b.max = {hi};
+  return b;
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The cases: (box, reference) from rest in 2 s. The unbounded optimum opens with u = 3 r / 4.
+struct BoxCase {
+  const char* name;
+  double lo, hi, r;
+  int saturated_side;  // -1: an arc on lo, +1: on hi, 0: none (the bound on the other side)
+};
+const BoxCase kBoxCases[] = {
+    {"asymmetric, up to its upper bound", -0.8, 1.0, 1.6, 1},
+    {"asymmetric, down to its lower bound", -0.8, 1.0, -1.2, -1},
+    {"upper bound only, up to it", -kInf, 1.0, 1.6, 1},
+    {"upper bound only, down: free", -kInf, 1.0, -1.9, 0},
+    {"lower bound only, down to it", -1.0, kInf, -1.6, -1},
+};
+
+// The closed form on its own: it reaches r, stays in the box, saturates where the case says,
+// moves at the speed it says (q' and u by central differences of q and q'), minimises H over
+// the box at every t (u = Π(−l2)), costs the Simpson integral of u²/2, and every feasible change
+// of u that keeps q(t_f) = r costs more; for a symmetric box it is the formula it replaced.
+TEST(SaturatedOptimumTest, AsymmetricAndOneSidedBoxes) {
+  for (const BoxCase& b : kBoxCases) {
+    const testing::SaturatedOptimum o(0.0, 0.0, b.r, 2.0, b.lo, b.hi);
+    SCOPED_TRACE(b.name);
+    EXPECT_NEAR(o.FinalPosition(o.c), b.r, 1e-12);
+    const double ts = o.SwitchTime(o.c);
+    if (b.saturated_side != 0) {
+      EXPECT_GT(ts, 0.05);
+      EXPECT_EQ(o.Q(2, 0.5 * ts), b.saturated_side > 0 ? b.hi : b.lo);
+    } else {
+      EXPECT_EQ(ts, 0.0);
+      EXPECT_NEAR(o.Q(2, 0.0), 0.75 * b.r, 1e-9);  // the unbounded optimum, u = 3 r (t_f − t) / 4
+    }
+    const double fd = 1e-6;
+    std::vector<double> us;
+    for (double t = 0.013; t < 2.0; t += 0.05) {
+      const double u = o.Q(2, t);
+      us.push_back(u);
+      EXPECT_GE(u, b.lo);
+      EXPECT_LE(u, b.hi);
+      EXPECT_NEAR(u, std::clamp(-o.Costate(1, t), b.lo, b.hi), 1e-12) << "t = " << t;
+      EXPECT_NEAR((o.Q(0, t + fd) - o.Q(0, t - fd)) / (2 * fd), o.Q(1, t), 1e-7) << "t = " << t;
+      EXPECT_NEAR((o.Q(1, t + fd) - o.Q(1, t - fd)) / (2 * fd), u, 1e-7) << "t = " << t;
+    }
+    // J by Simpson on u² / 2 (u is piecewise linear: exact to rounding at the kinks' O(h²)).
+    const int n = 20000;
+    double simpson = 0.0;
+    for (int i = 0; i <= n; ++i) {
+      const double u = o.Q(2, 2.0 * i / n);
+      simpson += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * u * u / 2;
+    }
+    simpson *= 2.0 / (3.0 * n);
+    EXPECT_NEAR(o.Cost(), simpson, 1e-8);
+    // δu = ε (φ1 − κ φ2) with bumps away from the saturated arc keeps q(t_f) (κ makes the
+    // moment ∫ (t_f − t) δu vanish) and the box (ε small; u is inside there): J grows.
+    const auto bump = [](double t, double a, double w) {
+      return std::abs(t - a) < w ? std::cos(M_PI * (t - a) / (2 * w)) : 0.0;
+    };
+    const double a1 = std::max(ts, 0.0) + 0.3 * (2.0 - ts), a2 = std::max(ts, 0.0) + 0.7 * (2.0 - ts);
+    const double w = 0.1 * (2.0 - ts);
+    double m1 = 0.0, m2 = 0.0;
+    for (int i = 0; i <= n; ++i) {
+      const double t = 2.0 * i / n, k = (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0));
+      m1 += k * (2.0 - t) * bump(t, a1, w);
+      m2 += k * (2.0 - t) * bump(t, a2, w);
+    }
+    for (double eps : {1e-3, -1e-3}) {
+      double j = 0.0;
+      for (int i = 0; i <= n; ++i) {
+        const double t = 2.0 * i / n, k = (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0));
+        const double u = o.Q(2, t) + eps * (bump(t, a1, w) - m1 / m2 * bump(t, a2, w));
+        ASSERT_GE(u, b.lo);
+        ASSERT_LE(u, b.hi);
+        j += k * u * u / 2;
+      }
+      EXPECT_GT(j * 2.0 / (3.0 * n), o.Cost()) << "eps = " << eps;
+    }
+  }
+  // The symmetric case against the formula this closed form generalised: saturated at
+  // −sign(c) U until t_s = t_f − U/|c|, J = U² t_s / 2 + c² (t_f − t_s)³ / 6.
+  const testing::SaturatedOptimum sym(0.0, 0.0, 1.6, 2.0, 1.0);
+  const double ts = 2.0 - 1.0 / std::abs(sym.c), l = 2.0 - ts;
+  EXPECT_NEAR(sym.SwitchTime(sym.c), ts, 1e-15);
+  EXPECT_NEAR(sym.Cost(), ts / 2 + sym.c * sym.c * l * l * l / 6, 1e-14);
+}
+
+// The residuals vanish at the closed form of each box, on the saturated arc and off it, and
+// only with that box: the same box mirrored (−max, −min), and the symmetric boxes a projection
+// assuming −min = max would use instead ([−max, max] or [min, −min]), all see the optimum off it.
+TEST_F(PmpResidualsAtABoundedOptimumTest, VanishAtAsymmetricAndOneSidedOptima) {
+  for (const BoxCase& b : kBoxCases) {
+    SCOPED_TRACE(b.name);
+    const testing::SaturatedOptimum o(0.0, 0.0, b.r, 2.0, b.lo, b.hi);
+    const auto at_final = SaturatedPredictionAt<2>(o, o.horizon);
+    const double ts = o.SwitchTime(o.c);
+    double largest_elsewhere = 0.0;
+    for (double t : {0.0, 0.5 * ts, ts + 0.1, 1.7, 2.0}) {
+      const auto at_t = SaturatedPredictionAt<3>(o, t);
+      const Residuals r = EvaluateBounded(at_t, at_final, t, b.r, Box(b.lo, b.hi));
+      for (std::size_t i = 0; i < r.size(); ++i)
+        EXPECT_NEAR(r[i], 0.0, 1e-12) << "residual " << i << " at t = " << t;
+      if (t >= ts) continue;  // on the arc: only there does the box decide
+      for (const ControlBox<1>& wrong :
+           {Box(-b.hi, -b.lo), Box(-b.hi, b.hi), Box(b.lo, -b.lo), ControlBox<1>{}}) {
+        const Residuals off = EvaluateBounded(at_t, at_final, t, b.r, wrong);
+        largest_elsewhere = std::max(largest_elsewhere, std::abs(off[kStationarity]));
+      }
+    }
+    // On a saturated arc at least one of the wrong boxes (the one a buggy projection would
+    // use) leaves a residual; with no arc there is nothing to see.
+    if (b.saturated_side != 0) {
+      EXPECT_GT(largest_elsewhere, 0.05);
     }
   }
 }
