@@ -69,3 +69,10 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME experiments_settling
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/settling_test.py ${PROJECT_SOURCE_DIR})
 endif()
+
+# The baselines of Table 1 bounded from both sides through hion-sim's controller kinds: a linear
+# problem's known answer, and Van der Pol against the ideal NMPC with the same moves.
+if(TARGET hion::experiments)
+  hion_add_test(baseline_bounds_test hion::experiments)
+  target_compile_definitions(baseline_bounds_test PRIVATE HION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
