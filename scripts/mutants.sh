@@ -7,10 +7,18 @@
 #
 #   scripts/mutants.sh                 # every mutation
 #   scripts/mutants.sh costate-sign    # only those named
+#   scripts/mutants.sh --quick         # the short form CI runs: the mutations with a quick form
 #
-# WORK_DIR (default build-mutants) holds the copy (src/) and its build (build/); it is reused, so
-# a second run rebuilds only what the mutations touch (with ccache, when installed, a restored
-# file is a cache hit). The copy is of the files git tracks or would track (not ignored), as
+# --quick runs each mutation that has a quick_tests line with those tests (a CTest regex of
+# tests that take seconds and kill it) and builds its quick_build targets (default: build);
+# names after --quick pick among those.
+#
+# WORK_DIR (default build-mutants) holds the copy (src/) and its build (src/build/); it is
+# reused, so a second run rebuilds only what the mutations touch. With ccache (when installed)
+# a restored file is a cache hit, and so is every file of a clean WORK_DIR that the repository's
+# own build/ compiled: the copy's build sits at the same place relative to its sources, and
+# CCACHE_BASEDIR (default: the directory holding the repository and WORK_DIR) makes the paths
+# ccache hashes relative. The copy is of the files git tracks or would track (not ignored), as
 # they are in the working tree.
 # Each mutation costs one incremental build of its targets and one run of its tests: minutes,
 # not seconds, for a header that much includes. JOBS (default 2) is the build's parallelism.
@@ -18,22 +26,35 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 list=$repo/tests/mutants/mutations.txt
 work=${WORK_DIR:-$repo/build-mutants}
+mkdir -p "$work"
+work=$(cd "$work" && pwd)
 jobs=${JOBS:-2}
 src=$work/src
-build_dir=$work/build
+build_dir=$src/build
+quick=
+if [ "${1:-}" = --quick ]; then quick=1; shift; fi
+started=$(date +%s)
+# The longest directory both paths start with, for ccache's relative paths (none if only /).
+common=$repo
+while [ "${work#"$common"/}" = "$work" ] && [ "$common" != / ]; do common=$(dirname "$common"); done
+if [ -z "${CCACHE_BASEDIR:-}" ] && [ "$common" != / ]; then export CCACHE_BASEDIR=$common; fi
 
 # ---- the list ----------------------------------------------------------------------------------
-names=() files=() froms=() tos=() builds=() regexes=() whys=()
+names=() files=() froms=() tos=() builds=() regexes=() whys=() quick_builds=() quick_regexes=()
 flush() {
   [ -n "${name:-}" ] || return 0
   for field in file from to build tests why; do
     if [ -z "${!field:-}" ]; then echo "mutants: $list: mutation '$name' has no '$field:' line" >&2; exit 2; fi
   done
+  if [ -n "$quick_build" ] && [ -z "$quick_tests" ]; then
+    echo "mutants: $list: mutation '$name' has quick_build but no quick_tests" >&2; exit 2
+  fi
   names+=("$name") files+=("$file") froms+=("$from") tos+=("$to") builds+=("$build")
-  regexes+=("$tests") whys+=("$why")
-  name= file= from= to= build= tests= why=
+  regexes+=("$tests") whys+=("$why") quick_builds+=("${quick_build:-$build}")
+  quick_regexes+=("$quick_tests")
+  name= file= from= to= build= tests= why= quick_build= quick_tests=
 }
-name= file= from= to= build= tests= why=
+name= file= from= to= build= tests= why= quick_build= quick_tests=
 while IFS= read -r line || [ -n "$line" ]; do
   case "$line" in
     '#'*) continue ;;
@@ -42,20 +63,32 @@ while IFS= read -r line || [ -n "$line" ]; do
   key=${line%%:*}
   value=${line#*: }
   case "$key" in
-    name|file|from|to|build|tests|why) printf -v "$key" '%s' "$value" ;;
+    name|file|from|to|build|tests|why|quick_build|quick_tests) printf -v "$key" '%s' "$value" ;;
     *) echo "mutants: $list: unknown key '$key' in: $line" >&2; exit 2 ;;
   esac
 done < "$list"
 flush
 
+if [ -n "$quick" ]; then  # the quick form's targets and tests in place of the full ones
+  for i in "${!names[@]}"; do
+    [ -n "${quick_regexes[$i]}" ] || continue
+    builds[$i]=${quick_builds[$i]}
+    regexes[$i]=${quick_regexes[$i]}
+  done
+fi
 selected=()
 if [ $# -eq 0 ]; then
-  selected=("${!names[@]}")
+  for i in "${!names[@]}"; do
+    [ -z "$quick" ] || [ -n "${quick_regexes[$i]}" ] && selected+=("$i")
+  done
 else
   for wanted in "$@"; do
     found=
     for i in "${!names[@]}"; do [ "${names[$i]}" = "$wanted" ] && selected+=("$i") && found=1; done
     [ -n "$found" ] || { echo "mutants: no mutation named '$wanted' in $list" >&2; exit 2; }
+    if [ -n "$quick" ] && [ -z "${quick_regexes[${selected[-1]}]}" ]; then
+      echo "mutants: mutation '$wanted' has no quick form (quick_tests)" >&2; exit 2
+    fi
   done
 fi
 
@@ -134,5 +167,5 @@ for i in "${selected[@]}"; do
   cp "$work/original" "$f"  # a new time stamp: the next build replaces the mutated objects
   printf '%-32s %s, %ds — %s\n' "$n" "$verdict" $(( $(date +%s) - start )) "${whys[$i]}"
 done
-echo "mutants: ${#selected[@]} mutations: $killed killed, $survived survived, $broken not applied or not compiled"
+echo "mutants: ${#selected[@]} mutations${quick:+ (quick form)}: $killed killed, $survived survived, $broken not applied or not compiled; $(( $(date +%s) - started ))s"
 [ $survived -eq 0 ] && [ $broken -eq 0 ]
