@@ -167,8 +167,8 @@ TEST(JsonIoRejectsWeights, SaveRefusesAnInvalidFile) {
 
 // Every ```json block of docs/formats.md is a complete document of its format and is valid.
 TEST(JsonIoDocumentation, ExamplesAreValid) {
-  const std::string source = __FILE__;
-  const std::string doc = source.substr(0, source.find_last_of('/')) + "/../../docs/formats.md";
+  // From CMake, not __FILE__: ccache's base_dir makes __FILE__ relative to the build directory.
+  const std::string doc = std::string(HION_DOCS_DIR) + "/formats.md";
   const std::string text = ReadText(doc);
   ASSERT_FALSE(text.empty()) << "cannot read " << doc;
   int examples = 0;
