@@ -6,9 +6,11 @@
 #      generated float controller for vdp-compare — on the host,
 #   3. cross-compiles the same firmware for Cortex-M4F, runs it under QEMU and compares its
 #      trajectory with the host's.
-# BUILD_DIR (default: build) picks the build folder.
+# BUILD_DIR (default: build) picks the build folder. The files it writes there (the host loop's
+# output, the Cortex-M log) go through scripts/lib/atomic_write.sh: never through a planted link.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/lib/atomic_write.sh
 scripts/install-deps.sh --cross
 build=${BUILD_DIR:-build}
 # The shipped weights and the firmware tests, whatever an existing build folder was configured
@@ -25,7 +27,7 @@ echo "== 1. A trained plan (weights/double-integrator.json) against the direct-t
 echo
 echo "== 2. Firmware loop on the host: x(0) = (1, 0), x_r 0 -> -0.5 -> 0.75 -> 1.0, a sample every 0.5 s"
 echo "   (columns: t, plant x0 x1, predicted x0 x1, command u, reference; one line every 50 ms)"
-"$build"/examples/firmware/hion-firmware-host-500 > "$build"/firmware-loop-host.txt
+write_output "$build"/firmware-loop-host.txt "$build"/examples/firmware/hion-firmware-host-500
 sed -n '2,4p;100,102p' "$build"/firmware-loop-host.txt
 echo "   ..."
 tail -n 3 "$build"/firmware-loop-host.txt
@@ -36,7 +38,7 @@ echo "== 3. The same firmware on an emulated Cortex-M4F (QEMU mps2-an386), compa
 # fixture firmware_build_control_loop_m4f). A skip (no cross compiler or QEMU) is a failure
 # here: the script installed them.
 log="$build"/demo-cortex-m4f.log
-if ! ctest --test-dir "$build" -R '^firmware_loop_500_m4f$' --output-on-failure > "$log" 2>&1 ||
+if ! write_log "$log" ctest --test-dir "$build" -R '^firmware_loop_500_m4f$' --output-on-failure ||
    grep -qE 'Not Run|\*\*\*Skipped|No tests were found' "$log"; then
   cat "$log" >&2
   echo "demo.sh: the Cortex-M4F firmware did not build, run or match the host (log: $log)" >&2

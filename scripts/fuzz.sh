@@ -12,7 +12,9 @@
 # is asked for), builds the fuzz targets and runs each with -max_total_time=SECONDS,
 # its dictionary (fuzz/dict/), -rss_limit_mb=2048 and -timeout=10 on a copy of its seed corpus in
 # WORK_DIR/<target>/corpus (default BUILD_DIR/fuzz-work; new corpus entries never go into the
-# repository). Crash inputs go to WORK_DIR/<target>/artifacts/. Then one line per target:
+# repository). Crash inputs go to WORK_DIR/<target>/artifacts/, the fuzzer's output to
+# WORK_DIR/<target>/log when it ends (kept in a private temporary file while it runs, and written
+# through scripts/lib/atomic_write.sh, as the seed copies are). Then one line per target:
 # executions, exec/s, coverage, crashes.
 #
 # Environment: BUILD_DIR, WORK_DIR, JOBS (build parallelism, 2), PARALLEL (fuzzers at a time, 1;
@@ -21,9 +23,10 @@
 # error. A crash input belongs in fuzz/regressions/<target>/ once fixed (fuzz/README.md).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
+. "$repo/scripts/lib/atomic_write.sh"
 all_targets=(weights config codegen scenario pinc controller)
 
-usage() { sed -n '2,22p' "$0"; }
+usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d'; }
 seconds=600
 if [ $# -gt 0 ]; then
   case "$1" in
@@ -89,22 +92,27 @@ cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_
 cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}"
 
 # ---- run ------------------------------------------------------------------------------------
+fuzz_in() {  # dir target: the fuzzer, run in dir
+  # shellcheck disable=SC2086  # FUZZ_ARGS is a list of flags
+  (cd "$1" && exec "$build/fuzz/fuzz_$2" -max_total_time="$seconds" -dict="$repo/fuzz/dict/$2.dict" \
+      -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 -artifact_prefix="$1/artifacts/" \
+      ${FUZZ_ARGS:-} "$1/corpus")
+}
 run_one() {  # target -> WORK_DIR/target/{corpus,artifacts,log}
   local t=$1 dir=$work/$1
   rm -rf "$dir"
   mkdir -p "$dir/corpus" "$dir/artifacts"
-  cp "$repo/fuzz/corpus/$t/"* "$dir/corpus/"
-  local status=0 start
+  local seed status=0 start
+  for seed in "$repo/fuzz/corpus/$t/"*; do
+    write_file "$dir/corpus/$(basename "$seed")" < "$seed"
+  done
   start=$(date +%s)
-  # shellcheck disable=SC2086  # FUZZ_ARGS is a list of flags
-  (cd "$dir" && exec "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -dict="$repo/fuzz/dict/$t.dict" \
-      -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 -artifact_prefix="$dir/artifacts/" \
-      ${FUZZ_ARGS:-} "$dir/corpus") >"$dir/log" 2>&1 || status=$?
-  echo "$status" >"$dir/status"
-  echo $(($(date +%s) - start)) >"$dir/seconds"
+  write_log "$dir/log" fuzz_in "$dir" "$t" || status=$?
+  echo "$status" | write_file "$dir/status"
+  echo $(($(date +%s) - start)) | write_file "$dir/seconds"
 }
 
-echo "fuzz.sh: ${targets[*]} for $seconds s each, $parallel at a time; logs in $work/<target>/log" >&2
+echo "fuzz.sh: ${targets[*]} for $seconds s each, $parallel at a time; logs in $work/<target>/log when each ends" >&2
 running=0
 for t in "${targets[@]}"; do
   run_one "$t" &
