@@ -12,7 +12,8 @@ symbolic link to Hion's source (default: the tree this script is in), where the 
 for "../hion". With `project=hion` the commands run in Hion's tree itself (the README's quick
 start) and no file block is allowed. --only WORD takes only the blocks whose info string has
 WORD (```sh quickstart). Exit 0 when every command block succeeded, else 1 with the block that
-failed.
+failed. Each file is written (an appended one with its old contents and the block) through
+examples/experiments/atomic_write.py: a link planted at its name is replaced, never followed.
 """
 import argparse
 import os
@@ -20,6 +21,11 @@ import re
 import subprocess
 import sys
 import time
+
+sys.dont_write_bytecode = True  # importing atomic_write.py must not leave __pycache__ in the tree
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                "examples", "experiments"))
+from atomic_write import write_atomically  # noqa: E402
 
 FENCE = re.compile(r"^```(\S*)(.*)$")
 PROJECT = re.compile(r"<!--\s*tutorial\s+project=(\S+)\s*-->")
@@ -88,8 +94,11 @@ def main():
                 sys.exit(f"{where}: file={attributes['file']} is outside the project")
             os.makedirs(os.path.dirname(target), exist_ok=True)
             append = "append" in words
-            with open(target, "a" if append else "w", encoding="utf-8") as f:
-                f.write(text)
+            old = b""
+            if append and os.path.exists(target):
+                with open(target, "rb") as f:
+                    old = f.read()
+            write_atomically(target, old + text.encode("utf-8"))
             print(f"== {where}: {'appended to' if append else 'wrote'} {attributes['file']}", flush=True)
         elif language == "sh":
             print(f"== {where}: running\n{text}", end="", flush=True)
