@@ -6,8 +6,9 @@
 Reads OUTDIR/{machine.md, flops.json, inference.json, jacobian.json, jacobian48.json, lm.jsonl,
 comparison/metrics.json} (whichever exist) and the repository's weights/ (training times and
 schedules), writes OUTDIR/{inference,comparison,training,goals}.md and OUTDIR/BENCH.md (all of
-them with the machine), and prints BENCH.md. Times are Google Benchmark medians over the
-repetitions; FLOPs are counted (hion-flop-count), not estimated.
+them with the machine; through examples/experiments/atomic_write.py), and prints BENCH.md. Times
+are Google Benchmark medians over the repetitions; FLOPs are counted (hion-flop-count), not
+estimated.
 """
 import glob
 import importlib.util
@@ -16,6 +17,9 @@ import os
 import sys
 
 sys.dont_write_bytecode = True  # importing table1.py must not leave __pycache__ in the tree
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                "examples", "experiments"))
+from atomic_write import write_atomically  # noqa: E402  (every file written as Hion's tools do)
 
 VARIANTS = [
     ("k2", "K = 2: x_h, x_h', x_h'', u_h (the controller)"),
@@ -384,15 +388,13 @@ def main():
     for name, md in (("goals", goals_md), ("inference", inf_md), ("comparison", cmp_md),
                      ("training", training_md)):
         if md:
-            with open(os.path.join(out, name + ".md"), "w") as f:
-                f.write(md)
+            write_atomically(os.path.join(out, name + ".md"), md.encode("utf-8"))
             sections.append((name, md))
     if cortex_m_md:
         sections.append(("cortex-m", cortex_m_md))
     # machine first, then goals, the rest in the order above
     text = "# Hion benchmarks\n\n" + "\n".join(md for _, md in sections)
-    with open(os.path.join(out, "BENCH.md"), "w") as f:
-        f.write(text)
+    write_atomically(os.path.join(out, "BENCH.md"), text.encode("utf-8"))
     print(text)
 
 

@@ -26,10 +26,13 @@
 #
 # Outputs in OUTDIR: machine.md, *.json (raw; callgrind.json: instructions per evaluation),
 # inference.md, comparison.md, training.md,
-# goals.md, and BENCH.md (all of them, also printed). Nothing here passes or fails on a time.
+# goals.md, and BENCH.md (all of them, also printed), each written through
+# examples/experiments/atomic_write.py (scripts/lib/atomic_write.sh: a link planted in OUTDIR is
+# replaced, never followed). Nothing here passes or fails on a time.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/.." && pwd)
+. "$repo/scripts/lib/atomic_write.sh"
 out=${1:-$repo/out/bench}
 arch_flags=${ARCH_FLAGS:-}
 if [ -n "$arch_flags" ]; then build=${BUILD_DIR:-$repo/build-bench-native}; else build=${BUILD_DIR:-$repo/build-bench}; fi
@@ -57,6 +60,8 @@ pin=()
 has() { case " $sections " in *" $1 "*) return 0 ;; *) return 1 ;; esac; }
 
 mkdir -p "$out"
+scratch=$(mktemp -d)  # what Google Benchmark writes itself, before it goes to OUTDIR
+trap 'rm -rf "$scratch"' EXIT
 if [ ! -f "$build/CMakeCache.txt" ]; then
   echo "run.sh: configuring $build (Release)" >&2
   generator=()
@@ -73,7 +78,7 @@ cmake --build "$build" -j2 --target hion_bench hion-sim >&2
 
 # ---- the machine ----------------------------------------------------------------------------
 cxx=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")
-{
+machine() {
   echo "## Machine"
   echo
   echo "| | |"
@@ -86,19 +91,21 @@ cxx=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")
   echo "| flags (Release) | \`$(sed -n 's/^CMAKE_CXX_FLAGS_RELEASE:[A-Z]*=//p' "$build/CMakeCache.txt") $(sed -n 's/^CMAKE_CXX_FLAGS:[A-Z]*=//p' "$build/CMakeCache.txt")\` |"
   echo "| Google Benchmark | $(dpkg-query -W -f '${Version}' libbenchmark-dev 2>/dev/null || echo '?') ; repetitions $reps, min time ${min_time} s, medians |"
   echo "| commit | $(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo '?')$(git -C "$repo" diff --quiet 2>/dev/null || echo ' + local changes') |"
-} > "$out/machine.md"
+}
+write_output "$out/machine.md" machine
 
 gbench() {  # gbench NAME BINARY [flags]: JSON to OUTDIR/NAME.json, console to stderr
   local name=$1 bin=$2
   shift 2
   echo "run.sh: $name" >&2
   "${pin[@]}" "$bin" --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
-    --benchmark_min_time="$min_time" --benchmark_out="$out/$name.json" --benchmark_out_format=json \
+    --benchmark_min_time="$min_time" --benchmark_out="$scratch/$name.json" --benchmark_out_format=json \
     "$@" >&2
+  write_file "$out/$name.json" < "$scratch/$name.json"
 }
 
 # ---- FLOP counts (always: cheap, and the inference table needs them) ------------------------
-"$build/bench/hion-flop-count" --json --weights "$repo/weights/vdp-compare.json" > "$out/flops.json"
+write_output "$out/flops.json" "$build/bench/hion-flop-count" --json --weights "$repo/weights/vdp-compare.json"
 
 if has inference; then
   gbench inference "$build/bench/inference_bench" --weights "$repo/weights/vdp-compare.json"
@@ -115,39 +122,44 @@ if has jacobian; then
     echo "run.sh: jacobian (Jet oracle, width 48)" >&2
     "${pin[@]}" "$build/bench/jacobian_bench" --benchmark_filter='^BM_JetJacobian<32>/48/iterations:2$' \
       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
-      --benchmark_out="$out/jacobian48.json" --benchmark_out_format=json >&2
+      --benchmark_out="$scratch/jacobian48.json" --benchmark_out_format=json >&2
+    write_file "$out/jacobian48.json" < "$scratch/jacobian48.json"
   fi
 fi
 if has lm; then
   echo "run.sh: LM iterations (widths $widths at 1000 points; points $points at width 20)" >&2
-  "$build/bench/hion-lm-iteration" --config "$repo/weights/vdp-compare.config.json" \
-    --widths "$widths" --points "$points" \
-    --iterations "$lm_iterations" | tee "$out/lm.jsonl" >&2
+  show_and_write "$out/lm.jsonl" "$build/bench/hion-lm-iteration" \
+    --config "$repo/weights/vdp-compare.config.json" --widths "$widths" --points "$points" \
+    --iterations "$lm_iterations" >&2
   echo "run.sh: the normal equations alone (2413 weights)" >&2
-  "$build/bench/hion-normal-equations" --params 2413 --residuals 5000,15000 \
-    | tee "$out/normal.jsonl" >&2
+  show_and_write "$out/normal.jsonl" "$build/bench/hion-normal-equations" --params 2413 \
+    --residuals 5000,15000 >&2
 fi
 if has comparison; then
   echo "run.sh: comparison scenario, $duration s simulated" >&2
   scenario=$out/fig11-comparison-bench.json
-  python3 - "$repo/examples/experiments/scenarios/fig11-comparison.json" "$scenario" "$duration" <<'EOF'
+  python3 - "$repo/examples/experiments" "$repo/examples/experiments/scenarios/fig11-comparison.json" \
+    "$scenario" "$duration" <<'EOF'
 import json, sys
-s = json.load(open(sys.argv[1]))
-d = float(sys.argv[3])
+sys.dont_write_bytecode = True
+sys.path.insert(0, sys.argv[1])
+from atomic_write import write_atomically
+s = json.load(open(sys.argv[2]))
+d = float(sys.argv[4])
 if d < s["duration"]:
     s["duration"] = d
     s["references"] = [r for r in s["references"] if r[0] < d]  # keeps table1.py's J_limit right
     s["name"] += f"-{d:g}s"
-json.dump(s, open(sys.argv[2], "w"), indent=1)
+write_atomically(sys.argv[3], json.dumps(s, indent=1).encode())
 EOF
   "$build/experiments/hion-sim" "$scenario" -o "$out/comparison" --repo "$repo" >&2
-  python3 "$repo/examples/experiments/table1.py" "$out/comparison/metrics.json" > "$out/TABLE1.md"
+  write_output "$out/TABLE1.md" python3 "$repo/examples/experiments/table1.py" "$out/comparison/metrics.json"
 fi
 
 if has cortex-m; then
   echo "run.sh: Cortex-M4F/M7 under QEMU (bench/cortex-m/run.sh)" >&2
   "$here/cortex-m/run.sh" --host-build "$build" --output "$out/cortex-m.md" >&2
-  cp "$build/bench/cortex-m/results.txt" "$out/cortex-m.txt"
+  write_file "$out/cortex-m.txt" < "$build/bench/cortex-m/results.txt"
 fi
 
 python3 "$here/format.py" "$out" --repo "$repo"

@@ -18,13 +18,16 @@
 # about 31 minutes; weights/training-times.txt's 108 were measured on a loaded one), the new
 # after NEW_BUDGET (default 1200). Writes OUTDIR/{old,new}/ (rounds.tsv, the round-NNNN.json
 # snapshots), OUTDIR/time-to-quality.md (table: every round, and the first time each run meets
-# the bars) and, with gnuplot, OUTDIR/time-to-quality.png. BUILD_DIR (default build) gives
+# the bars) and, with gnuplot, OUTDIR/time-to-quality.png (each through
+# examples/experiments/atomic_write.py: a link planted in OUTDIR is replaced, never followed;
+# hion-train writes its own files the same way). BUILD_DIR (default build) gives
 # hion-train, built if missing. RUNS (default "old new") names the runs to train; a run left out
 # is read from OUTDIR/NAME/rounds.tsv of an earlier call (e.g. RUNS=new after a change to the
 # new trainer, keeping the 30-minute old run).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/.." && pwd)
+. "$repo/scripts/lib/atomic_write.sh"
 out=${1:-$repo/out/time-to-quality}
 build=${BUILD_DIR:-$repo/build}
 train=$build/trainer/hion-train
@@ -58,8 +61,11 @@ done
 [[ "$runs" == *" old "* ]] && run old "$here/time-to-quality/vdp-compare-ceres.config.json" "${OLD_BUDGET:-2400}"
 [[ "$runs" == *" new "* ]] && run new "$repo/weights/vdp-compare.config.json" "${NEW_BUDGET:-1200}"
 
-python3 - "$out" <<'PY'
+python3 - "$out" "$repo/examples/experiments" <<'PY'
 import csv, math, os, sys
+sys.dont_write_bytecode = True
+sys.path.insert(0, sys.argv[2])
+from atomic_write import write_atomically
 out = sys.argv[1]
 bars = {"terminal": 1e-3, "ratio": 1.02}  # RESULTS.md: terminal error median, J_h / J_lim median
 runs = {}
@@ -74,9 +80,9 @@ for name in ("old", "new"):
                          "terminal": float(r["terminal_median"]),
                          "ratio": float(r["limit_ratio_median"])})
     runs[name] = rows
-    with open(os.path.join(out, f"{name}.dat"), "w") as f:
-        for r in rows:
-            f.write(f"{r['minutes']:.4f} {r['terminal']:.6g} {r['ratio']:.6g}\n")
+    write_atomically(os.path.join(out, f"{name}.dat"),
+                     "".join(f"{r['minutes']:.4f} {r['terminal']:.6g} {r['ratio']:.6g}\n"
+                             for r in rows).encode())
 
 def first_meeting(rows):
     for r in rows:
@@ -113,15 +119,15 @@ for name in ("old", "new"):
               "|---|---|---|---|---|"]
     for r in runs[name]:
         lines.append(f"| {r['round']} | {r['stage']} | {r['minutes']:.2f} | {r['terminal']:.3g} | {r['ratio']:.4f} |")
-with open(os.path.join(out, "time-to-quality.md"), "w") as f:
-    f.write("\n".join(lines) + "\n")
+write_atomically(os.path.join(out, "time-to-quality.md"), ("\n".join(lines) + "\n").encode("utf-8"))
 print("\n".join(lines[:12]))
 PY
 
 if command -v gnuplot > /dev/null; then
-  gnuplot <<EOF
+  # The PNG comes back on gnuplot's stdout (`set output` without a name), as plot.py takes it.
+  write_output "$out/time-to-quality.png" gnuplot <<EOF
 set terminal pngcairo size 1100,450 font ",10"
-set output "$out/time-to-quality.png"
+set output
 set multiplot layout 1,2 title "Time to quality, vdp-compare's problem (64 held-out samples after every round)"
 set xlabel "training time [min]"
 set grid

@@ -21,7 +21,9 @@
 #   --jobs N           parallel build jobs (default 2)
 #   --output FILE      also write the table there (default <build root>/results.md)
 # Raw figures: <build root>/results.txt (`core level variant key value` lines), and each image's
-# output next to it (<build root>/<core>-<level>/<image>.out).
+# output next to it (<build root>/<core>-<level>/<image>.out). Every file it writes goes through
+# examples/experiments/atomic_write.py (scripts/lib/atomic_write.sh: a link planted at the name is
+# replaced, never followed); the cross builds write their own folders.
 #
 # Exit status: 0 when every image built and ran; 1 on a failure; 2 on a usage error;
 # 77 when the cross toolchain or QEMU is missing (nothing measured).
@@ -30,6 +32,7 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 me=bench/cortex-m/run.sh
+. "$root/scripts/lib/atomic_write.sh"
 
 host_build= codegen= flop_count= build_root= output= weights=
 cores="m4f m7" levels="O3 O2 Os" evaluations=1000 jobs=2
@@ -99,7 +102,9 @@ build_root=$(cd "$build_root" && pwd)
 
 variants="none generated_tick generated_full template_tick template_full"
 raw=$build_root/results.txt
-: > "$raw"
+raw_lines=""  # results.txt, written when every image has run
+scratch=$(mktemp -d)  # each image's output and stack report, before they go next to it
+trap 'rm -rf "$scratch"' EXIT
 
 build_type() {
   case "$1" in
@@ -114,7 +119,7 @@ build_type() {
 declare -A flops=() flops_exp_call=()
 if [ -n "$flop_count" ] && [ -x "$flop_count" ]; then
   flop_out=$("$flop_count" --weights "$weights")
-  echo "$flop_out" > "$build_root/flop-count.txt"
+  echo "$flop_out" | write_file "$build_root/flop-count.txt"
   get_flops() { echo "$flop_out" | awk -v k="$1.flops" '$1 == k { print $2 }'; }
   # Counted on the code as it is: the float header's own exp (ExpOfNegative) is arithmetic too.
   flops[generated_tick]=$(get_flops generated_float.k2)
@@ -138,26 +143,32 @@ for core in $cores; do
     dir=$build_root/$core-$level
     type=$(build_type "$level")
     echo "== $core $level ($type): $dir" >&2
-    cmake -S "$here" -B "$dir" -G Ninja \
+    write_log "$dir.configure.log" cmake -S "$here" -B "$dir" -G Ninja \
       -DCMAKE_TOOLCHAIN_FILE="$root/toolchains/arm-cortex-$core.cmake" \
       -DCMAKE_BUILD_TYPE="$type" -DHION_CODEGEN_EXECUTABLE="$codegen" \
-      -DHION_BENCH_EVALUATIONS="$evaluations" -DHION_BENCH_WEIGHTS="$weights" \
-      > "$dir.configure.log" 2>&1 ||
+      -DHION_BENCH_EVALUATIONS="$evaluations" -DHION_BENCH_WEIGHTS="$weights" ||
       { echo "$me: configure failed: $dir.configure.log" >&2; status=1; continue; }
-    cmake --build "$dir" -j "$jobs" > "$dir.build.log" 2>&1 ||
+    write_log "$dir.build.log" cmake --build "$dir" -j "$jobs" ||
       { echo "$me: build failed: $dir.build.log" >&2; status=1; continue; }
     for v in $variants; do
       image=$dir/bench_$v.elf
-      if ! "$root/toolchains/qemu-run.sh" --timeout 600 "$image" > "$dir/bench_$v.out" 2> "$dir/bench_$v.err"; then
+      ran=0
+      "$root/toolchains/qemu-run.sh" --timeout 600 "$image" > "$scratch/out" 2> "$scratch/err" || ran=$?
+      write_file "$dir/bench_$v.out" < "$scratch/out"
+      write_file "$dir/bench_$v.err" < "$scratch/err"
+      if [ "$ran" -ne 0 ]; then
         echo "$me: $image failed (see $dir/bench_$v.err)" >&2
         status=1
         continue
       fi
       # Stack of one evaluation, static: the deepest chain from hion_bench_evaluate.
+      rm -f "$scratch/stack.txt"
       cmake -DOBJECT_DIRS="$dir/CMakeFiles/bench_$v.dir" -DROOTS=hion_bench_evaluate \
-            -DOUTPUT="$dir/bench_$v.evaluation-stack.txt" \
+            -DOUTPUT="$scratch/stack.txt" \
             -P "$root/toolchains/cmake/HionStackReport.cmake" > /dev/null 2>&1 || true
-      key() { value[$core,$level,$v,$1]=$2; echo "$core $level $v $1 $2" >> "$raw"; }
+      [ ! -f "$scratch/stack.txt" ] ||
+        write_file "$dir/bench_$v.evaluation-stack.txt" < "$scratch/stack.txt"
+      key() { value[$core,$level,$v,$1]=$2; raw_lines+="$core $level $v $1 $2"$'\n'; }
       while read -r hash k val; do
         [ "$hash" = "#" ] || continue
         case "$k" in evaluations|ticks|instructions|stack_evaluation|stack_high_water) key "$k" "$val" ;; esac
@@ -170,6 +181,7 @@ for core in $cores; do
     done
   done
 done
+printf '%s' "$raw_lines" | write_file "$raw"
 
 # ---- table ---------------------------------------------------------------------------------------
 compiler=$(arm-none-eabi-g++ --version | head -1)
@@ -192,7 +204,7 @@ label() {
   esac
 }
 core_name() { case "$1" in m4f) echo "M4F" ;; m7) echo "M7" ;; esac; }
-{
+table() {
   echo "$(basename "$weights" .json) in float; $compiler; $qemu, -icount shift=0 (instructions, not cycles);"
   echo "$evaluations evaluations per image. Controller = image − the same harness without it (\`none\`)."
   echo "FLOPs: hion-flop-count, add + sub + mul + div of one evaluation; \"FLOPs\" counts the code as it"
@@ -226,5 +238,6 @@ core_name() { case "$1" in m4f) echo "M4F" ;; m7) echo "M7" ;; esac; }
            "$(per "${value[$core,$level,none,instructions]:-}" "${value[$core,$level,none,evaluations]:-0}")"
        done; done | sed 's/; $//') instructions per evaluation." \
     "Sizes in bytes; RAM is static data (.data + .bss without the reserved stack and heap)."
-} | tee "$output"
+}
+show_and_write "$output" table
 exit $status
