@@ -1,8 +1,13 @@
 # docs/rejected-inputs.md from cases.cmake: runs every case (lib.cmake) and writes the table
-# with what each tool said. MODE=write (make-table.sh) writes REJ_TABLE; MODE=check-list (the
-# test rejected.table) runs nothing and checks that the table has one row per case, no more.
+# with what each tool said. MODE=write (make-table.sh) writes the table to REJ_OUTPUT (a fresh
+# file of make-table.sh's, which puts it over REJ_TABLE) and reads REJ_TABLE only for the rows of
+# cases it cannot run here; MODE=check-list (the test rejected.table) runs nothing and checks
+# that the table has one row per case, no more.
 cmake_minimum_required(VERSION 3.25)
 include("${REJ_SOURCE}/lib.cmake")
+if(MODE STREQUAL "write" AND NOT REJ_OUTPUT)
+  message(FATAL_ERROR "MODE=write needs REJ_OUTPUT (tests/rejected/make-table.sh gives it)")
+endif()
 
 set_property(GLOBAL PROPERTY REJ_ROWS "")
 set_property(GLOBAL PROPERTY REJ_NAMES "")
@@ -77,9 +82,7 @@ get_property(rows GLOBAL PROPERTY REJ_ROWS)
 list(LENGTH names n)
 file(READ "${REJ_SOURCE}/table-head.md" head)
 string(REPLACE "@COUNT@" "${n}" head "${head}")
-file(WRITE "${REJ_TABLE}.tmp" "${head}
+file(WRITE "${REJ_OUTPUT}" "${head}
 | test (`ctest -R`) | command (in a fresh directory) | input | exit | what the tool says (first line of stderr; for `--help`, of stdout) |
 |---|---|---|---|---|
 ${rows}")
-file(RENAME "${REJ_TABLE}.tmp" "${REJ_TABLE}")
-message("wrote ${REJ_TABLE}: ${n} cases")
