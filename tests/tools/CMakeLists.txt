@@ -40,13 +40,18 @@ if(TARGET hion-sim AND TARGET hion-plan)
                    $<TARGET_FILE:hion-sim> $<TARGET_FILE:hion-plan> ${_scanned})
 endif()
 # Every ```sh block of the README is run by CI as written (.ci/run, scripts/run-tutorial.py).
-# Issue #27: the bash scripts' writer, scripts/lib/atomic_write.sh, does what it promises
-# (tools_atomic_write_sh).
+# Issue #27: every file the shell and Python scripts write goes through
+# examples/experiments/atomic_write.py (tools_script_writes scans them, its ALLOWED list names the
+# exceptions and why), and the bash scripts' wrapper of it, scripts/lib/atomic_write.sh, does what
+# it promises (tools_atomic_write_sh).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME readme_commands_run_by_ci
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py
                    ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/.ci/run)
+  add_test(NAME tools_script_writes
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/script_writes_test.py
+                   ${PROJECT_SOURCE_DIR})
   add_test(NAME tools_atomic_write_sh
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/atomic_write_sh_test.py
                    ${PROJECT_SOURCE_DIR})
